@@ -1,0 +1,81 @@
+# ctopt — continuous-time batch estimation on Lie groups.
+#
+# Modules (each a target, each depending only on the ones listed before it):
+#   ctopt::core    error types and formatting helpers shared by every module
+#   ctopt::lie     Lie groups in the ambient-algebra setting of the seed paper
+#   ctopt::spline  Lie-group B-splines (lie)
+#   ctopt::solver  block-sparse Gauss-Newton / Levenberg-Marquardt on CHOLMOD (lie)
+#   ctopt::expr    expression templates producing solver residual blocks (spline, solver)
+#   ctopt::ctopt   umbrella target
+cmake_minimum_required(VERSION 3.20)
+project(ctopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CTOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CTOPT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CTOPT_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (GPL supernodal module) as default linear solver" ON)
+option(CTOPT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(CTOPT_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CtoptHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.70 REQUIRED)  # header-only: Boost.Hana
+if(CTOPT_WITH_CHOLMOD)
+  find_package(CHOLMOD REQUIRED)
+endif()
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+if(CTOPT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CTOPT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(lib/core)
+add_subdirectory(lib/lie)
+add_subdirectory(lib/spline)
+add_subdirectory(lib/solver)
+add_subdirectory(lib/expr)
+add_subdirectory(problems)
+
+add_library(ctopt_umbrella INTERFACE)
+set_target_properties(ctopt_umbrella PROPERTIES EXPORT_NAME ctopt)
+target_link_libraries(ctopt_umbrella INTERFACE ctopt_core ctopt_lie ctopt_spline ctopt_solver ctopt_expr)
+add_library(ctopt::ctopt ALIAS ctopt_umbrella)
+
+add_subdirectory(app)
+
+if(CTOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CTOPT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- install / package config --------------------------------------------------------------
+install(TARGETS ctopt_umbrella EXPORT ctoptTargets)
+install(EXPORT ctoptTargets NAMESPACE ctopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctopt)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/ctoptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ctoptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctopt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ctoptConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ctoptConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ctoptConfigVersion.cmake
+              cmake/FindCHOLMOD.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctopt)

@@ -1,0 +1,21 @@
+// app/command.hpp — the subcommand interface of the `ctopt` program.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace ctopt::app {
+
+/// One subcommand: a name, a one-line summary for `ctopt --help`, and its entry point. `run`
+/// receives the arguments after the subcommand name and returns the process exit code.
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+};
+
+/// `ctopt demo`: the main job of the quick start.
+int run_demo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace ctopt::app

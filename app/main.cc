@@ -1,0 +1,50 @@
+// The `ctopt` command-line program. `ctopt --help` lists the subcommands.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/version.hpp"
+
+namespace {
+
+const ctopt::app::Command kCommands[] = {
+    {"demo", "run the quick-start demonstration (the README's main job)", ctopt::app::run_demo},
+};
+
+void print_help(std::ostream& out) {
+  out << "ctopt " << ctopt::version()
+      << " - continuous-time batch estimation on Lie groups\n\n"
+         "usage: ctopt <command> [options]\n"
+         "       ctopt --help | --version\n\n"
+         "commands:\n";
+  for (const auto& c : kCommands) out << "  " << c.name << "\t" << c.summary << "\n";
+  out << "\n`ctopt <command> --help` describes a command's options.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    print_help(std::cout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "ctopt " << ctopt::version() << "\n";
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (args[0] == c.name) {
+      try {
+        return c.run(std::vector<std::string>(args.begin() + 1, args.end()), std::cout, std::cerr);
+      } catch (const std::exception& e) {
+        std::cerr << "ctopt " << c.name << ": error: " << e.what() << "\n";
+        return 1;
+      }
+    }
+  }
+  std::cerr << "ctopt: unknown command '" << args[0] << "' (see ctopt --help)\n";
+  return 2;
+}

@@ -1,0 +1,42 @@
+# ctopt_add_module(NAME <name> [SOURCES ...] [DEPS ...])
+#   Creates target ctopt_<name> with alias ctopt::<name>. Public headers live in
+#   lib/<name>/include/ctopt/<name>/ and install as <ctopt/<name>/...>. Without SOURCES the
+#   module is an INTERFACE (header-only) library.
+function(ctopt_add_module)
+  cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS" ${ARGN})
+  set(tgt ctopt_${M_NAME})
+  if(M_SOURCES)
+    add_library(${tgt} STATIC ${M_SOURCES})
+    target_include_directories(${tgt} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${tgt} PUBLIC ${M_DEPS})
+    set_target_properties(${tgt} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  else()
+    add_library(${tgt} INTERFACE)
+    target_include_directories(${tgt} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${tgt} INTERFACE ${M_DEPS})
+  endif()
+  if(M_SOURCES)
+    target_compile_features(${tgt} PUBLIC cxx_std_20)
+  else()
+    target_compile_features(${tgt} INTERFACE cxx_std_20)
+  endif()
+  set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${M_NAME})
+  add_library(ctopt::${M_NAME} ALIAS ${tgt})
+  install(TARGETS ${tgt} EXPORT ctoptTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# ctopt_add_test(<name> SOURCES ... [DEPS ...])
+#   One GoogleTest executable registered with CTest (tests discovered per TEST()).
+function(ctopt_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,1 @@
+ctopt_add_module(NAME lie SOURCES src/s3.cc DEPS ctopt::core Eigen3::Eigen)

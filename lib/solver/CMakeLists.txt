@@ -1,0 +1,1 @@
+ctopt_add_module(NAME solver DEPS ctopt::lie Threads::Threads)

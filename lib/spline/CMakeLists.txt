@@ -1,0 +1,1 @@
+ctopt_add_module(NAME spline DEPS ctopt::lie Boost::headers)

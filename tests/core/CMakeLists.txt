@@ -1,0 +1,1 @@
+ctopt_add_test(core_test SOURCES format_test.cc DEPS ctopt::core)
