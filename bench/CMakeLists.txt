@@ -1,2 +1,5 @@
 find_package(benchmark REQUIRED)
-# Benchmarks are added per module by later issues (bench/<module>_*.cc).
+# One file per module; each adds its benchmark executables.
+include(${CMAKE_CURRENT_SOURCE_DIR}/spline.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/solver.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/expr.cmake)

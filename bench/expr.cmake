@@ -1,0 +1,1 @@
+# Benchmarks of ctopt::expr (add_executable + benchmark::benchmark_main).

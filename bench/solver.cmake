@@ -1,0 +1,1 @@
+# Benchmarks of ctopt::solver (add_executable + benchmark::benchmark_main).

@@ -1,0 +1,1 @@
+# Benchmarks of ctopt::spline (add_executable + benchmark::benchmark_main).

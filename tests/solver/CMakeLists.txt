@@ -1,0 +1,1 @@
+# Tests of ctopt::solver (one ctopt_add_test per test file).
