@@ -1,1 +1,4 @@
 # Tests of ctopt::spline (one ctopt_add_test per test file).
+ctopt_add_test(spline_knot_sequence_test SOURCES knot_sequence_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_basis_test SOURCES basis_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_association_test SOURCES association_test.cc DEPS ctopt::spline)
