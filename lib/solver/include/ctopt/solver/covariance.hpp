@@ -1,0 +1,53 @@
+// ctopt/solver/covariance.hpp — marginal covariances of selected parameter blocks.
+//
+// At the current parameter values (normally the solution), the Gauss–Newton Hessian
+// H = Σ J̃ᵀ J̃ (weighted, robustified exactly as in solve()) over the variable blocks is factorized
+// and the columns of H⁻¹ belonging to the selected blocks are obtained by solving H X = E (E the
+// matching unit columns). For a least-squares problem with Gaussian noise whose sqrt_information
+// matrices are the true ones, H⁻¹ is the (Laplace/Cramér–Rao) covariance of the estimate.
+// Covariances are in the blocks' TANGENT spaces (local chart; for a group-valued block the
+// covariance of φ in exp(φ) ḡ). Constant blocks have no tangent variables and are rejected.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctopt/solver/linear_solver.hpp"
+#include "ctopt/solver/problem.hpp"
+
+namespace ctopt {
+
+/// Options of compute_covariance().
+struct CovarianceOptions {
+  LinearSolverType linear_solver = default_linear_solver_type();
+  int num_threads = 1;
+};
+
+/// The joint covariance of the selected blocks.
+class Covariance {
+ public:
+  Covariance(std::vector<ParameterBlockId> blocks, std::vector<int> offsets, Eigen::MatrixXd joint);
+  /// Cov(x_a, x_b) (tangent_size(a) × tangent_size(b)); throws if a or b was not selected.
+  Eigen::MatrixXd block(ParameterBlockId a, ParameterBlockId b) const;
+  /// Cov(x_a) = block(a, a).
+  Eigen::MatrixXd block(ParameterBlockId a) const { return block(a, a); }
+  /// The joint covariance of the selected blocks, stacked in the order they were given.
+  const Eigen::MatrixXd& joint() const { return joint_; }
+  const std::vector<ParameterBlockId>& blocks() const { return blocks_; }
+
+ private:
+  int position(ParameterBlockId id) const;
+  std::vector<ParameterBlockId> blocks_;
+  std::vector<int> offsets_;
+  Eigen::MatrixXd joint_;
+};
+
+/// Computes the covariance of `blocks` (see the header comment). Throws ctopt::InvalidArgument for
+/// an unknown, repeated or constant block, or a block no residual touches, and ctopt::DomainError
+/// if a residual cannot be evaluated or H is not positive definite (the problem is not fully
+/// constrained, e.g. a gauge freedom).
+Covariance compute_covariance(const Problem& problem, const std::vector<ParameterBlockId>& blocks,
+                              const CovarianceOptions& options = {});
+
+}  // namespace ctopt

@@ -1,0 +1,64 @@
+// ctopt/solver/linear_solver.hpp — sparse symmetric positive-definite solvers behind one interface.
+//
+// The normal-equation matrix H is stored as the UPPER triangle of a symmetric n × n matrix in
+// compressed sparse column form (CSC, row indices sorted within each column, the diagonal
+// present and last in every column). The pattern is fixed for a whole solve: analyze() runs once
+// (fill-reducing ordering and symbolic factorization, e.g. cholmod_analyze), factorize() once per
+// iteration on new values in the same pattern (numeric factorization, e.g. cholmod_factorize),
+// solve() any number of times after a successful factorize().
+//
+// Backends:
+//  * kCholmod (default when built with CTOPT_WITH_CHOLMOD): SuiteSparse CHOLMOD, supernodal or
+//    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs).
+//  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT with AMD ordering (MPL2), always available;
+//    used as a cross-check and for builds without CHOLMOD. It allocates temporaries internally in
+//    each factorize() (Eigen does); the CHOLMOD path does not after the first factorization.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ctopt {
+
+/// Which sparse Cholesky backend to use.
+enum class LinearSolverType { kCholmod, kEigenSimplicialLDLT };
+
+/// kCholmod if the library was built with CHOLMOD, else kEigenSimplicialLDLT.
+LinearSolverType default_linear_solver_type();
+/// True if the kCholmod backend is compiled in.
+bool cholmod_available();
+/// "CHOLMOD" / "EIGEN_SIMPLICIAL_LDLT".
+const char* to_string(LinearSolverType type);
+
+/// Upper triangle of a symmetric matrix in CSC form; see the header comment.
+struct SymmetricCscMatrix {
+  int n = 0;
+  std::vector<int> col_ptr;   ///< n + 1 entries
+  std::vector<int> row_index; ///< col_ptr[n] entries, sorted per column, row ≤ column
+  std::vector<double> values; ///< col_ptr[n] entries
+};
+
+/// Result of a numeric factorization.
+enum class FactorizationStatus { kSuccess, kNotPositiveDefinite, kFailure };
+
+/// A sparse SPD solver with analyze-once / factorize-many.
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  /// Backend name for reports.
+  virtual const char* name() const = 0;
+  /// Symbolic analysis of the pattern of `matrix` (values ignored). The pattern of every later
+  /// factorize() call must be identical, and `matrix` must stay alive (backends may keep views).
+  virtual void analyze(const SymmetricCscMatrix& matrix) = 0;
+  /// Numeric factorization of the current values. Never throws for a non-SPD matrix: returns
+  /// kNotPositiveDefinite instead; `message` (if given) receives details.
+  virtual FactorizationStatus factorize(const SymmetricCscMatrix& matrix, std::string* message) = 0;
+  /// x = H⁻¹ b after a successful factorize(); b and x have n entries and may not alias.
+  virtual void solve(const double* b, double* x) = 0;
+};
+
+/// Creates a backend; throws ctopt::InvalidArgument for kCholmod in a build without CHOLMOD.
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverType type);
+
+}  // namespace ctopt

@@ -1,0 +1,158 @@
+// ctopt/solver/problem.hpp — a sparse nonlinear least-squares problem over parameter blocks.
+//
+// The problem is
+//     minimize  F(x) = ½ Σ_r ρ_r( |S_r r_r(x_{r,1}, …, x_{r,k})|² )
+// over the variable (non-constant) parameter blocks x_j, where each residual block r has a
+// ResidualFunction r_r, a square-root information matrix S_r (m × m; the residual's covariance is
+// (S_rᵀ S_r)⁻¹; empty = identity, i.e. plain least squares) and an optional robust loss ρ_r.
+//
+// Parameter blocks (design variables):
+//  * the user owns the memory (like Ceres): `values` must outlive the Problem and every solve;
+//    the solver reads and writes it in place;
+//  * each block has a dense index (ParameterBlockId::index = 0, 1, 2, … in order of addition)
+//    and a Manifold defining its update (nullptr = Euclidean). Group-valued blocks use
+//    LieGroupManifold<G> (left chart, ctopt/solver/lie_group_manifold.hpp);
+//  * any block can be held constant; a block no residual touches is left untouched by solve().
+// Residual blocks get dense indices too (ResidualBlockId::index).
+//
+// Everything is validated when it is added; errors throw ctopt::InvalidArgument with a message
+// naming the offending value (unknown block id, size mismatches, duplicated blocks in one
+// residual, non-square or non-finite sqrt_information, non-finite parameter values, …).
+// Adding blocks is O(1) amortized (plus O(k) for a residual touching k blocks), so problems
+// with hundreds of thousands of blocks are cheap to build.
+//
+// The Problem is not thread-safe for modification; solve() only reads its structure.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctopt/solver/loss_function.hpp"
+#include "ctopt/solver/manifold.hpp"
+#include "ctopt/solver/residual_function.hpp"
+
+namespace ctopt {
+
+/// Dense index of a parameter block in its Problem (0, 1, 2, … in order of addition).
+struct ParameterBlockId {
+  int index = -1;
+  friend auto operator<=>(const ParameterBlockId&, const ParameterBlockId&) = default;
+};
+
+/// Dense index of a residual block in its Problem (0, 1, 2, … in order of addition).
+struct ResidualBlockId {
+  int index = -1;
+  friend auto operator<=>(const ResidualBlockId&, const ResidualBlockId&) = default;
+};
+
+/// A sparse nonlinear least-squares problem; see the header comment.
+class Problem {
+ public:
+  Problem();
+  ~Problem();
+  Problem(Problem&&) noexcept;
+  Problem& operator=(Problem&&) noexcept;
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+
+  /// Adds a parameter block of `ambient_size` doubles at `values` (user-owned, must stay valid)
+  /// with update rule `manifold` (nullptr = Euclidean of that size). Throws ctopt::InvalidArgument
+  /// if values is null, ambient_size < 1, the manifold's ambient size differs from ambient_size,
+  /// its tangent size is < 1, a value is not finite, or the same pointer was already added.
+  ParameterBlockId add_parameter_block(double* values, int ambient_size,
+                                       std::shared_ptr<const Manifold> manifold = nullptr);
+
+  /// Holds the block at its current value during solve(). Throws on an unknown id.
+  void set_parameter_block_constant(ParameterBlockId id);
+  /// Lets the block vary again (the default). Throws on an unknown id.
+  void set_parameter_block_variable(ParameterBlockId id);
+  /// True if the block is held constant. Throws on an unknown id.
+  bool is_parameter_block_constant(ParameterBlockId id) const;
+
+  /// Adds the residual block ρ(|S r(x_blocks…)|²). `blocks` are the touched parameter blocks in
+  /// the order `function` expects them; `sqrt_information` is S (m × m, m = residual_dim(); empty =
+  /// identity); `loss` is ρ (nullptr = trivial). Throws ctopt::InvalidArgument for a null function,
+  /// residual_dim() < 1, no blocks, an unknown or repeated block id, a count or size mismatch with
+  /// function->parameter_block_sizes(), or a non-square, wrongly sized or non-finite S.
+  ResidualBlockId add_residual_block(std::shared_ptr<const ResidualFunction> function,
+                                     std::vector<ParameterBlockId> blocks,
+                                     Eigen::MatrixXd sqrt_information = {},
+                                     std::shared_ptr<const LossFunction> loss = nullptr);
+
+  // ---- read access (used by the solver and by adapters) -----------------------------------
+  int num_parameter_blocks() const { return static_cast<int>(parameters_.size()); }
+  int num_residual_blocks() const { return static_cast<int>(residuals_.size()); }
+  /// Σ residual_dim over all residual blocks.
+  std::int64_t num_residuals() const { return num_residuals_; }
+
+  /// The user memory of the block (ambient coordinates).
+  double* parameter_block_values(ParameterBlockId id) const { return parameter(id).values; }
+  int parameter_block_ambient_size(ParameterBlockId id) const { return parameter(id).ambient_size; }
+  int parameter_block_tangent_size(ParameterBlockId id) const { return parameter(id).tangent_size; }
+  /// The block's manifold, or nullptr for a Euclidean block.
+  const Manifold* parameter_block_manifold(ParameterBlockId id) const {
+    return parameter(id).manifold.get();
+  }
+  /// Number of residual blocks touching the block.
+  int parameter_block_num_residuals(ParameterBlockId id) const { return parameter(id).num_residuals; }
+
+  const ResidualFunction& residual_block_function(ResidualBlockId id) const {
+    return *residual(id).function;
+  }
+  int residual_block_dim(ResidualBlockId id) const { return residual(id).dim; }
+  /// The parameter blocks of a residual block, in evaluation order.
+  std::span<const ParameterBlockId> residual_block_parameters(ResidualBlockId id) const {
+    const ResidualInfo& r = residual(id);
+    return {block_ids_.data() + r.first_block, static_cast<std::size_t>(r.num_blocks)};
+  }
+  /// S of the block (empty matrix = identity).
+  const Eigen::MatrixXd& residual_block_sqrt_information(ResidualBlockId id) const {
+    return residual(id).sqrt_information;
+  }
+  /// ρ of the block, or nullptr for the trivial loss.
+  const LossFunction* residual_block_loss(ResidualBlockId id) const { return residual(id).loss.get(); }
+
+  /// F(x) = ½ Σ ρ(|S r|²) at the current parameter values (single-threaded), or std::nullopt if
+  /// some residual block cannot be evaluated or is not finite.
+  std::optional<double> evaluate_cost() const;
+
+  /// Throws ctopt::InvalidArgument naming the block and coordinate if some parameter value is
+  /// not finite (solve() calls it before starting).
+  void check_parameters_finite() const;
+
+ private:
+  struct ParameterInfo {
+    double* values = nullptr;
+    int ambient_size = 0;
+    int tangent_size = 0;
+    bool constant = false;
+    int num_residuals = 0;
+    std::shared_ptr<const Manifold> manifold;
+  };
+  struct ResidualInfo {
+    std::shared_ptr<const ResidualFunction> function;
+    std::shared_ptr<const LossFunction> loss;
+    Eigen::MatrixXd sqrt_information;
+    int dim = 0;
+    int first_block = 0;
+    int num_blocks = 0;
+  };
+  const ParameterInfo& parameter(ParameterBlockId id) const;
+  ParameterInfo& parameter(ParameterBlockId id);
+  const ResidualInfo& residual(ResidualBlockId id) const;
+
+  std::vector<ParameterInfo> parameters_;
+  std::vector<ResidualInfo> residuals_;
+  std::vector<ParameterBlockId> block_ids_;  // flattened parameter lists of all residuals
+  std::unordered_map<const double*, int> index_of_pointer_;
+  std::int64_t num_residuals_ = 0;
+};
+
+}  // namespace ctopt

@@ -1,0 +1,199 @@
+#include "ctopt/solver/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+
+namespace ctopt {
+
+Problem::Problem() = default;
+Problem::~Problem() = default;
+Problem::Problem(Problem&&) noexcept = default;
+Problem& Problem::operator=(Problem&&) noexcept = default;
+
+const Problem::ParameterInfo& Problem::parameter(ParameterBlockId id) const {
+  if (id.index < 0 || id.index >= num_parameter_blocks()) {
+    throw InvalidArgument("Problem: unknown parameter block id " + std::to_string(id.index) +
+                          " (the problem has " + std::to_string(num_parameter_blocks()) +
+                          " parameter blocks, valid ids 0.." +
+                          std::to_string(num_parameter_blocks() - 1) + ")");
+  }
+  return parameters_[static_cast<std::size_t>(id.index)];
+}
+
+Problem::ParameterInfo& Problem::parameter(ParameterBlockId id) {
+  return const_cast<ParameterInfo&>(static_cast<const Problem&>(*this).parameter(id));
+}
+
+const Problem::ResidualInfo& Problem::residual(ResidualBlockId id) const {
+  if (id.index < 0 || id.index >= num_residual_blocks()) {
+    throw InvalidArgument("Problem: unknown residual block id " + std::to_string(id.index) +
+                          " (the problem has " + std::to_string(num_residual_blocks()) +
+                          " residual blocks)");
+  }
+  return residuals_[static_cast<std::size_t>(id.index)];
+}
+
+ParameterBlockId Problem::add_parameter_block(double* values, int ambient_size,
+                                              std::shared_ptr<const Manifold> manifold) {
+  const std::string where =
+      "Problem::add_parameter_block (would be block " + std::to_string(num_parameter_blocks()) + ")";
+  if (values == nullptr) throw InvalidArgument(where + ": values pointer is null");
+  if (ambient_size < 1) {
+    throw InvalidArgument(where + ": ambient_size " + std::to_string(ambient_size) + " is not >= 1");
+  }
+  int tangent = ambient_size;
+  if (manifold) {
+    if (manifold->ambient_size() != ambient_size) {
+      throw InvalidArgument(where + ": ambient_size " + std::to_string(ambient_size) +
+                            " differs from the manifold's ambient size " +
+                            std::to_string(manifold->ambient_size()));
+    }
+    tangent = manifold->tangent_size();
+    if (tangent < 1) {
+      throw InvalidArgument(where + ": the manifold's tangent size " + std::to_string(tangent) +
+                            " is not >= 1");
+    }
+  }
+  for (int i = 0; i < ambient_size; ++i) {
+    if (!std::isfinite(values[i])) {
+      throw InvalidArgument(where + ": value[" + std::to_string(i) + "] = " +
+                            format_double(values[i]) + " is not finite");
+    }
+  }
+  const int index = num_parameter_blocks();
+  const auto [it, inserted] = index_of_pointer_.emplace(values, index);
+  if (!inserted) {
+    throw InvalidArgument(where + ": this values pointer was already added as parameter block " +
+                          std::to_string(it->second));
+  }
+  ParameterInfo info;
+  info.values = values;
+  info.ambient_size = ambient_size;
+  info.tangent_size = tangent;
+  info.manifold = std::move(manifold);
+  parameters_.push_back(std::move(info));
+  return ParameterBlockId{index};
+}
+
+void Problem::set_parameter_block_constant(ParameterBlockId id) { parameter(id).constant = true; }
+void Problem::set_parameter_block_variable(ParameterBlockId id) { parameter(id).constant = false; }
+bool Problem::is_parameter_block_constant(ParameterBlockId id) const { return parameter(id).constant; }
+
+ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFunction> function,
+                                            std::vector<ParameterBlockId> blocks,
+                                            Eigen::MatrixXd sqrt_information,
+                                            std::shared_ptr<const LossFunction> loss) {
+  const std::string where =
+      "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
+  if (!function) throw InvalidArgument(where + ": residual function is null");
+  const int dim = function->residual_dim();
+  if (dim < 1) {
+    throw InvalidArgument(where + ": residual_dim() = " + std::to_string(dim) + " is not >= 1");
+  }
+  if (blocks.empty()) throw InvalidArgument(where + ": no parameter blocks given (need at least one)");
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const int b = blocks[i].index;
+    if (b < 0 || b >= num_parameter_blocks()) {
+      throw InvalidArgument(where + ": blocks[" + std::to_string(i) + "] = " + std::to_string(b) +
+                            " is not a parameter block id (the problem has " +
+                            std::to_string(num_parameter_blocks()) + " parameter blocks)");
+    }
+  }
+  // Duplicates: k is small, so a sorted copy is cheap and O(k log k).
+  {
+    std::vector<ParameterBlockId> sorted = blocks;
+    std::sort(sorted.begin(), sorted.end());
+    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+    if (dup != sorted.end()) {
+      throw InvalidArgument(where + ": parameter block " + std::to_string(dup->index) +
+                            " appears more than once in the block list");
+    }
+  }
+  const std::vector<ParameterBlockSize> expected = function->parameter_block_sizes();
+  if (!expected.empty()) {
+    if (expected.size() != blocks.size()) {
+      throw InvalidArgument(where + ": the residual function expects " +
+                            std::to_string(expected.size()) + " parameter blocks, got " +
+                            std::to_string(blocks.size()));
+    }
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const ParameterInfo& p = parameters_[static_cast<std::size_t>(blocks[i].index)];
+      if (p.ambient_size != expected[i].ambient || p.tangent_size != expected[i].tangent) {
+        throw InvalidArgument(where + ": block " + std::to_string(i) + " (parameter block " +
+                              std::to_string(blocks[i].index) + ") has ambient/tangent size " +
+                              std::to_string(p.ambient_size) + "/" + std::to_string(p.tangent_size) +
+                              " but the residual function expects " +
+                              std::to_string(expected[i].ambient) + "/" +
+                              std::to_string(expected[i].tangent));
+      }
+    }
+  }
+  if (sqrt_information.size() != 0) {
+    if (sqrt_information.rows() != sqrt_information.cols()) {
+      throw InvalidArgument(where + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+                            "x" + std::to_string(sqrt_information.cols()) + ", expected square " +
+                            std::to_string(dim) + "x" + std::to_string(dim));
+    }
+    if (sqrt_information.rows() != dim) {
+      throw InvalidArgument(where + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+                            "x" + std::to_string(sqrt_information.cols()) +
+                            " but residual_dim() is " + std::to_string(dim));
+    }
+    if (!all_finite(sqrt_information)) {
+      throw InvalidArgument(where + ": sqrt_information has non-finite entries: " +
+                            format_values(sqrt_information));
+    }
+  }
+  ResidualInfo info;
+  info.function = std::move(function);
+  info.loss = std::move(loss);
+  info.sqrt_information = std::move(sqrt_information);
+  info.dim = dim;
+  info.first_block = static_cast<int>(block_ids_.size());
+  info.num_blocks = static_cast<int>(blocks.size());
+  block_ids_.insert(block_ids_.end(), blocks.begin(), blocks.end());
+  for (const ParameterBlockId b : blocks) ++parameters_[static_cast<std::size_t>(b.index)].num_residuals;
+  residuals_.push_back(std::move(info));
+  num_residuals_ += dim;
+  return ResidualBlockId{num_residual_blocks() - 1};
+}
+
+void Problem::check_parameters_finite() const {
+  for (std::size_t b = 0; b < parameters_.size(); ++b) {
+    const ParameterInfo& p = parameters_[b];
+    for (int i = 0; i < p.ambient_size; ++i) {
+      if (!std::isfinite(p.values[i])) {
+        throw InvalidArgument("Problem: parameter block " + std::to_string(b) + " value[" +
+                              std::to_string(i) + "] = " + format_double(p.values[i]) +
+                              " is not finite");
+      }
+    }
+  }
+}
+
+std::optional<double> Problem::evaluate_cost() const {
+  double cost = 0.0;
+  std::vector<const double*> params;
+  Eigen::VectorXd r;
+  for (const ResidualInfo& res : residuals_) {
+    params.clear();
+    for (int k = 0; k < res.num_blocks; ++k) {
+      params.push_back(parameters_[static_cast<std::size_t>(block_ids_[res.first_block + k].index)].values);
+    }
+    r.resize(res.dim);
+    if (!res.function->evaluate(params.data(), r.data(), nullptr)) return std::nullopt;
+    if (res.sqrt_information.size() != 0) r = res.sqrt_information * r;
+    const double s = r.squaredNorm();
+    double rho[3] = {s, 1.0, 0.0};
+    if (res.loss) res.loss->evaluate(s, rho);
+    if (!std::isfinite(rho[0])) return std::nullopt;
+    cost += 0.5 * rho[0];
+  }
+  return cost;
+}
+
+}  // namespace ctopt
