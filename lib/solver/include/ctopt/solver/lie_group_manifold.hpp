@@ -27,7 +27,8 @@ class LieGroupManifold final : public Manifold {
     const typename G::Ambient xa = Eigen::Map<const typename G::Ambient>(x);
     const typename G::Tangent d = Eigen::Map<const typename G::Tangent>(delta);
     const G updated = G::exp(d) * G::project(xa);
-    Eigen::Map<typename G::Ambient>(x_plus) = G::project(updated.coeffs()).coeffs();
+    Eigen::Map<typename G::Ambient> out(x_plus);
+    out = G::project(updated.coeffs()).coeffs();
   }
 };
 
