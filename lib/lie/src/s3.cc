@@ -1,10 +1,13 @@
 #include "ctopt/lie/s3.hpp"
 
 #include <algorithm>
+#include <ostream>
 #include <string>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/lie/detail/rotation_matrix.hpp"
+#include "ctopt/lie/detail/trig_series.hpp"
 
 namespace ctopt {
 
@@ -35,15 +38,18 @@ S3 S3::project(const Ambient& q) {
   return S3(q / n, Unchecked{});
 }
 
+S3 S3::from_rotation_matrix(const Eigen::Matrix3d& r, double tolerance) {
+  detail::check_rotation_matrix(r, tolerance, "S3::from_rotation_matrix");
+  return S3(detail::quaternion_from_rotation_matrix(r), Unchecked{});
+}
+
 S3 S3::exp(const Tangent& phi) {
-  const double theta2 = phi.squaredNorm();
-  const double theta = std::sqrt(theta2);
-  double sinc;  // sin(θ)/θ
-  if (theta < 1e-4) {
-    sinc = 1.0 - theta2 / 6.0 * (1.0 - theta2 / 20.0);
-  } else {
-    sinc = std::sin(theta) / theta;
+  if (!all_finite(phi)) {
+    throw InvalidArgument("S3::exp: tangent vector " + format_values(phi) +
+                          " has a non-finite coordinate");
   }
+  const double theta = phi.norm();
+  const double sinc = detail::sinc(theta);
   return S3(Ambient(sinc * phi(0), sinc * phi(1), sinc * phi(2), std::cos(theta)), Unchecked{});
 }
 
@@ -88,30 +94,18 @@ S3::AmbientMatrix S3::right_matrix(const Ambient& a) {
 }
 
 S3::TangentMatrix S3::exp_jacobian(const Tangent& phi) {
-  const double theta2 = phi.squaredNorm();
-  double c1, c2;  // S = 1 + c1 φ^× + c2 φ^×φ^×
-  if (theta2 < 1e-6) {
-    c1 = 1.0 - theta2 / 3.0 + 2.0 * theta2 * theta2 / 45.0;
-    c2 = 2.0 / 3.0 - 2.0 * theta2 / 15.0 + 4.0 * theta2 * theta2 / 315.0;
-  } else {
-    const double theta = std::sqrt(theta2);
-    const double s = std::sin(theta);
-    c1 = s * s / theta2;
-    c2 = (1.0 - std::sin(2.0 * theta) / (2.0 * theta)) / theta2;
-  }
+  // S = Σ_k (2φ^×)^k/(k+1)! = 1 + sin²θ/θ² φ^× + (1 − sin 2θ/(2θ))/θ² φ^×², θ = |φ|.
+  const double theta = phi.norm();
+  const double s = detail::sinc(theta);
+  const double c1 = s * s;
+  const double c2 = 4.0 * detail::x_minus_sin_over_x3(2.0 * theta);
   const Eigen::Matrix3d k = skew(phi);
   return Eigen::Matrix3d::Identity() + c1 * k + c2 * k * k;
 }
 
 S3::TangentMatrix S3::exp_jacobian_inverse(const Tangent& phi) {
-  const double theta2 = phi.squaredNorm();
-  double c2;  // S⁻¹ = 1 - φ^× + c2 φ^×φ^×
-  if (theta2 < 1e-6) {
-    c2 = 1.0 / 3.0 + theta2 / 45.0 + 2.0 * theta2 * theta2 / 945.0;
-  } else {
-    const double theta = std::sqrt(theta2);
-    c2 = (1.0 - theta * std::cos(theta) / std::sin(theta)) / theta2;
-  }
+  // S⁻¹ = 1 − φ^× + (1 − θ cot θ)/θ² φ^×²; infinite at θ = π (S is singular there).
+  const double c2 = detail::one_minus_x_cot_x_over_x2(phi.norm());
   const Eigen::Matrix3d k = skew(phi);
   return Eigen::Matrix3d::Identity() - k + c2 * k * k;
 }
@@ -128,5 +122,9 @@ double S3::rotation_angle() const {
 }
 
 double rotation_angle_between(const S3& a, const S3& b) { return a.between(b).rotation_angle(); }
+
+std::ostream& operator<<(std::ostream& os, const S3& q) {
+  return os << "S3" << format_values(q.coeffs());
+}
 
 }  // namespace ctopt

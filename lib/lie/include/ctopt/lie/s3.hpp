@@ -9,9 +9,12 @@
 //  * Rot_q(x) = W(q (V x) q⁻¹) (Eq. 31) with matrix C(q) = W q^L (q⁻¹)^R V (Eq. 32), which is also
 //    the adjoint of Eq. (23). q and -q give the same rotation.
 //  * Chart and Jacobian conventions: see ctopt/lie/lie_group.hpp (left chart exp(φ) ḡ).
+//  * Relation to SO3: S3::exp(φ).rotation_matrix() == SO3::exp(2φ).matrix(); the map q ↦ C(q) is
+//    the double cover S3 → SO(3). S3::from_rotation_matrix goes back (choosing η ≥ 0).
 #pragma once
 
 #include <cmath>
+#include <iosfwd>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -42,6 +45,10 @@ class S3 : public LieGroupTypes<4, 3> {
   /// The unit quaternion nearest to q (q / |q|); throws ctopt::InvalidArgument for non-finite or
   /// (numerically) zero q.
   static S3 project(const Ambient& q);
+  /// The unit quaternion with η ≥ 0 whose rotation matrix (Eq. 32) is r (Shepperd's method, accurate
+  /// at every angle). Throws ctopt::InvalidArgument naming r if it is not finite, not orthogonal
+  /// within `tolerance` (max |rᵀr − 1|) or has det ≤ 0.
+  static S3 from_rotation_matrix(const Eigen::Matrix3d& r, double tolerance = kUnitTolerance);
 
   /// Coefficients [ε; η] in the basis (i, j, k, 1).
   const Ambient& coeffs() const { return q_; }
@@ -61,7 +68,8 @@ class S3 : public LieGroupTypes<4, 3> {
   /// The element renormalized to unit length (removes round-off drift after many products).
   S3 normalized() const { return S3(q_ / q_.norm(), Unchecked{}); }
 
-  /// Exponential map, Eq. (33): exp(φ) = [sin|φ| φ/|φ|; cos|φ|]; exact at φ = 0.
+  /// Exponential map, Eq. (33): exp(φ) = [sin|φ| φ/|φ|; cos|φ|]; exact at φ = 0. Throws
+  /// ctopt::InvalidArgument naming φ if a coordinate is not finite.
   static S3 exp(const Tangent& phi);
   /// Logarithm, Eq. (33): the φ with |φ| < π and exp(φ) = q; throws ctopt::DomainError at q = -1.
   Tangent log() const;
@@ -124,5 +132,8 @@ class S3 : public LieGroupTypes<4, 3> {
 
 /// Angle in radians between the rotations of a and b (invariant under a → -a, b → -b).
 double rotation_angle_between(const S3& a, const S3& b);
+
+/// Prints "S3[x, y, z, w]" (the coefficients [ε; η], full precision).
+std::ostream& operator<<(std::ostream& os, const S3& q);
 
 }  // namespace ctopt
