@@ -2,3 +2,4 @@
 ctopt_add_test(spline_knot_sequence_test SOURCES knot_sequence_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_basis_test SOURCES basis_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_association_test SOURCES association_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_file_test SOURCES spline_file_test.cc DEPS ctopt::spline)
