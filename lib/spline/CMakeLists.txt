@@ -2,6 +2,11 @@ ctopt_add_module(NAME spline
   SOURCES
     src/knot_sequence.cc
     src/basis.cc
+    src/angular_velocity.cc
+    src/lie_spline_s3_o2_5.cc
+    src/lie_spline_s3_o6_9.cc
+    src/lie_spline_s3_o10_13.cc
+    src/lie_spline_s3_o14_16.cc
   DEPS ctopt::lie Boost::headers)
 # Fitting, quaternion association and the spline file format (helper "fit").
 target_sources(ctopt_spline PRIVATE src/association.cc src/spline_file.cc)
