@@ -1,9 +1,22 @@
 # ctopt::solver — block-sparse Gauss–Newton / Levenberg–Marquardt (depends on core, lie).
+# With CTOPT_WITH_CHOLMOD (default) the CHOLMOD backend is compiled in (CTOPT_HAVE_CHOLMOD);
+# without it only Eigen's SimplicialLDLT is available.
 set(CTOPT_SOLVER_SOURCES
   src/manifold.cc
   src/loss_function.cc
   src/robust_correction.cc
-  src/problem.cc)
+  src/problem.cc
+  src/thread_pool.cc
+  src/program.cc
+  src/normal_equations.cc
+  src/linear_solver.cc
+  src/eigen_ldlt_solver.cc
+  src/solver.cc
+  src/summary.cc
+  src/covariance.cc)
+if(CTOPT_WITH_CHOLMOD)
+  list(APPEND CTOPT_SOLVER_SOURCES src/cholmod_solver.cc)
+endif()
 ctopt_add_module(NAME solver SOURCES ${CTOPT_SOLVER_SOURCES} DEPS ctopt::lie Threads::Threads)
 if(CTOPT_WITH_CHOLMOD)
   target_link_libraries(ctopt_solver PUBLIC CHOLMOD::CHOLMOD)

@@ -1,0 +1,113 @@
+// CHOLMOD backend: cholmod_analyze once, cholmod_factorize per iteration, cholmod_solve2 with
+// reused workspaces (no allocation after the first factorization and solve).
+#include <cholmod.h>
+
+#include <cstring>
+#include <string>
+
+#include "ctopt/core/error.hpp"
+#include "linear_solver_backends.hpp"
+
+namespace ctopt::detail {
+namespace {
+
+class CholmodSolver final : public LinearSolver {
+ public:
+  CholmodSolver() {
+    cholmod_start(&common_);
+    common_.print = 0;           // report failures through our own messages
+    common_.supernodal = CHOLMOD_AUTO;
+    common_.quick_return_if_not_posdef = 1;
+  }
+  ~CholmodSolver() override {
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    if (x_) cholmod_free_dense(&x_, &common_);
+    if (y_) cholmod_free_dense(&y_, &common_);
+    if (e_) cholmod_free_dense(&e_, &common_);
+    cholmod_finish(&common_);
+  }
+  CholmodSolver(const CholmodSolver&) = delete;
+  CholmodSolver& operator=(const CholmodSolver&) = delete;
+
+  const char* name() const override { return "CHOLMOD"; }
+
+  void analyze(const SymmetricCscMatrix& m) override {
+    set_view(m);
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    factor_ = cholmod_analyze(&a_, &common_);
+    if (!factor_ || common_.status < CHOLMOD_OK) {
+      throw InvalidArgument("CHOLMOD: cholmod_analyze failed with status " + std::to_string(common_.status));
+    }
+  }
+
+  FactorizationStatus factorize(const SymmetricCscMatrix& m, std::string* message) override {
+    set_view(m);
+    const int ok = cholmod_factorize(&a_, factor_, &common_);
+    if (common_.status == CHOLMOD_NOT_POSDEF) {
+      if (message) {
+        // factor_->minor is a column of the permuted matrix; name the original column.
+        std::string column = std::to_string(factor_->minor);
+        if (factor_->Perm && factor_->minor < factor_->n) {
+          column = std::to_string(static_cast<const int*>(factor_->Perm)[factor_->minor]);
+        }
+        *message = std::string("CHOLMOD: not positive definite (") +
+                   (factor_->is_super ? "supernodal" : "simplicial") + " factorization failed at column " +
+                   column + " of " + std::to_string(m.n) + ")";
+      }
+      return FactorizationStatus::kNotPositiveDefinite;
+    }
+    if (!ok || common_.status < CHOLMOD_OK) {
+      if (message) *message = "CHOLMOD: cholmod_factorize failed with status " + std::to_string(common_.status);
+      return FactorizationStatus::kFailure;
+    }
+    return FactorizationStatus::kSuccess;
+  }
+
+  void solve(const double* b, double* x) override {
+    cholmod_dense rhs{};
+    rhs.nrow = a_.nrow;
+    rhs.ncol = 1;
+    rhs.nzmax = a_.nrow;
+    rhs.d = a_.nrow;
+    rhs.x = const_cast<double*>(b);
+    rhs.z = nullptr;
+    rhs.xtype = CHOLMOD_REAL;
+    rhs.dtype = CHOLMOD_DOUBLE;
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, &common_)) {
+      throw InvalidArgument("CHOLMOD: cholmod_solve2 failed with status " + std::to_string(common_.status));
+    }
+    std::memcpy(x, x_->x, sizeof(double) * a_.nrow);
+  }
+
+ private:
+  void set_view(const SymmetricCscMatrix& m) {
+    a_ = cholmod_sparse{};
+    a_.nrow = static_cast<std::size_t>(m.n);
+    a_.ncol = static_cast<std::size_t>(m.n);
+    a_.nzmax = m.values.size();
+    a_.p = const_cast<int*>(m.col_ptr.data());
+    a_.i = const_cast<int*>(m.row_index.data());
+    a_.nz = nullptr;
+    a_.x = const_cast<double*>(m.values.data());
+    a_.z = nullptr;
+    a_.stype = 1;  // upper triangle stored
+    a_.itype = CHOLMOD_INT;
+    a_.xtype = CHOLMOD_REAL;
+    a_.dtype = CHOLMOD_DOUBLE;
+    a_.sorted = 1;
+    a_.packed = 1;
+  }
+
+  cholmod_common common_{};
+  cholmod_sparse a_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense* x_ = nullptr;
+  cholmod_dense* y_ = nullptr;
+  cholmod_dense* e_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+
+}  // namespace ctopt::detail

@@ -1,0 +1,44 @@
+#include "ctopt/solver/linear_solver.hpp"
+
+#include "ctopt/core/error.hpp"
+#include "linear_solver_backends.hpp"
+
+namespace ctopt {
+
+bool cholmod_available() {
+#ifdef CTOPT_HAVE_CHOLMOD
+  return true;
+#else
+  return false;
+#endif
+}
+
+LinearSolverType default_linear_solver_type() {
+  return cholmod_available() ? LinearSolverType::kCholmod : LinearSolverType::kEigenSimplicialLDLT;
+}
+
+const char* to_string(LinearSolverType type) {
+  switch (type) {
+    case LinearSolverType::kCholmod: return "CHOLMOD";
+    case LinearSolverType::kEigenSimplicialLDLT: return "EIGEN_SIMPLICIAL_LDLT";
+  }
+  return "UNKNOWN";
+}
+
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverType type) {
+  switch (type) {
+    case LinearSolverType::kCholmod:
+#ifdef CTOPT_HAVE_CHOLMOD
+      return detail::make_cholmod_solver();
+#else
+      throw InvalidArgument(
+          "make_linear_solver: CHOLMOD was requested but this ctopt build has no CHOLMOD "
+          "(configured with CTOPT_WITH_CHOLMOD=OFF); use LinearSolverType::kEigenSimplicialLDLT");
+#endif
+    case LinearSolverType::kEigenSimplicialLDLT:
+      return detail::make_eigen_ldlt_solver();
+  }
+  throw InvalidArgument("make_linear_solver: unknown LinearSolverType " + std::to_string(static_cast<int>(type)));
+}
+
+}  // namespace ctopt
