@@ -1,1 +1,2 @@
 # Tests of ctopt::expr (one ctopt_add_test per test file).
+ctopt_add_test(expr_nodes_test SOURCES nodes_test.cc DEPS ctopt::expr)

@@ -1,0 +1,210 @@
+// ctopt/expr/node.hpp — the machinery every expression node is built on.
+//
+// An expression is a tree of small value types (nodes). Every node type E declares
+//
+//   using Value = ...;                       double (scalar), Eigen::Matrix<double, N, 1> (vector),
+//                                            Eigen::Matrix<double, R, C> with C > 1 (matrix), or a
+//                                            ctopt::LieGroup (group element);
+//   static constexpr int kTangentDim;        1, N, R*C (column-major vectorization) or G::kDof;
+//   static constexpr bool kDependsOnVariables;  false for constant subtrees (their backward is skipped);
+//   struct Cache;                            what the backward pass needs (child caches, values);
+//   Value forward(const EvalContext&, Cache&) const;
+//   template <int R> void backward(const Cache&, const Adjoint<R, kTangentDim>&, const JacobianSink&) const;
+//   void prepare() const;                    resets shared-subexpression state before a forward pass;
+//   void visit_variables(F&&) [const];       calls f(VariableSlot&) for every design-variable use;
+//   void print(std::ostream&) const;         infix text (see ctopt/expr/print.hpp).
+//
+// Tangent convention (the same as ctopt/lie/lie_group.hpp): a group-valued node with value g is
+// perturbed on the left, g(δ) = exp(δ) g; vector, scalar and matrix nodes are perturbed additively
+// (a matrix by its column-major vectorization). The Jacobian of a node with respect to its inputs is
+// always taken in these coordinates.
+//
+// Reverse chaining. The root receives the identity as adjoint (R × R, R = residual dimension). A node
+// with adjoint A (R × kTangentDim) hands A · J_node_child to each child that depends on design variables,
+// exactly once per child; leaves add their adjoint into the Jacobian block of their design variable
+// (JacobianSink), so a variable used several times gets the sum of all contributions. All adjoints are
+// fixed-size Eigen matrices: evaluating a fixed-size expression allocates no heap memory.
+//
+// Storage. Operators and factory functions store their operands by value (decayed copies), so
+// `auto e = a * b;` never dangles. Copying an expression copies the tree; only share() nodes
+// (ctopt/expr/shared.hpp) keep common state between copies.
+#pragma once
+
+#include <concepts>
+#include <ostream>
+#include <string>
+#include <type_traits>
+
+#include <Eigen/Core>
+#include <boost/hana.hpp>
+
+#include "ctopt/lie/lie_group.hpp"
+
+namespace ctopt::expr {
+
+namespace hana = boost::hana;
+
+/// Empty base of every expression node; the Expression concept tests for it.
+struct ExpressionTag {};
+
+/// A type is an expression if it (after removing references and cv) derives from ExpressionTag.
+template <class E>
+concept Expression = std::derived_from<std::remove_cvref_t<E>, ExpressionTag>;
+
+/// The kind of value an expression produces.
+enum class ValueKind { kScalar, kVector, kMatrix, kGroup };
+
+/// Compile-time facts about a value type: kind and tangent dimension.
+template <class V>
+struct ValueTraits {
+  static constexpr bool kSupported = false;
+};
+template <>
+struct ValueTraits<double> {
+  static constexpr bool kSupported = true;
+  static constexpr ValueKind kKind = ValueKind::kScalar;
+  static constexpr int kRows = 1, kCols = 1, kTangentDim = 1;
+};
+template <int R, int C, int Opt, int MR, int MC>
+  requires(R > 0 && C > 0)
+struct ValueTraits<Eigen::Matrix<double, R, C, Opt, MR, MC>> {
+  static constexpr bool kSupported = true;
+  static constexpr ValueKind kKind = C == 1 ? ValueKind::kVector : ValueKind::kMatrix;
+  static constexpr int kRows = R, kCols = C, kTangentDim = R * C;
+};
+template <LieGroup G>
+struct ValueTraits<G> {
+  static constexpr bool kSupported = true;
+  static constexpr ValueKind kKind = ValueKind::kGroup;
+  static constexpr int kRows = G::kAmbientDim, kCols = 1, kTangentDim = G::kDof;
+};
+
+/// The value type of an expression type.
+template <Expression E>
+using value_t = typename std::remove_cvref_t<E>::Value;
+/// The tangent dimension of an expression type.
+template <Expression E>
+inline constexpr int tangent_dim_v = std::remove_cvref_t<E>::kTangentDim;
+/// The value kind of an expression type.
+template <Expression E>
+inline constexpr ValueKind kind_v = ValueTraits<value_t<E>>::kKind;
+template <Expression E>
+inline constexpr bool is_scalar_v = kind_v<E> == ValueKind::kScalar;
+template <Expression E>
+inline constexpr bool is_vector_v = kind_v<E> == ValueKind::kVector;
+template <Expression E>
+inline constexpr bool is_matrix_v = kind_v<E> == ValueKind::kMatrix;
+template <Expression E>
+inline constexpr bool is_group_v = kind_v<E> == ValueKind::kGroup;
+/// Rows of a scalar/vector/matrix expression (the ambient dimension for groups).
+template <Expression E>
+inline constexpr int rows_v = ValueTraits<value_t<E>>::kRows;
+/// Columns of a scalar/vector/matrix expression.
+template <Expression E>
+inline constexpr int cols_v = ValueTraits<value_t<E>>::kCols;
+
+/// A fixed-size matrix.
+template <int R, int C>
+using Mat = Eigen::Matrix<double, R, C>;
+/// The adjoint a node receives: residual rows × the node's tangent dimension.
+template <int R, int D>
+using Adjoint = Eigen::Matrix<double, R, D>;
+/// Row-major R × C storage (Eigen requires column vectors to be column-major; the layout is the same).
+template <int R, int C>
+using RowMajorMat = Eigen::Matrix<double, R, C, (C == 1 && R != 1) ? Eigen::ColMajor : Eigen::RowMajor>;
+
+/// Signature of a chart update x ⊕ δ on raw ambient coordinates.
+using PlusFunction = void (*)(const double* x, const double* delta, double* x_plus_delta);
+
+/// One use of a design variable inside an expression: the variable's memory (its identity), its
+/// dimensions and chart, and the slot it was bound to (its index in the residual block's parameter
+/// list; -1 while unbound).
+struct VariableSlot {
+  double* data = nullptr;     ///< ambient coordinates; identifies the variable
+  int ambient_size = 0;       ///< number of doubles at data
+  int tangent_size = 0;       ///< columns of its Jacobian block
+  PlusFunction plus = nullptr;  ///< local chart (left chart exp(δ) g for groups, x + δ otherwise)
+  const char* kind = "";      ///< "R3", "S3", ... for messages
+  int slot = -1;              ///< index into EvalContext::parameters / JacobianSink::jacobians
+};
+
+/// Where leaves read their design variables during a forward pass. Without parameters (nullptr) a
+/// leaf reads its own bound memory; the solver adapter passes the solver's parameter pointers, which
+/// may differ from the bound memory (trial points).
+struct EvalContext {
+  const double* const* parameters = nullptr;
+
+  /// The ambient coordinates to use for a variable.
+  const double* read(const VariableSlot& v) const {
+    return (parameters != nullptr && v.slot >= 0) ? parameters[v.slot] : v.data;
+  }
+};
+
+/// Where leaves accumulate their Jacobian blocks: jacobians[slot] is a row-major
+/// residual_dim × tangent_size matrix (nullptr = not requested). The root zeroes the blocks first.
+struct JacobianSink {
+  double* const* jacobians = nullptr;
+
+  /// Adds an R × D adjoint into the block of `v` (no-op if unbound or not requested).
+  template <int R, int D, class Derived>
+  void add(const VariableSlot& v, const Eigen::MatrixBase<Derived>& adjoint) const {
+    if (jacobians == nullptr || v.slot < 0 || jacobians[v.slot] == nullptr) return;
+    Eigen::Map<RowMajorMat<R, D>>(jacobians[v.slot]) += adjoint;
+  }
+};
+
+/// Hands `adjoint` (an Eigen expression, R × child's tangent dim) to a child if the child depends on
+/// design variables; constant children are skipped and the adjoint expression is never evaluated.
+template <int R, class Child, class AdjointExpr>
+inline void propagate(const Child& child, const typename Child::Cache& cache, const AdjointExpr& adjoint,
+                      const JacobianSink& sink) {
+  if constexpr (Child::kDependsOnVariables) {
+    const Adjoint<R, Child::kTangentDim> a = adjoint;
+    child.template backward<R>(cache, a, sink);
+  }
+}
+
+/// Base of nodes with children: stores them in a Boost.Hana tuple and implements the traversals
+/// (prepare, visit_variables) and the constant-subtree flag for all of them.
+template <class... Children>
+class NodeBase : public ExpressionTag {
+ public:
+  /// True if any child depends on a design variable.
+  static constexpr bool kDependsOnVariables = (false || ... || Children::kDependsOnVariables);
+
+  /// Resets shared-subexpression state in the subtree (called by the root before forward).
+  void prepare() const {
+    hana::for_each(children_, [](const auto& c) { c.prepare(); });
+  }
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
+  template <class F>
+  void visit_variables(F&& f) {
+    hana::for_each(children_, [&f](auto& c) { c.visit_variables(f); });
+  }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
+  template <class F>
+  void visit_variables(F&& f) const {
+    hana::for_each(children_, [&f](const auto& c) { c.visit_variables(f); });
+  }
+
+ protected:
+  explicit NodeBase(Children... children) : children_(std::move(children)...) {}
+  template <std::size_t I>
+  const auto& child() const {
+    return hana::at_c<I>(children_);
+  }
+
+ private:
+  hana::tuple<Children...> children_;
+};
+
+/// Base of leaves without design variables.
+class ConstantLeafBase : public ExpressionTag {
+ public:
+  static constexpr bool kDependsOnVariables = false;
+  void prepare() const {}
+  template <class F>
+  void visit_variables(F&&) const {}
+};
+
+}  // namespace ctopt::expr
