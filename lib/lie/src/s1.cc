@@ -1,6 +1,7 @@
 #include "ctopt/lie/s1.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <ostream>
 #include <string>
 
@@ -42,7 +43,7 @@ S1 S1::from_angle(double angle) { return exp(Tangent(angle)); }
 
 double S1::angle() const {
   const double a = std::atan2(z_(0), z_(1));
-  return a == -M_PI ? M_PI : a;  // (−π, π]: atan2(−0, −1) = −π
+  return a == -std::numbers::pi ? std::numbers::pi : a;  // (−π, π]: atan2(−0, −1) = −π
 }
 
 Eigen::Matrix2d S1::rotation_matrix() const {

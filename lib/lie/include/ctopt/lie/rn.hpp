@@ -46,7 +46,10 @@ class Rn : public LieGroupTypes<N + 1, N> {
   /// The zero vector (the group identity [0; 1]).
   Rn() : c_(algebra_identity()) {}
   /// The element x.
-  explicit Rn(const Vector& x) : c_() { c_ << x, 1.0; }
+  explicit Rn(const Vector& x) {
+    c_.template head<N>() = x;
+    c_(N) = 1.0;
+  }
 
   /// The identity [0; 1].
   static Rn identity() { return Rn(); }
@@ -134,7 +137,8 @@ class Rn : public LieGroupTypes<N + 1, N> {
   /// V v = [v; 0].
   static Ambient hat(const Tangent& v) {
     Ambient a;
-    a << v, 0.0;
+    a.template head<N>() = v;
+    a(N) = 0.0;
     return a;
   }
   /// ad = 0 (abelian).
