@@ -30,10 +30,8 @@ class EigenLdltSolver final : public LinearSolver {
   FactorizationStatus factorize(const SymmetricCscMatrix& m, std::string* message) override {
     std::memcpy(a_.valuePtr(), m.values.data(), sizeof(double) * m.values.size());
     ldlt_.factorize(a_);
-    if (ldlt_.info() != Eigen::Success) {
-      if (message) *message = "EIGEN_SIMPLICIAL_LDLT: zero pivot, the matrix is singular";
-      return FactorizationStatus::kNotPositiveDefinite;
-    }
+    // On a zero pivot Eigen stops at that column k with D(k) = 0 (D(0..k-1) valid), so the scan
+    // below finds the first failing pivot in both cases.
     const auto& d = ldlt_.vectorD();
     for (Eigen::Index i = 0; i < d.size(); ++i) {
       if (!(d(i) > 0.0) || !std::isfinite(d(i))) {
@@ -46,6 +44,10 @@ class EigenLdltSolver final : public LinearSolver {
         }
         return FactorizationStatus::kNotPositiveDefinite;
       }
+    }
+    if (ldlt_.info() != Eigen::Success) {
+      if (message) *message = "EIGEN_SIMPLICIAL_LDLT: numerical failure (not positive definite)";
+      return FactorizationStatus::kNotPositiveDefinite;
     }
     return FactorizationStatus::kSuccess;
   }

@@ -1,0 +1,206 @@
+// Problem construction and validation, manifolds, loss functions.
+#include "ctopt/solver/problem.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/lie/s3.hpp"
+#include "ctopt/solver/lie_group_manifold.hpp"
+#include "ctopt/solver/loss_function.hpp"
+#include "ctopt/solver/manifold.hpp"
+#include "test_residuals.hpp"
+
+namespace ctopt {
+namespace {
+
+using test::expect_throw_with;
+
+std::shared_ptr<const ResidualFunction> linear(int m, std::vector<int> sizes) {
+  std::vector<Eigen::MatrixXd> a;
+  for (int s : sizes) a.push_back(Eigen::MatrixXd::Ones(m, s));
+  return std::make_shared<test::LinearResidual>(a, Eigen::VectorXd::Zero(m));
+}
+
+/// A residual that declares no sizes (unchecked).
+class Unchecked final : public ResidualFunction {
+ public:
+  explicit Unchecked(int m) : m_(m) {}
+  int residual_dim() const override { return m_; }
+  bool evaluate(const double* const*, double* r, double* const*) const override {
+    for (int i = 0; i < m_; ++i) r[i] = 0;
+    return true;
+  }
+
+ private:
+  int m_;
+};
+
+TEST(Problem, DenseIdsAndAccessors) {
+  Problem p;
+  double x[2] = {1, 2}, q[4] = {0, 0, 0, 1};
+  const ParameterBlockId a = p.add_parameter_block(x, 2);
+  const ParameterBlockId b = p.add_parameter_block(q, 4, std::make_shared<LieGroupManifold<S3>>());
+  EXPECT_EQ(a.index, 0);
+  EXPECT_EQ(b.index, 1);
+  EXPECT_EQ(p.parameter_block_tangent_size(a), 2);
+  EXPECT_EQ(p.parameter_block_tangent_size(b), 3);
+  EXPECT_EQ(p.parameter_block_ambient_size(b), 4);
+  EXPECT_EQ(p.parameter_block_values(b), q);
+  EXPECT_EQ(p.parameter_block_manifold(a), nullptr);
+  const ResidualBlockId r = p.add_residual_block(linear(3, {2}), {a});
+  EXPECT_EQ(r.index, 0);
+  EXPECT_EQ(p.num_residuals(), 3);
+  EXPECT_EQ(p.residual_block_parameters(r).size(), 1u);
+  EXPECT_EQ(p.parameter_block_num_residuals(a), 1);
+  EXPECT_FALSE(p.is_parameter_block_constant(a));
+  p.set_parameter_block_constant(a);
+  EXPECT_TRUE(p.is_parameter_block_constant(a));
+  p.set_parameter_block_variable(a);
+  EXPECT_FALSE(p.is_parameter_block_constant(a));
+}
+
+TEST(Problem, ParameterBlockValidation) {
+  Problem p;
+  double x[3] = {1, 2, 3};
+  expect_throw_with<InvalidArgument>([&] { p.add_parameter_block(nullptr, 3); }, "values pointer is null");
+  expect_throw_with<InvalidArgument>([&] { p.add_parameter_block(x, 0); }, "ambient_size 0 is not >= 1");
+  expect_throw_with<InvalidArgument>(
+      [&] { p.add_parameter_block(x, 3, std::make_shared<LieGroupManifold<S3>>()); },
+      "ambient_size 3 differs from the manifold's ambient size 4");
+  double bad[2] = {1, std::numeric_limits<double>::quiet_NaN()};
+  expect_throw_with<InvalidArgument>([&] { p.add_parameter_block(bad, 2); }, "value[1] = nan is not finite");
+  p.add_parameter_block(x, 3);
+  expect_throw_with<InvalidArgument>([&] { p.add_parameter_block(x, 3); }, "already added as parameter block 0");
+  expect_throw_with<InvalidArgument>([&] { p.set_parameter_block_constant(ParameterBlockId{5}); },
+                                     "unknown parameter block id 5");
+  expect_throw_with<InvalidArgument>([&] { (void)p.is_parameter_block_constant(ParameterBlockId{-1}); },
+                                     "unknown parameter block id -1");
+  expect_throw_with<InvalidArgument>([&] { (void)p.residual_block_dim(ResidualBlockId{0}); },
+                                     "unknown residual block id 0");
+  expect_throw_with<InvalidArgument>([] { EuclideanManifold m(0); }, "size 0 is not >= 1");
+}
+
+TEST(Problem, ResidualBlockValidation) {
+  Problem p;
+  double x[2] = {1, 2}, y[3] = {1, 2, 3};
+  const ParameterBlockId a = p.add_parameter_block(x, 2);
+  const ParameterBlockId b = p.add_parameter_block(y, 3);
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(nullptr, {a}); }, "residual function is null");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(std::make_shared<Unchecked>(0), {a}); },
+                                     "residual_dim() = 0 is not >= 1");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {}); }, "no parameter blocks");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {ParameterBlockId{7}}); },
+                                     "blocks[0] = 7 is not a parameter block id");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2, 2}), {a, a}); },
+                                     "parameter block 0 appears more than once");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {a, b}); },
+                                     "expects 1 parameter blocks, got 2");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {b}); },
+                                     "has ambient/tangent size 3/3 but the residual function expects 2/2");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {a}, Eigen::MatrixXd::Identity(2, 3)); },
+                                     "sqrt_information is 2x3, expected square 2x2");
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {a}, Eigen::MatrixXd::Identity(3, 3)); },
+                                     "sqrt_information is 3x3 but residual_dim() is 2");
+  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(2, 2);
+  s(1, 0) = std::numeric_limits<double>::infinity();
+  expect_throw_with<InvalidArgument>([&] { p.add_residual_block(linear(2, {2}), {a}, s); },
+                                     "sqrt_information has non-finite entries: [[1, 0], [inf, 1]]");
+  // Nothing was added by the failed calls.
+  EXPECT_EQ(p.num_residual_blocks(), 0);
+  EXPECT_EQ(p.parameter_block_num_residuals(a), 0);
+  // An unchecked function accepts any sizes.
+  EXPECT_EQ(p.add_residual_block(std::make_shared<Unchecked>(1), {a, b}).index, 0);
+}
+
+TEST(Problem, CheckParametersFiniteNamesBlockAndCoordinate) {
+  Problem p;
+  double x[2] = {1, 2};
+  p.add_parameter_block(x, 2);
+  x[1] = -std::numeric_limits<double>::infinity();
+  expect_throw_with<InvalidArgument>([&] { p.check_parameters_finite(); },
+                                     "parameter block 0 value[1] = -inf is not finite");
+}
+
+TEST(Problem, EvaluateCostAppliesWeightAndLoss) {
+  Problem p;
+  double x[1] = {3};
+  const ParameterBlockId a = p.add_parameter_block(x, 1);
+  p.add_residual_block(linear(1, {1}), {a}, Eigen::MatrixXd::Constant(1, 1, 2.0));  // r = 6
+  EXPECT_DOUBLE_EQ(*p.evaluate_cost(), 18.0);
+  p.add_residual_block(linear(1, {1}), {a}, {}, std::make_shared<HuberLoss>(1.0));  // s = 9: 2*3-1 = 5
+  EXPECT_DOUBLE_EQ(*p.evaluate_cost(), 18.0 + 2.5);
+}
+
+TEST(Manifold, EuclideanAndS3LeftUpdate) {
+  const EuclideanManifold e(2);
+  double x[2] = {1, 2}, d[2] = {0.5, -1}, out[2];
+  e.plus(x, d, out);
+  EXPECT_EQ(out[0], 1.5);
+  EXPECT_EQ(out[1], 1.0);
+
+  const LieGroupManifold<S3> m;
+  EXPECT_EQ(m.ambient_size(), 4);
+  EXPECT_EQ(m.tangent_size(), 3);
+  const S3 q = S3::exp(Eigen::Vector3d(0.3, -0.1, 0.7));
+  const Eigen::Vector3d phi(0.01, 0.2, -0.05);
+  S3::Ambient qa = q.coeffs();
+  m.plus(qa.data(), phi.data(), qa.data());  // aliasing allowed
+  const S3 expected = S3::exp(phi) * q;      // left chart, Algorithm 1 line 7
+  EXPECT_NEAR((qa - expected.coeffs()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(qa.norm(), 1.0, 1e-15);
+  // Re-projection removes drift of the stored element.
+  S3::Ambient drifted = q.coeffs() * (1.0 + 1e-6);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  m.plus(drifted.data(), zero.data(), drifted.data());
+  EXPECT_NEAR(drifted.norm(), 1.0, 1e-15);
+}
+
+TEST(LossFunction, DerivativesMatchFiniteDifferences) {
+  const HuberLoss huber(0.7);
+  const CauchyLoss cauchy(1.3);
+  const TrivialLoss trivial;
+  for (const LossFunction* loss : {static_cast<const LossFunction*>(&huber), static_cast<const LossFunction*>(&cauchy),
+                                   static_cast<const LossFunction*>(&trivial)}) {
+    double rho0[3];
+    loss->evaluate(0.0, rho0);
+    EXPECT_EQ(rho0[0], 0.0);
+    EXPECT_EQ(rho0[1], 1.0);
+    for (double s : {0.1, 0.3, 0.8, 2.0, 5.0}) {
+      const double h = 1e-6;
+      double r[3], rp[3], rm[3];
+      loss->evaluate(s, r);
+      loss->evaluate(s + h, rp);
+      loss->evaluate(s - h, rm);
+      EXPECT_NEAR(r[1], (rp[0] - rm[0]) / (2 * h), 1e-7) << "s = " << s;
+      EXPECT_NEAR(r[2], (rp[1] - rm[1]) / (2 * h), 1e-6) << "s = " << s;
+    }
+  }
+  double r[3];
+  huber.evaluate(4.0, r);  // |r| = 2 > 0.7
+  EXPECT_DOUBLE_EQ(r[0], 2 * 0.7 * 2 - 0.49);
+  cauchy.evaluate(4.0, r);
+  EXPECT_DOUBLE_EQ(r[0], 1.69 * std::log1p(4.0 / 1.69));
+  expect_throw_with<InvalidArgument>([] { HuberLoss l(0.0); }, "threshold a = 0 must be finite and > 0");
+  expect_throw_with<InvalidArgument>([] { CauchyLoss l(-1.0); }, "scale b = -1 must be finite and > 0");
+  expect_throw_with<InvalidArgument>([] { CauchyLoss l(std::numeric_limits<double>::quiet_NaN()); }, "scale b = nan");
+}
+
+TEST(Problem, ManyBlocksAreCheap) {
+  // 200k blocks and residuals: construction must be linear (this would time out if O(N^2)).
+  const int n = 200000;
+  std::vector<double> x(static_cast<std::size_t>(n), 1.0);
+  Problem p;
+  const auto f = linear(1, {1, 1});
+  std::vector<ParameterBlockId> ids;
+  for (int i = 0; i < n; ++i) ids.push_back(p.add_parameter_block(&x[static_cast<std::size_t>(i)], 1));
+  for (int i = 0; i + 1 < n; ++i) p.add_residual_block(f, {ids[static_cast<std::size_t>(i)], ids[static_cast<std::size_t>(i) + 1]});
+  EXPECT_EQ(p.num_parameter_blocks(), n);
+  EXPECT_EQ(p.num_residual_blocks(), n - 1);
+}
+
+}  // namespace
+}  // namespace ctopt
