@@ -2,6 +2,7 @@
 // reused workspaces (no allocation after the first factorization and solve).
 #include <cholmod.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -59,6 +60,23 @@ class CholmodSolver final : public LinearSolver {
     if (!ok || common_.status < CHOLMOD_OK) {
       if (message) *message = "CHOLMOD: cholmod_factorize failed with status " + std::to_string(common_.status);
       return FactorizationStatus::kFailure;
+    }
+    // CHOLMOD's simplicial LDL' only flags zero pivots; an indefinite matrix can factorize with
+    // negative D. Check D = diag of the simplicial factor (first entry of each column).
+    if (!factor_->is_ll && !factor_->is_super) {
+      const int* lp = static_cast<const int*>(factor_->p);
+      const double* lx = static_cast<const double*>(factor_->x);
+      for (std::size_t k = 0; k < factor_->n; ++k) {
+        const double d = lx[lp[k]];
+        if (!(d > 0.0) || !std::isfinite(d)) {
+          if (message) {
+            const int column = factor_->Perm ? static_cast<const int*>(factor_->Perm)[k] : static_cast<int>(k);
+            *message = "CHOLMOD: not positive definite (simplicial LDL' pivot " + std::to_string(d) +
+                       " <= 0 at column " + std::to_string(column) + " of " + std::to_string(m.n) + ")";
+          }
+          return FactorizationStatus::kNotPositiveDefinite;
+        }
+      }
     }
     return FactorizationStatus::kSuccess;
   }

@@ -1,0 +1,166 @@
+// Covariance of selected blocks = the matching blocks of H⁻¹; linear-solver backends.
+#include "ctopt/solver/covariance.hpp"
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/solver/linear_solver.hpp"
+#include "ctopt/solver/solver.hpp"
+#include "test_residuals.hpp"
+
+namespace ctopt {
+namespace {
+
+using test::expect_throw_with;
+
+struct Chain {
+  std::vector<Eigen::Vector2d> x;
+  Problem problem;
+  std::vector<ParameterBlockId> ids;
+  Eigen::MatrixXd h;  // dense weighted JᵀJ
+  explicit Chain(int n) : x(static_cast<std::size_t>(n)), h(Eigen::MatrixXd::Zero(2 * n, 2 * n)) {
+    std::mt19937 rng(17);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      x[static_cast<std::size_t>(i)] = Eigen::Vector2d(n01(rng), n01(rng));
+      ids.push_back(problem.add_parameter_block(x[static_cast<std::size_t>(i)].data(), 2));
+    }
+    auto add = [&](std::vector<int> blocks) {
+      const int m = 3;
+      std::vector<Eigen::MatrixXd> a;
+      Eigen::MatrixXd full = Eigen::MatrixXd::Zero(m, 2 * n);
+      std::vector<ParameterBlockId> b;
+      for (int k : blocks) {
+        Eigen::MatrixXd ak(m, 2);
+        for (Eigen::Index e = 0; e < ak.size(); ++e) ak.data()[e] = n01(rng);
+        full.middleCols(2 * k, 2) = ak;
+        a.push_back(ak);
+        b.push_back(ids[static_cast<std::size_t>(k)]);
+      }
+      Eigen::MatrixXd s = Eigen::MatrixXd::Identity(m, m) * 3.0;
+      s(0, 2) = 0.5;
+      problem.add_residual_block(std::make_shared<test::LinearResidual>(a, Eigen::VectorXd::Ones(m)), b, s);
+      h += (s * full).transpose() * (s * full);
+    };
+    for (int i = 0; i < n; ++i) add({i});
+    for (int i = 0; i + 1 < n; ++i) add({i, i + 1});
+  }
+};
+
+TEST(Covariance, EqualsInverseHessianOnALinearProblem) {
+  for (const LinearSolverType type : {LinearSolverType::kCholmod, LinearSolverType::kEigenSimplicialLDLT}) {
+    if (type == LinearSolverType::kCholmod && !cholmod_available()) continue;
+    Chain c(10);
+    solve(c.problem);
+    const Eigen::MatrixXd inv = c.h.inverse();
+    CovarianceOptions o;
+    o.linear_solver = type;
+    const Covariance cov = compute_covariance(c.problem, {c.ids[7], c.ids[2]}, o);
+    EXPECT_NEAR((cov.block(c.ids[2]) - inv.block(4, 4, 2, 2)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((cov.block(c.ids[7]) - inv.block(14, 14, 2, 2)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((cov.block(c.ids[2], c.ids[7]) - inv.block(4, 14, 2, 2)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((cov.block(c.ids[7], c.ids[2]) - inv.block(14, 4, 2, 2)).norm(), 0.0, 1e-12);
+    EXPECT_EQ(cov.joint().rows(), 4);
+    EXPECT_NEAR((cov.joint().topLeftCorner(2, 2) - inv.block(14, 14, 2, 2)).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Covariance, ConstantBlocksAreExcludedFromTheHessian) {
+  Chain c(6);
+  c.problem.set_parameter_block_constant(c.ids[0]);
+  const Eigen::MatrixXd reduced = c.h.bottomRightCorner(10, 10).inverse();
+  const Covariance cov = compute_covariance(c.problem, {c.ids[1]});
+  EXPECT_NEAR((cov.block(c.ids[1]) - reduced.topLeftCorner(2, 2)).norm(), 0.0, 1e-12);
+}
+
+TEST(Covariance, ErrorPaths) {
+  Chain c(4);
+  expect_throw_with<InvalidArgument>([&] { compute_covariance(c.problem, {ParameterBlockId{9}}); },
+                                     "unknown parameter block id 9");
+  expect_throw_with<InvalidArgument>([&] { compute_covariance(c.problem, {c.ids[1], c.ids[1]}); },
+                                     "parameter block 1 is listed twice");
+  c.problem.set_parameter_block_constant(c.ids[3]);
+  expect_throw_with<InvalidArgument>([&] { compute_covariance(c.problem, {c.ids[3]}); },
+                                     "parameter block 3 is constant");
+  const Covariance cov = compute_covariance(c.problem, {c.ids[0]});
+  expect_throw_with<InvalidArgument>([&] { (void)cov.block(c.ids[1]); }, "parameter block 1 was not among");
+  CovarianceOptions o;
+  o.num_threads = 0;
+  expect_throw_with<InvalidArgument>([&] { compute_covariance(c.problem, {c.ids[0]}, o); }, "num_threads = 0");
+
+  // Unobserved direction: only x0 + x1 is measured.
+  double a[1] = {1.0}, b[1] = {2.0}, lonely[1] = {0.0};
+  Problem p;
+  const ParameterBlockId ia = p.add_parameter_block(a, 1), ib = p.add_parameter_block(b, 1);
+  const ParameterBlockId il = p.add_parameter_block(lonely, 1);
+  p.add_residual_block(std::make_shared<test::LinearResidual>(
+                           std::vector<Eigen::MatrixXd>{Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1)},
+                           Eigen::VectorXd::Zero(1)),
+                       {ia, ib});
+  expect_throw_with<DomainError>([&] { compute_covariance(p, {ia}); }, "the Hessian is not positive definite");
+  expect_throw_with<InvalidArgument>([&] { compute_covariance(p, {il}); }, "not touched by any residual block");
+}
+
+/// A random sparse SPD matrix (upper CSC) with its dense counterpart.
+SymmetricCscMatrix random_spd(int n, std::mt19937& rng, Eigen::MatrixXd& dense) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  dense = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < std::min(n, i + 4); ++j) dense(i, j) = dense(j, i) = u(rng);
+    if (i + 17 < n) dense(i, i + 17) = dense(i + 17, i) = u(rng);
+  }
+  for (int i = 0; i < n; ++i) dense(i, i) = 10.0 + u(rng);
+  SymmetricCscMatrix m;
+  m.n = n;
+  m.col_ptr.push_back(0);
+  for (int c = 0; c < n; ++c) {
+    for (int r = 0; r <= c; ++r) {
+      if (dense(r, c) != 0.0) {
+        m.row_index.push_back(r);
+        m.values.push_back(dense(r, c));
+      }
+    }
+    m.col_ptr.push_back(static_cast<int>(m.values.size()));
+  }
+  return m;
+}
+
+TEST(LinearSolver, BackendsSolveAndRefactorizeInTheSamePattern) {
+  std::mt19937 rng(1);
+  Eigen::MatrixXd dense;
+  SymmetricCscMatrix m = random_spd(60, rng, dense);
+  std::vector<LinearSolverType> types{LinearSolverType::kEigenSimplicialLDLT};
+  if (cholmod_available()) types.push_back(LinearSolverType::kCholmod);
+  for (const LinearSolverType type : types) {
+    const auto solver = make_linear_solver(type);
+    EXPECT_STREQ(solver->name(), to_string(type));
+    solver->analyze(m);
+    for (int round = 0; round < 3; ++round) {
+      for (int c = 0; c < m.n; ++c) {
+        m.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] += 1.0;
+        dense(c, c) += 1.0;
+      }
+      ASSERT_EQ(solver->factorize(m, nullptr), FactorizationStatus::kSuccess);
+      Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0), x(m.n);
+      solver->solve(b.data(), x.data());
+      EXPECT_NEAR((dense * x - b).norm(), 0.0, 1e-12) << to_string(type) << " round " << round;
+    }
+    // Indefinite values in the same pattern: reported, not thrown; then recover.
+    const double saved = m.values[static_cast<std::size_t>(m.col_ptr[6] - 1)];
+    m.values[static_cast<std::size_t>(m.col_ptr[6] - 1)] = -50.0;  // diagonal of column 5
+    std::string message;
+    EXPECT_EQ(solver->factorize(m, &message), FactorizationStatus::kNotPositiveDefinite);
+    EXPECT_NE(message.find("not positive definite"), std::string::npos) << message;
+    EXPECT_NE(message.find("column 5 of 60"), std::string::npos) << message;
+    m.values[static_cast<std::size_t>(m.col_ptr[6] - 1)] = saved;
+    EXPECT_EQ(solver->factorize(m, nullptr), FactorizationStatus::kSuccess);
+  }
+}
+
+}  // namespace
+}  // namespace ctopt
