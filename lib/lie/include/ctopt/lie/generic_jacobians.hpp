@@ -79,17 +79,12 @@ typename G::TangentMatrix series_exp_jacobian(const typename G::Tangent& v) {
                     " terms; expected a tangent vector inside the injectivity radius");
 }
 
-/// L(g) = S(log g)⁻¹ (Section III.F.2): log(exp(δ) g) ≈ log g + L(g) δ. Throws ctopt::DomainError
-/// where log is undefined or S(log g) is singular.
+/// L(g) = S(log g)⁻¹ (Section III.F.2): log(exp(δ) g) ≈ log g + L(g) δ. Throws what g.log() throws
+/// where log is undefined. Near a singularity of S (e.g. S3 next to q = −1) L grows without bound and
+/// its relative accuracy degrades like cond(S) × round-off; prefer a closed form there.
 template <class G>
 typename G::TangentMatrix series_log_jacobian(const G& g) {
-  const typename G::Tangent v = g.log();
-  const typename G::TangentMatrix l = series_exp_jacobian<G>(v).inverse();
-  if (!all_finite(l)) {
-    throw DomainError(std::string(G::kName) + " series_log_jacobian: S(log g) is singular at log g = " +
-                      format_values(v));
-  }
-  return l;
+  return series_exp_jacobian<G>(g.log()).inverse();
 }
 
 /// C(g) = W g^L (g⁻¹)^R V (Eq. 23), literally as a product of matrices: g exp(φ) g⁻¹ = exp(C(g) φ).
