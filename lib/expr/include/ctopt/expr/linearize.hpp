@@ -59,10 +59,9 @@ std::vector<VariableSlot> bind_variables(E& e) {
   return vars;
 }
 
-/// Forward pass from the root: resets shared state, then evaluates (caches in `cache`).
+/// Forward pass from the root (caches in `cache`; `ctx` must be fresh for every evaluation).
 template <Expression E>
 value_t<E> forward_root(const E& e, const EvalContext& ctx, typename E::Cache& cache) {
-  e.prepare();
   return e.forward(ctx, cache);
 }
 

@@ -10,7 +10,6 @@
 //   struct Cache;                            what the backward pass needs (child caches, values);
 //   Value forward(const EvalContext&, Cache&) const;
 //   template <int R> void backward(const Cache&, const Adjoint<R, kTangentDim>&, const JacobianSink&) const;
-//   void prepare() const;                    resets shared-subexpression state before a forward pass;
 //   void visit_variables(F&&) [const];       calls f(VariableSlot&) for every design-variable use;
 //   void print(std::ostream&) const;         infix text (see ctopt/expr/print.hpp).
 //
@@ -133,6 +132,19 @@ struct VariableSlot {
 /// may differ from the bound memory (trial points).
 struct EvalContext {
   const double* const* parameters = nullptr;
+  /// False when only the value is wanted: leaves with costly Jacobians (splines) may skip them.
+  bool want_jacobians = true;
+
+  /// Per-evaluation registry of share() nodes: the first use of a shared subexpression registers
+  /// its cache under the identity of the share() state, later uses find it (ctopt/expr/shared.hpp).
+  /// Lives in the evaluating thread's context, so evaluation stays thread-safe.
+  static constexpr int kMaxShared = 16;
+  struct SharedEntry {
+    const void* id = nullptr;
+    void* cache = nullptr;
+  };
+  mutable SharedEntry shared[kMaxShared] = {};
+  mutable int num_shared = 0;
 
   /// The ambient coordinates to use for a variable.
   const double* read(const VariableSlot& v) const {
@@ -165,17 +177,13 @@ inline void propagate(const Child& child, const typename Child::Cache& cache, co
 }
 
 /// Base of nodes with children: stores them in a Boost.Hana tuple and implements the traversals
-/// (prepare, visit_variables) and the constant-subtree flag for all of them.
+/// (visit_variables) and the constant-subtree flag for all of them.
 template <class... Children>
 class NodeBase : public ExpressionTag {
  public:
   /// True if any child depends on a design variable.
   static constexpr bool kDependsOnVariables = (false || ... || Children::kDependsOnVariables);
 
-  /// Resets shared-subexpression state in the subtree (called by the root before forward).
-  void prepare() const {
-    hana::for_each(children_, [](const auto& c) { c.prepare(); });
-  }
   /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
@@ -202,7 +210,6 @@ class NodeBase : public ExpressionTag {
 class ConstantLeafBase : public ExpressionTag {
  public:
   static constexpr bool kDependsOnVariables = false;
-  void prepare() const {}
   template <class F>
   void visit_variables(F&&) const {}
 };

@@ -1,17 +1,22 @@
 // ctopt/expr/shared.hpp — share(e): a subexpression evaluated once and differentiated once.
 //
-// `auto w = share(omega_body(q, t)); auto e = I * alpha + cross(w, I * w) - u;` evaluates ω once per
-// residual evaluation although it appears twice. All copies of a share() handle refer to one state
-// (held by a std::shared_ptr created when the handle is made, never per evaluation) that caches
-// the value during a forward pass and accumulates the adjoints of all uses during the backward pass;
-// when the last use has delivered its adjoint, the sum is passed on to the subexpression once.
+// `auto w = share(omega, "w"); auto e = I * alpha + cross(w, I * w) - u;` evaluates ω once per
+// residual evaluation although it appears twice, and passes the SUM of the adjoints of both uses
+// to ω's subtree once.
 //
-// Rules:
-//  * the residual dimension (adjoint rows) is at most kMaxSharedAdjointRows (static_assert);
-//  * a shared node belongs to one residual expression at a time: evaluating two expressions that
-//    contain the same share() state concurrently is a data race (build one share() per residual);
-//    binding it into a second expression whose variables get different slots throws
-//    ctopt::InvalidArgument.
+// How. All copies of a share() handle refer to one immutable state (the subexpression and its name,
+// held by a std::shared_ptr created with the handle, never per evaluation); its address is the
+// identity of the shared subexpression. During a forward pass, the first use registers its own cache
+// in the evaluation context (EvalContext::shared) under that identity and evaluates the
+// subexpression into it; later uses find the entry and return the cached value. During the backward
+// pass every use adds its adjoint into the owner's buffer; the last one passes the sum on. All
+// per-evaluation data lives in the caches and the context of the evaluating thread, so evaluating
+// the same expression from several threads at once is safe (the solver does that).
+//
+// Limits (checked): the residual dimension is at most kMaxSharedAdjointRows (static_assert); at most
+// EvalContext::kMaxShared distinct share() nodes per expression (ctopt::InvalidArgument); binding one
+// share() handle into two expressions that give its variables different slots throws
+// ctopt::InvalidArgument (build one share() per residual expression in that case).
 #pragma once
 
 #include <memory>
@@ -36,46 +41,56 @@ class Shared : public ExpressionTag {
   using Value = value_t<E>;
   static constexpr int kTangentDim = tangent_dim_v<E>;
   static constexpr bool kDependsOnVariables = E::kDependsOnVariables;
-  struct Cache {};
+
+  /// Per-use cache; the first use of an evaluation owns the value and the adjoint accumulator.
+  struct Cache {
+    Cache* owner = nullptr;
+    typename E::Cache inner{};
+    std::optional<Value> value;
+    int uses = 0;
+    int received = 0;
+    Eigen::Matrix<double, Eigen::Dynamic, kTangentDim, 0, kMaxSharedAdjointRows, kTangentDim> adjoint;
+  };
 
   /// Wraps `e`; `name` (optional) is printed instead of the subexpression.
   explicit Shared(E e, std::string name = {}) : state_(std::make_shared<State>(std::move(e), std::move(name))) {}
 
-  /// Resets the cached value and adjoint (once per forward pass, however many uses).
-  void prepare() const {
-    State& s = *state_;
-    if (!s.dirty) return;
-    s.dirty = false;
-    s.value.reset();
-    s.uses = 0;
-    s.received = 0;
-    s.expr.prepare();
-  }
   /// The first use evaluates the subexpression; later uses return the cached value.
-  Value forward(const EvalContext& ctx, Cache&) const {
-    State& s = *state_;
-    if (!s.value) {
-      s.dirty = true;
-      s.value.emplace(s.expr.forward(ctx, s.cache));
+  Value forward(const EvalContext& ctx, Cache& c) const {
+    const void* id = state_.get();
+    for (int i = 0; i < ctx.num_shared; ++i) {
+      if (ctx.shared[i].id == id) {
+        c.owner = static_cast<Cache*>(ctx.shared[i].cache);
+        ++c.owner->uses;
+        return *c.owner->value;
+      }
     }
-    ++s.uses;
-    return *s.value;
+    if (ctx.num_shared == EvalContext::kMaxShared) {
+      throw InvalidArgument("ctopt::expr::share: more than " + std::to_string(EvalContext::kMaxShared) +
+                            " distinct shared subexpressions in one expression (at '" + text() + "')");
+    }
+    ctx.shared[ctx.num_shared++] = {id, &c};
+    c.owner = &c;
+    c.uses = 1;
+    c.received = 0;
+    c.value.emplace(state_->expr.forward(ctx, c.inner));
+    return *c.value;
   }
-  /// Accumulates the adjoint; the last use passes the sum on to the subexpression.
+  /// Accumulates the adjoint in the owner; the last use passes the sum on to the subexpression.
   template <int R>
-  void backward(const Cache&, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
+  void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     static_assert(R <= kMaxSharedAdjointRows,
                   "ctopt::expr::share: the residual dimension exceeds kMaxSharedAdjointRows");
-    State& s = *state_;
-    if (s.received == 0) {
-      s.adjoint.resize(R, kTangentDim);
-      s.adjoint = adj;
+    Cache& o = *c.owner;
+    if (o.received == 0) {
+      o.adjoint.resize(R, kTangentDim);
+      o.adjoint = adj;
     } else {
-      s.adjoint += adj;
+      o.adjoint += adj;
     }
-    if (++s.received == s.uses) {
-      const Adjoint<R, kTangentDim> total = s.adjoint;
-      propagate<R>(s.expr, s.cache, total, sink);
+    if (++o.received == o.uses) {
+      const Adjoint<R, kTangentDim> total = o.adjoint;
+      propagate<R>(state_->expr, o.inner, total, sink);
     }
   }
   /// Binding: visits the subexpression's variables; a slot that was already bound to a different
@@ -117,14 +132,8 @@ class Shared : public ExpressionTag {
   }
   struct State {
     State(E e, std::string n) : expr(std::move(e)), name(std::move(n)) {}
-    E expr;
+    E expr;  // mutated only by binding (visit_variables), never during evaluation
     std::string name;
-    typename E::Cache cache{};
-    std::optional<Value> value;
-    bool dirty = true;
-    int uses = 0;
-    int received = 0;
-    Eigen::Matrix<double, Eigen::Dynamic, kTangentDim, 0, kMaxSharedAdjointRows, kTangentDim> adjoint;
   };
   std::shared_ptr<State> state_;
 };

@@ -57,7 +57,6 @@ class VectorVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, N>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, N>(slot_, adjoint);
   }
-  void prepare() const {}
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);
@@ -97,7 +96,6 @@ class GroupVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, kTangentDim>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, kTangentDim>(slot_, adjoint);
   }
-  void prepare() const {}
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);
@@ -131,7 +129,6 @@ class ScalarVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, 1>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, 1>(slot_, adjoint);
   }
-  void prepare() const {}
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);

@@ -1,0 +1,193 @@
+// ctopt/expr/residual.hpp — an expression as a solver residual block.
+//
+//   auto e = y - normalize(C_SB * rotate(q_at_t, b_I));          // Eq. (44)
+//   ResidualBlock block = make_residual_block(e, sqrt_information, loss);
+//   registry.add(problem, block);                                // adds the touched blocks once
+//
+// ExpressionResidual<E> implements ctopt::ResidualFunction for a scalar- or vector-valued expression
+// E: parameters[i] / jacobians[i] belong to the i-th DISTINCT design variable of E (first-use order,
+// see bind_variables), so a variable used several times gets one Jacobian block holding the sum of
+// all contributions. Jacobians are in each block's local chart (left chart exp(δ) ḡ for groups),
+// as the solver expects. Evaluation is allocation-free and thread-safe (the cache lives on the
+// stack). A ctopt::InvalidArgument or ctopt::DomainError during evaluation (e.g. log(−1),
+// normalize(0), a non-unit quaternion) makes evaluate() return false, which the solver treats like a
+// non-finite residual.
+//
+// make_residual_block(e, S, ρ) packages the function, the memory of the touched blocks, their
+// charts (ChartManifold: the same chart as the leaf) and S, ρ; make_residual_block(y, h, S, ρ) is
+// the same for the error y − h. ParameterBlockRegistry adds each distinct memory block to a Problem
+// once (or uses the id given by register_block) and then the residual block.
+#pragma once
+
+#include <memory>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+#include "ctopt/expr/constant.hpp"
+#include "ctopt/expr/arithmetic.hpp"
+#include "ctopt/expr/linearize.hpp"
+#include "ctopt/expr/node.hpp"
+#include "ctopt/solver/loss_function.hpp"
+#include "ctopt/solver/manifold.hpp"
+#include "ctopt/solver/problem.hpp"
+#include "ctopt/solver/residual_function.hpp"
+
+namespace ctopt::expr {
+
+/// The chart of a design-variable leaf as a solver Manifold (same plus function as the leaf).
+class ChartManifold final : public Manifold {
+ public:
+  explicit ChartManifold(const VariableSlot& v) : ambient_(v.ambient_size), tangent_(v.tangent_size), plus_(v.plus) {}
+  int ambient_size() const override { return ambient_; }
+  int tangent_size() const override { return tangent_; }
+  void plus(const double* x, const double* delta, double* x_plus) const override {
+    if (x_plus == x) {
+      double tmp[64];
+      if (ambient_ > 64) throw InvalidArgument("ctopt::expr::ChartManifold: aliasing plus needs ambient size <= 64");
+      plus_(x, delta, tmp);
+      for (int i = 0; i < ambient_; ++i) x_plus[i] = tmp[i];
+    } else {
+      plus_(x, delta, x_plus);
+    }
+  }
+
+ private:
+  int ambient_, tangent_;
+  PlusFunction plus_;
+};
+
+/// A ResidualFunction evaluating a scalar- or vector-valued expression (see header).
+template <Expression E>
+class ExpressionResidual final : public ResidualFunction {
+  static_assert(is_scalar_v<E> || is_vector_v<E>,
+                "ctopt::expr: a residual expression must be scalar- or vector-valued (use log(...) for group errors)");
+  static constexpr int kDim = E::kTangentDim;
+
+ public:
+  /// Copies/moves the expression and binds its design variables.
+  explicit ExpressionResidual(E e) : expr_(std::move(e)), variables_(bind_variables(expr_)) {}
+
+  int residual_dim() const override { return kDim; }
+
+  bool evaluate(const double* const* parameters, double* residual, double* const* jacobians) const override {
+    try {
+      EvalContext ctx{parameters, jacobians != nullptr};
+      typename E::Cache cache{};
+      const value_t<E> v = forward_root(expr_, ctx, cache);
+      if constexpr (is_scalar_v<E>) {
+        residual[0] = v;
+      } else {
+        Eigen::Map<Mat<kDim, 1>> out(residual);
+        out = v;
+      }
+      if (jacobians != nullptr) {
+        for (std::size_t i = 0; i < variables_.size(); ++i) {
+          if (jacobians[i] != nullptr) {
+            Eigen::Map<Eigen::VectorXd>(jacobians[i], kDim * variables_[i].tangent_size).setZero();
+          }
+        }
+        backward_root(expr_, cache, JacobianSink{jacobians});
+      }
+      return true;
+    } catch (const InvalidArgument&) {
+      return false;
+    } catch (const DomainError&) {
+      return false;
+    }
+  }
+
+  std::vector<ParameterBlockSize> parameter_block_sizes() const override {
+    std::vector<ParameterBlockSize> sizes;
+    for (const VariableSlot& v : variables_) sizes.push_back({v.ambient_size, v.tangent_size});
+    return sizes;
+  }
+
+  /// The distinct design variables in parameter order.
+  const std::vector<VariableSlot>& variables() const { return variables_; }
+  /// The (bound) expression.
+  const E& expression() const { return expr_; }
+
+ private:
+  E expr_;
+  std::vector<VariableSlot> variables_;
+};
+
+/// Everything needed to add an expression residual to a Problem.
+struct ResidualBlock {
+  std::shared_ptr<const ResidualFunction> function;
+  std::vector<VariableSlot> variables;  ///< touched design variables, in the function's parameter order
+  Eigen::MatrixXd sqrt_information;     ///< S (empty = identity)
+  std::shared_ptr<const LossFunction> loss;
+  std::string description;              ///< the expression as text
+};
+
+/// A residual block from an error expression e (r = e), S (empty = identity) and an optional loss.
+/// Throws ctopt::InvalidArgument if S is not residual_dim × residual_dim or not finite.
+template <Expression E>
+ResidualBlock make_residual_block(E&& error, Eigen::MatrixXd sqrt_information = {},
+                                  std::shared_ptr<const LossFunction> loss = nullptr) {
+  using T = std::remove_cvref_t<E>;
+  auto f = std::make_shared<ExpressionResidual<T>>(T(std::forward<E>(error)));
+  const int m = f->residual_dim();
+  if (sqrt_information.size() != 0) {
+    if (sqrt_information.rows() != m || sqrt_information.cols() != m) {
+      throw InvalidArgument("ctopt::expr::make_residual_block: sqrt_information is " +
+                            std::to_string(sqrt_information.rows()) + " x " + std::to_string(sqrt_information.cols()) +
+                            ", expected " + std::to_string(m) + " x " + std::to_string(m));
+    }
+    if (!all_finite(sqrt_information)) {
+      throw InvalidArgument("ctopt::expr::make_residual_block: sqrt_information " + format_values(sqrt_information) +
+                            " has a non-finite entry");
+    }
+  }
+  std::ostringstream os;
+  f->expression().print(os);
+  std::vector<VariableSlot> vars = f->variables();
+  return ResidualBlock{std::move(f), std::move(vars), std::move(sqrt_information), std::move(loss), os.str()};
+}
+
+/// A residual block for the error measurement − prediction (Eq. 44 style).
+template <Operand Y, Expression H>
+ResidualBlock make_residual_block(Y&& measurement, H&& prediction, Eigen::MatrixXd sqrt_information,
+                                  std::shared_ptr<const LossFunction> loss = nullptr) {
+  return make_residual_block(std::forward<Y>(measurement) - std::forward<H>(prediction), std::move(sqrt_information),
+                             std::move(loss));
+}
+
+/// Adds expression residual blocks to a Problem, adding each distinct design-variable memory as a
+/// parameter block once (with its leaf's chart), or using ids registered beforehand.
+class ParameterBlockRegistry {
+ public:
+  /// Declares that `data` is already the parameter block `id` of the problem.
+  void register_block(double* data, ParameterBlockId id) { ids_[data] = id; }
+  /// The id of `data`, adding it to the problem (with the variable's chart) on first sight.
+  ParameterBlockId block_for(Problem& problem, const VariableSlot& v) {
+    const auto it = ids_.find(v.data);
+    if (it != ids_.end()) return it->second;
+    const ParameterBlockId id =
+        problem.add_parameter_block(v.data, v.ambient_size, std::make_shared<ChartManifold>(v));
+    ids_.emplace(v.data, id);
+    return id;
+  }
+  /// Adds the residual block (and any new parameter blocks) to `problem`.
+  ResidualBlockId add(Problem& problem, const ResidualBlock& block) {
+    std::vector<ParameterBlockId> ids;
+    ids.reserve(block.variables.size());
+    for (const VariableSlot& v : block.variables) ids.push_back(block_for(problem, v));
+    return problem.add_residual_block(block.function, std::move(ids), block.sqrt_information, block.loss);
+  }
+  /// Number of known blocks.
+  std::size_t size() const { return ids_.size(); }
+
+ private:
+  std::unordered_map<double*, ParameterBlockId> ids_;
+};
+
+}  // namespace ctopt::expr

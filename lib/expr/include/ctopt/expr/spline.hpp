@@ -1,0 +1,318 @@
+// ctopt/expr/spline.hpp — splines whose control vertices are design variables, as expression leaves.
+//
+//   GroupSplineVariables<S3, 4> q(knots, vertex_pointers, "q");
+//   q.value(t)                        g(t) ∈ G                      (Eq. 12)
+//   q.derivative<1>(t), derivative<2>  ġ, g̈ in ambient coordinates  (Eq. 15–17)
+//   q.body_rate(t)                    w with ġ g⁻¹ = w (tangent coordinates)
+//   S3 only (q = q_BI):  q.angular_velocity_body(t) ω_b (Eq. 36), q.angular_velocity_inertial(t) ω_a
+//   (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37).
+//   VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
+//   b.value(t), b.derivative<K>(t) for K = 0 … 3.
+//
+// Each control vertex is one design variable (its own memory block: kAmbientDim doubles for a
+// group vertex, N for a vector vertex); a leaf at time t knows its O active vertices s(i) … i when
+// it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
+// The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
+// reads the vertices from the solver's parameters (GroupSplineKernel, spline_kernel.hpp) and
+// allocates nothing.
+//
+// Errors: knots of another order, a wrong number of vertices or a null vertex pointer throw
+// ctopt::InvalidArgument; t outside [t_min, t_max] throws from KnotSequence (ctopt::InvalidArgument
+// naming t and the range).
+#pragma once
+
+#include <array>
+#include <concepts>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+#include "ctopt/expr/node.hpp"
+#include "ctopt/expr/spline_kernel.hpp"
+#include "ctopt/expr/variable.hpp"
+#include "ctopt/lie/s3.hpp"
+#include "ctopt/spline/basis.hpp"
+#include "ctopt/spline/knot_sequence.hpp"
+
+namespace ctopt::expr {
+
+/// The quantity a group-spline leaf produces.
+enum class SplineQuantity { kValue, kDerivative1, kDerivative2, kBodyRate, kOmegaBody, kOmegaInertial, kAlphaBody };
+
+namespace detail {
+inline std::vector<double*> contiguous_vertices(double* data, int count, int stride) {
+  std::vector<double*> v;
+  for (int k = 0; k < count; ++k) v.push_back(data == nullptr ? nullptr : data + static_cast<std::ptrdiff_t>(k) * stride);
+  return v;
+}
+inline void check_vertices(const KnotSequence& knots, int order, const std::vector<double*>& vertices,
+                           const char* where) {
+  if (knots.order() != order) {
+    throw InvalidArgument(std::string(where) + ": knot sequence of order " + std::to_string(knots.order()) +
+                          ", expected order " + std::to_string(order));
+  }
+  if (static_cast<int>(vertices.size()) != knots.num_control_vertices()) {
+    throw InvalidArgument(std::string(where) + ": " + std::to_string(vertices.size()) +
+                          " control vertices, expected " + std::to_string(knots.num_control_vertices()) +
+                          " for " + std::to_string(knots.num_knots()) + " knots of order " + std::to_string(order));
+  }
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    if (vertices[k] == nullptr) {
+      throw InvalidArgument(std::string(where) + ": control vertex " + std::to_string(k) + " is a null pointer");
+    }
+  }
+}
+}  // namespace detail
+
+/// A quantity of a G-valued spline at a fixed time t; the O active vertices are design variables.
+template <LieGroup G, int O, SplineQuantity Q>
+class GroupSplineAt : public ExpressionTag {
+  static constexpr bool kS3Only = Q == SplineQuantity::kOmegaBody || Q == SplineQuantity::kOmegaInertial ||
+                                  Q == SplineQuantity::kAlphaBody;
+  static_assert(!kS3Only || std::same_as<G, S3>, "ctopt::expr: angular velocity/acceleration leaves need an S3 spline");
+  static constexpr int D = G::kDof;
+  static constexpr SplineLevel kLevel =
+      (Q == SplineQuantity::kValue) ? SplineLevel::kValue
+      : (Q == SplineQuantity::kDerivative2 || Q == SplineQuantity::kAlphaBody) ? SplineLevel::kRateDerivative
+                                                                                : SplineLevel::kRate;
+
+ public:
+  using Value = std::conditional_t<Q == SplineQuantity::kValue, G,
+                                   std::conditional_t<Q == SplineQuantity::kDerivative1 || Q == SplineQuantity::kDerivative2,
+                                                      typename G::Ambient, typename G::Tangent>>;
+  static constexpr int kTangentDim = ValueTraits<Value>::kTangentDim;
+  static constexpr bool kDependsOnVariables = true;
+  struct Cache {
+    GroupSplineKernel<G, O> kernel;
+  };
+
+  /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t.
+  GroupSplineAt(std::array<VariableSlot, O> slots, Mat<O, 4> beta, double t, int first_vertex, std::string name)
+      : slots_(slots), beta_(beta), t_(t), first_vertex_(first_vertex), name_(std::move(name)) {}
+
+  Value forward(const EvalContext& ctx, Cache& c) const {
+    std::array<G, O> g;
+    for (int j = 0; j < O; ++j) g[j] = G::from_coeffs(Eigen::Map<const typename G::Ambient>(ctx.read(slots_[j])));
+    c.kernel.compute(g, beta_, kLevel, ctx.want_jacobians);
+    const GroupSplineKernel<G, O>& k = c.kernel;
+    if constexpr (Q == SplineQuantity::kValue) {
+      return k.value;
+    } else if constexpr (Q == SplineQuantity::kDerivative1) {
+      return G::algebra_product(G::hat(k.w), k.value.coeffs());
+    } else if constexpr (Q == SplineQuantity::kDerivative2) {
+      const typename G::Ambient xi = G::hat(k.w);
+      return G::algebra_product(G::hat(k.w_dot) + G::algebra_product(xi, xi), k.value.coeffs());
+    } else if constexpr (Q == SplineQuantity::kBodyRate) {
+      return k.w;
+    } else if constexpr (Q == SplineQuantity::kOmegaBody) {
+      return -2.0 * k.w;
+    } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
+      return -2.0 * (k.value.rotation_matrix().transpose() * k.w);
+    } else {
+      return -2.0 * k.w_dot;
+    }
+  }
+
+  template <int R>
+  void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
+    const GroupSplineKernel<G, O>& k = c.kernel;
+    std::array<Adjoint<R, D>, O> gen, out;
+    if constexpr (Q == SplineQuantity::kValue) {
+      for (int j = 0; j < O; ++j) gen[j].noalias() = adj * k.J_value[j];
+    } else if constexpr (Q == SplineQuantity::kBodyRate || Q == SplineQuantity::kOmegaBody) {
+      const double s = Q == SplineQuantity::kOmegaBody ? -2.0 : 1.0;
+      const Adjoint<R, D> a = s * adj;
+      for (int j = 0; j < O; ++j) gen[j].noalias() = a * k.J_w[j];
+    } else if constexpr (Q == SplineQuantity::kAlphaBody) {
+      const Adjoint<R, D> a = -2.0 * adj;
+      for (int j = 0; j < O; ++j) gen[j].noalias() = a * k.J_w_dot[j];
+    } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
+      // ω_a = −2 C(g)ᵀ w:  dω_a = −2 Cᵀ (dw + ad(w) ε_g).
+      const Adjoint<R, D> b = -2.0 * adj * k.value.rotation_matrix().transpose();
+      const Adjoint<R, D> bw = b * G::ad(k.w);
+      for (int j = 0; j < O; ++j) gen[j].noalias() = b * k.J_w[j] + bw * k.J_value[j];
+    } else {
+      using AM = typename G::AmbientMatrix;
+      const Eigen::Matrix<double, G::kAmbientDim, D> gRV = G::right_matrix(k.value.coeffs()) * G::V();
+      const typename G::Ambient xi = G::hat(k.w);
+      if constexpr (Q == SplineQuantity::kDerivative1) {
+        // ġ = ξ g:  dġ = gRV dw + ξ^L gRV ε_g.
+        const Adjoint<R, D> b1 = adj * gRV;
+        const Adjoint<R, D> b2 = adj * G::left_matrix(xi) * gRV;
+        for (int j = 0; j < O; ++j) gen[j].noalias() = b1 * k.J_w[j] + b2 * k.J_value[j];
+      } else {
+        // g̈ = (ξ̇ + ξξ) g:  dg̈ = gRV dẇ + ((ξ g)^R V + ξ^L gRV) dw + (ξ̇ + ξξ)^L gRV ε_g.
+        const typename G::Ambient xi_g = G::algebra_product(xi, k.value.coeffs());
+        const AM xiL = G::left_matrix(xi);
+        const Adjoint<R, D> b1 = adj * gRV;
+        const Adjoint<R, D> b2 = adj * (G::right_matrix(xi_g) * G::V() + xiL * gRV);
+        const Adjoint<R, D> b3 =
+            adj * G::left_matrix(G::hat(k.w_dot) + G::algebra_product(xi, xi)) * gRV;
+        for (int j = 0; j < O; ++j) gen[j].noalias() = b1 * k.J_w_dot[j] + b2 * k.J_w[j] + b3 * k.J_value[j];
+      }
+    }
+    k.template to_vertices<R>(gen, out);
+    for (int j = 0; j < O; ++j) sink.template add<R, D>(slots_[j], out[j]);
+  }
+
+  template <class F>
+  void visit_variables(F&& f) {
+    for (VariableSlot& s : slots_) f(s);
+  }
+  template <class F>
+  void visit_variables(F&& f) const {
+    for (const VariableSlot& s : slots_) f(s);
+  }
+  void print(std::ostream& os) const {
+    constexpr const char* kPrefix[] = {"", "d1 ", "d2 ", "w ", "omega_body ", "omega_inertial ", "alpha_body "};
+    os << kPrefix[static_cast<int>(Q)] << name_ << "(t=" << format_double(t_) << ")";
+  }
+  /// Index of the first active control vertex.
+  int first_vertex() const { return first_vertex_; }
+
+ private:
+  std::array<VariableSlot, O> slots_;
+  Mat<O, 4> beta_;
+  double t_;
+  int first_vertex_;
+  std::string name_;
+};
+
+/// A G-valued spline of order O whose K control vertices are design variables (see header).
+template <LieGroup G, int O>
+class GroupSplineVariables {
+ public:
+  /// K = knots.num_control_vertices() vertices, each G::kAmbientDim doubles at vertices[k].
+  GroupSplineVariables(KnotSequence knots, std::vector<double*> vertices, std::string name = "q")
+      : knots_(std::move(knots)), vertices_(std::move(vertices)), name_(std::move(name)) {
+    detail::check_vertices(knots_, O, vertices_, "GroupSplineVariables");
+  }
+  /// K vertices stored contiguously (K × G::kAmbientDim doubles at data).
+  GroupSplineVariables(KnotSequence knots, double* data, std::string name = "q")
+      : GroupSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), G::kAmbientDim),
+                             std::move(name)) {}
+
+  const KnotSequence& knots() const { return knots_; }
+  const std::vector<double*>& vertices() const { return vertices_; }
+
+  /// g(t) (Eq. 12).
+  auto value(double t) const { return make<SplineQuantity::kValue>(t); }
+  /// d^K g/dt^K in ambient coordinates, K = 1, 2 (Eq. 15–17).
+  template <int K>
+  auto derivative(double t) const {
+    static_assert(K == 1 || K == 2, "ctopt::expr: group-spline derivative<K> supports K = 1, 2");
+    return make<K == 1 ? SplineQuantity::kDerivative1 : SplineQuantity::kDerivative2>(t);
+  }
+  /// w with ġ g⁻¹ = w (tangent coordinates).
+  auto body_rate(double t) const { return make<SplineQuantity::kBodyRate>(t); }
+  /// S3: ω_b = −2 W(q̇ q⁻¹) (Eq. 36).
+  auto angular_velocity_body(double t) const requires std::same_as<G, S3> {
+    return make<SplineQuantity::kOmegaBody>(t);
+  }
+  /// S3: ω_a = −2 W(q⁻¹ q̇) (Eq. 35).
+  auto angular_velocity_inertial(double t) const requires std::same_as<G, S3> {
+    return make<SplineQuantity::kOmegaInertial>(t);
+  }
+  /// S3: α_b = −2 W(q̈ q⁻¹) (Eq. 37).
+  auto angular_acceleration_body(double t) const requires std::same_as<G, S3> {
+    return make<SplineQuantity::kAlphaBody>(t);
+  }
+
+ private:
+  template <SplineQuantity Q>
+  GroupSplineAt<G, O, Q> make(double t) const {
+    const CumulativeBasisValues<O> basis = cumulative_basis<O>(knots_, t);
+    std::array<VariableSlot, O> slots;
+    for (int j = 0; j < O; ++j) {
+      slots[j] = VariableSlot{vertices_[static_cast<std::size_t>(basis.first_vertex + j)], G::kAmbientDim, G::kDof,
+                              &group_left_plus<G>, G::kName.data(), -1};
+    }
+    return GroupSplineAt<G, O, Q>(slots, basis.beta, t, basis.first_vertex, name_);
+  }
+  KnotSequence knots_;
+  std::vector<double*> vertices_;
+  std::string name_;
+};
+
+/// The K-th time derivative of an Rⁿ B-spline at a fixed t: Σ_j b_j^(K)(t) c_{s+j} (Eq. 10).
+template <int N, int O, int K>
+class VectorSplineAt : public ExpressionTag {
+ public:
+  using Value = Mat<N, 1>;
+  static constexpr int kTangentDim = N;
+  static constexpr bool kDependsOnVariables = true;
+  struct Cache {};
+
+  VectorSplineAt(std::array<VariableSlot, O> slots, Mat<O, 1> weights, double t, std::string name)
+      : slots_(slots), weights_(weights), t_(t), name_(std::move(name)) {}
+
+  Value forward(const EvalContext& ctx, Cache&) const {
+    Value v = Value::Zero();
+    for (int j = 0; j < O; ++j) v += weights_(j) * Eigen::Map<const Value>(ctx.read(slots_[j]));
+    return v;
+  }
+  template <int R>
+  void backward(const Cache&, const Adjoint<R, N>& adj, const JacobianSink& sink) const {
+    for (int j = 0; j < O; ++j) sink.template add<R, N>(slots_[j], weights_(j) * adj);
+  }
+  template <class F>
+  void visit_variables(F&& f) {
+    for (VariableSlot& s : slots_) f(s);
+  }
+  template <class F>
+  void visit_variables(F&& f) const {
+    for (const VariableSlot& s : slots_) f(s);
+  }
+  void print(std::ostream& os) const {
+    if (K > 0) os << "d" << K << " ";
+    os << name_ << "(t=" << format_double(t_) << ")";
+  }
+
+ private:
+  std::array<VariableSlot, O> slots_;
+  Mat<O, 1> weights_;
+  double t_;
+  std::string name_;
+};
+
+/// An Rⁿ B-spline of order O whose K control vertices (N doubles each) are design variables.
+template <int N, int O>
+class VectorSplineVariables {
+ public:
+  VectorSplineVariables(KnotSequence knots, std::vector<double*> vertices, std::string name = "b")
+      : knots_(std::move(knots)), vertices_(std::move(vertices)), name_(std::move(name)) {
+    detail::check_vertices(knots_, O, vertices_, "VectorSplineVariables");
+  }
+  /// K vertices stored contiguously (K × N doubles at data).
+  VectorSplineVariables(KnotSequence knots, double* data, std::string name = "b")
+      : VectorSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), N),
+                              std::move(name)) {}
+
+  const KnotSequence& knots() const { return knots_; }
+  const std::vector<double*>& vertices() const { return vertices_; }
+
+  /// b(t).
+  auto value(double t) const { return derivative<0>(t); }
+  /// d^K b/dt^K, K = 0 … 3.
+  template <int K>
+  VectorSplineAt<N, O, K> derivative(double t) const {
+    static_assert(K >= 0 && K <= 3, "ctopt::expr: vector-spline derivative<K> supports K = 0 … 3");
+    const BasisValues<O> basis = basis_values<O>(knots_, t);
+    std::array<VariableSlot, O> slots;
+    for (int j = 0; j < O; ++j) {
+      slots[j] = VariableSlot{vertices_[static_cast<std::size_t>(basis.first_vertex + j)], N, N, &euclidean_plus<N>,
+                              "Rn", -1};
+    }
+    return VectorSplineAt<N, O, K>(slots, basis.b.col(K), t, name_);
+  }
+
+ private:
+  KnotSequence knots_;
+  std::vector<double*> vertices_;
+  std::string name_;
+};
+
+}  // namespace ctopt::expr
