@@ -121,6 +121,26 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
   num_chunks_ = std::max(1, (nv + columns_per_chunk_ - 1) / columns_per_chunk_);
 }
 
+namespace {
+
+/// block (ti × tj, column-major) += Jiᵀ Jj for row-major m × ti and m × tj Jacobians. The sum
+/// order of every element is fixed (rows in order), so results do not depend on threads.
+template <int Ti, int Tj>
+inline void add_block_product(int m, int ti, int tj, const double* ji, const double* jj, double* block) {
+  const int ti_ = Ti > 0 ? Ti : ti;
+  const int tj_ = Tj > 0 ? Tj : tj;
+  for (int row = 0; row < m; ++row) {
+    const double* a = ji + row * ti_;
+    const double* b = jj + row * tj_;
+    for (int c = 0; c < tj_; ++c) {
+      const double bc = b[c];
+      for (int r = 0; r < ti_; ++r) block[c * ti_ + r] += a[r] * bc;
+    }
+  }
+}
+
+}  // namespace
+
 void NormalEquations::assemble_column(int j, const EvaluationBuffer& buffer) {
   const Program& p = *program_;
   const double* jac = buffer.jacobians.data();
@@ -132,19 +152,39 @@ void NormalEquations::assemble_column(int j, const EvaluationBuffer& buffer) {
     const int prefix = entry_row_prefix_[static_cast<std::size_t>(e)];
     const int cb = contribution_ptr_[static_cast<std::size_t>(e)];
     const int ce = contribution_ptr_[static_cast<std::size_t>(e) + 1];
+    if (ti * tj > kMaxLocalBlock) {
+      // Large blocks: sum each element directly (same fixed order).
+      for (int a = 0; a < tj; ++a) {
+        double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
+        const int len = (i == j) ? a + 1 : ti;
+        for (int b = 0; b < len; ++b) {
+          double sum = 0.0;
+          for (int c = cb; c < ce; ++c) {
+            const Contribution& k = contributions_[static_cast<std::size_t>(c)];
+            for (int row = 0; row < k.m; ++row) sum += jac[k.ji + row * ti + b] * jac[k.jj + row * tj + a];
+          }
+          column[b] = sum;
+        }
+      }
+      continue;
+    }
+    double acc[kMaxLocalBlock];
+    std::fill(acc, acc + ti * tj, 0.0);
+    if (ti == 3 && tj == 3) {
+      for (int c = cb; c < ce; ++c) {
+        const Contribution& k = contributions_[static_cast<std::size_t>(c)];
+        add_block_product<3, 3>(k.m, 3, 3, jac + k.ji, jac + k.jj, acc);
+      }
+    } else {
+      for (int c = cb; c < ce; ++c) {
+        const Contribution& k = contributions_[static_cast<std::size_t>(c)];
+        add_block_product<0, 0>(k.m, ti, tj, jac + k.ji, jac + k.jj, acc);
+      }
+    }
     for (int a = 0; a < tj; ++a) {
       double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
       const int len = (i == j) ? a + 1 : ti;
-      for (int b = 0; b < len; ++b) {
-        double sum = 0.0;
-        for (int c = cb; c < ce; ++c) {
-          const Contribution& k = contributions_[static_cast<std::size_t>(c)];
-          const double* ji = jac + k.ji + b;
-          const double* jj = jac + k.jj + a;
-          for (int row = 0; row < k.m; ++row) sum += ji[row * ti] * jj[row * tj];
-        }
-        column[b] = sum;
-      }
+      for (int b = 0; b < len; ++b) column[b] = acc[a * ti + b];
     }
   }
   // gradient of block j

@@ -46,6 +46,8 @@ class NormalEquations {
     int m;
   };
   void assemble_column(int j, const EvaluationBuffer& buffer);
+  /// Blocks up to this many entries (ti · tj) are accumulated on the stack.
+  static constexpr int kMaxLocalBlock = 1024;
 
   const Program* program_;
   SymmetricCscMatrix matrix_;

@@ -146,7 +146,8 @@ Summary solve(Problem& problem, const SolverOptions& options) {
 
   t0 = Clock::now();
   linear_solver->analyze(normal.matrix());
-  summary.linear_solver_time_seconds += seconds_since(t0);
+  summary.symbolic_analysis_time_seconds = seconds_since(t0);
+  summary.linear_solver_time_seconds += summary.symbolic_analysis_time_seconds;
 
   const int n = program.num_tangent();
   std::vector<double> rhs(static_cast<std::size_t>(n)), delta(static_cast<std::size_t>(n)),

@@ -61,7 +61,8 @@ std::string Summary::full_report() const {
   s += "Time (in seconds):\n";
   s += "  Residual + Jacobian evaluation  " + fmt("%.6f", evaluation_time_seconds) + "\n";
   s += "  Normal-equation assembly        " + fmt("%.6f", assembly_time_seconds) + "\n";
-  s += "  Linear solver                   " + fmt("%.6f", linear_solver_time_seconds) + "\n";
+  s += "  Linear solver                   " + fmt("%.6f", linear_solver_time_seconds) + " (symbolic analysis " +
+       fmt("%.6f", symbolic_analysis_time_seconds) + ")\n";
   s += "Total                             " + fmt("%.6f", total_time_seconds) + "\n\n";
   s += "Termination:          " + std::string(to_string(termination_reason)) + " (" + message + ")\n";
   return s;

@@ -50,6 +50,7 @@ struct Summary {
   double evaluation_time_seconds = 0.0;     ///< residual + Jacobian evaluation
   double assembly_time_seconds = 0.0;       ///< forming H and g
   double linear_solver_time_seconds = 0.0;  ///< analysis + factorization + solve
+  double symbolic_analysis_time_seconds = 0.0;  ///< the one-time analysis (part of the above)
   double total_time_seconds = 0.0;
 
   std::vector<IterationSummary> iteration_log;  ///< one entry per iteration, including 0
