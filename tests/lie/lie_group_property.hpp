@@ -372,7 +372,7 @@ TYPED_TEST_P(LieGroupProperty, AccurateNearTheInjectivityLimit) {
       // The series inverts a nearly singular S (|S⁻¹| ~ 1/(limit − angle) for S3), so it is only
       // accurate to about |L|² × round-off of S; the closed forms are checked by S·L = 1 above.
       const double l_max = 1.0 + l.cwiseAbs().maxCoeff();
-      EXPECT_LE(max_abs_diff(l, series_log_jacobian<G>(g)), 1e-13 * l_max * l_max) << angle;
+      EXPECT_LE(max_abs_diff(l, series_log_jacobian<G>(g)), 1e-14 * l_max * l_max) << angle;
     }
   }
 }

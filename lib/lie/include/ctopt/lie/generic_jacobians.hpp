@@ -84,7 +84,9 @@ typename G::TangentMatrix series_exp_jacobian(const typename G::Tangent& v) {
 /// its relative accuracy degrades like cond(S) × round-off; prefer a closed form there.
 template <class G>
 typename G::TangentMatrix series_log_jacobian(const G& g) {
-  return series_exp_jacobian<G>(g.log()).inverse();
+  // LU with pivoting, not the cofactor formula Eigen uses for .inverse() of ≤ 4×4 matrices, which
+  // loses most digits when S is nearly singular.
+  return series_exp_jacobian<G>(g.log()).partialPivLu().inverse();
 }
 
 /// C(g) = W g^L (g⁻¹)^R V (Eq. 23), literally as a product of matrices: g exp(φ) g⁻¹ = exp(C(g) φ).
@@ -128,7 +130,7 @@ class GenericJacobians : public LieGroupTypes<AmbientDim, Dof> {
   static TangentMatrix exp_jacobian(const Tangent& v) { return series_exp_jacobian<Derived>(v); }
   /// S(v)⁻¹ = L(exp v) for v inside the injectivity radius.
   static TangentMatrix exp_jacobian_inverse(const Tangent& v) {
-    return series_exp_jacobian<Derived>(v).inverse();
+    return series_exp_jacobian<Derived>(v).partialPivLu().inverse();
   }
   /// L(g) = S(log g)⁻¹ (Section III.F.2).
   TangentMatrix log_jacobian() const { return series_log_jacobian<Derived>(self()); }
