@@ -104,12 +104,12 @@ TEST(LieErrors, SE3) {
 
 TEST(LieErrors, Rn) {
   expect_throw_with<InvalidArgument>([] { (void)R2::from_coeffs(R2::Ambient(1, 2, 2)); },
-                                     {"Rn::from_coeffs", "[1, 2, 2]", "scalar (last) coordinate 2", "expected 1"});
+                                     {"R2::from_coeffs", "[1, 2, 2]", "scalar (last) coordinate 2", "expected 1"});
   expect_throw_with<InvalidArgument>([] { (void)R2::from_coeffs(R2::Ambient(kNan, 2, 1)); },
-                                     {"Rn::from_coeffs", "[nan, 2, 1]", "non-finite"});
+                                     {"R2::from_coeffs", "[nan, 2, 1]", "non-finite"});
   expect_throw_with<InvalidArgument>([] { (void)R2::project(R2::Ambient(0, kInf, 1)); },
-                                     {"Rn::project", "[0, inf, 1]"});
-  expect_throw_with<InvalidArgument>([] { (void)R1::exp(R1::Tangent(kNan)); }, {"Rn::exp", "[nan]"});
+                                     {"R2::project", "[0, inf, 1]"});
+  expect_throw_with<InvalidArgument>([] { (void)R1::exp(R1::Tangent(kNan)); }, {"R1::exp", "[nan]"});
 }
 
 TEST(LieErrors, S1) {

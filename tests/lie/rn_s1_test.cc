@@ -3,6 +3,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -47,7 +48,10 @@ TEST(Rn, ProjectResetsTheScalarAndPrints) {
   EXPECT_EQ(x.coeffs()(1), 1.0);
   std::ostringstream os;
   os << R3(Eigen::Vector3d(1, 2, 3));
-  EXPECT_EQ(os.str(), "Rn[1, 2, 3, 1]");
+  EXPECT_EQ(os.str(), "R3[1, 2, 3, 1]");
+  EXPECT_EQ(R1::kName, "R1");
+  EXPECT_EQ(Rn<16>::kName, "R16");
+  EXPECT_EQ(std::string(Rn<123>::kName.data()), "R123");  // null-terminated
 }
 
 TEST(S1, ExpIsRotationByTheAngle) {

@@ -26,6 +26,21 @@
 //    coeffs(a b) = a^L coeffs(b) = b^R coeffs(a).
 //  * V (kAmbientDim × kDof) maps tangent coordinates into A (the Jacobian of exp at 0, Eq. 19/30);
 //    W (kDof × kAmbientDim) is the Jacobian of log at the identity, W V = 1 (Eq. 30).
+//  * exp_jacobian_inverse(v) = S(v)⁻¹ = L(exp v) for v inside the injectivity radius.
+//  * Construction from data is checked: from_coeffs(a, tolerance) throws ctopt::InvalidArgument naming
+//    the value (non-finite entries, off the group by more than tolerance); project(a) returns the
+//    nearest element for users who want it. exp throws ctopt::InvalidArgument on non-finite input;
+//    log throws ctopt::DomainError where it is undefined (S3 at q = −1).
+//
+// Models (one header each; docs/CONVENTIONS.md lists every group's coordinates):
+//   ctopt/lie/s3.hpp   S3       unit quaternions [ε; η] in H                    (closed forms)
+//   ctopt/lie/so3.hpp  SO3      rotation matrices in R^{3×3}, column-major       (closed forms)
+//   ctopt/lie/rn.hpp   Rn<N>    (Rⁿ, +) as {[x; 1]} in R ⊕ Rⁿ; R1, R2, R3        (closed forms)
+//   ctopt/lie/se3.hpp  SE3      rigid motions in R^{4×4}, tangent [ρ; θ]         (generic path)
+//   ctopt/lie/s1.hpp   S1       unit complex numbers [y; x] in C                 (generic path)
+// A group that supplies only exp, log, ad and the algebra product gets the rest from
+// ctopt/lie/generic_jacobians.hpp (the CRTP mixin GenericJacobians and free functions such as
+// series_exp_jacobian<G> and ambient_adjoint<G>).
 #pragma once
 
 #include <concepts>
@@ -60,6 +75,7 @@ concept LieGroup = requires(const G g, const typename G::Tangent v, const typena
   { G::hat(v) } -> std::convertible_to<typename G::Ambient>;
   { G::ad(v) } -> std::convertible_to<typename G::TangentMatrix>;
   { G::exp_jacobian(v) } -> std::convertible_to<typename G::TangentMatrix>;
+  { G::exp_jacobian_inverse(v) } -> std::convertible_to<typename G::TangentMatrix>;
   { g.log_jacobian() } -> std::convertible_to<typename G::TangentMatrix>;
   { g.adjoint() } -> std::convertible_to<typename G::TangentMatrix>;
 };

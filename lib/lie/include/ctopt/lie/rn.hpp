@@ -11,6 +11,7 @@
 // exactly the classical cumulative B-spline, which makes Rn<N> a check of the spline code.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <ostream>
 #include <string>
@@ -23,6 +24,24 @@
 #include "ctopt/lie/lie_group.hpp"
 
 namespace ctopt {
+namespace detail {
+
+/// The null-terminated name "R<N>" of Rn<N> ("R1", "R3", "R12", ...), built at compile time.
+template <int N>
+struct RnName {
+  static constexpr std::array<char, 12> make() {
+    std::array<char, 12> s{};
+    char digits[10] = {};
+    int k = 0;
+    for (int n = N; n > 0; n /= 10) digits[k++] = static_cast<char>('0' + n % 10);
+    s[0] = 'R';
+    for (int i = 0; i < k; ++i) s[1 + i] = digits[k - 1 - i];
+    return s;
+  }
+  static constexpr std::array<char, 12> value = make();
+};
+
+}  // namespace detail
 
 /// An element x of the additive group Rⁿ, stored as [x; 1] ∈ R ⊕ Rⁿ.
 template <int N>
@@ -39,7 +58,8 @@ class Rn : public LieGroupTypes<N + 1, N> {
   using typename Types::WMatrix;
   using Vector = Eigen::Matrix<double, N, 1>;
 
-  static constexpr std::string_view kName = "Rn";
+  /// "R1", "R2", "R3", ... (null-terminated).
+  static constexpr std::string_view kName{detail::RnName<N>::value.data()};
   /// Default largest accepted |a − 1| of the scalar coordinate in from_coeffs.
   static constexpr double kScalarTolerance = 1e-12;
 
@@ -57,11 +77,11 @@ class Rn : public LieGroupTypes<N + 1, N> {
   /// is not finite or |a − 1| > tolerance.
   static Rn from_coeffs(const Ambient& c, double tolerance = kScalarTolerance) {
     if (!all_finite(c)) {
-      throw InvalidArgument("Rn::from_coeffs: coefficients " + format_values(c) +
+      throw InvalidArgument(std::string(kName) + "::from_coeffs: coefficients " + format_values(c) +
                             " have a non-finite entry");
     }
     if (!(std::abs(c(N) - 1.0) <= tolerance)) {
-      throw InvalidArgument("Rn::from_coeffs: coefficients " + format_values(c) +
+      throw InvalidArgument(std::string(kName) + "::from_coeffs: coefficients " + format_values(c) +
                             " have scalar (last) coordinate " + format_double(c(N)) +
                             ", expected 1 within " + format_double(tolerance) +
                             " (use Rn::project)");
@@ -72,7 +92,7 @@ class Rn : public LieGroupTypes<N + 1, N> {
   /// for non-finite input.
   static Rn project(const Ambient& c) {
     if (!all_finite(c)) {
-      throw InvalidArgument("Rn::project: coefficients " + format_values(c) +
+      throw InvalidArgument(std::string(kName) + "::project: coefficients " + format_values(c) +
                             " have a non-finite entry");
     }
     return Rn(Vector(c.template head<N>()));
@@ -95,7 +115,7 @@ class Rn : public LieGroupTypes<N + 1, N> {
   /// exp(v) = [v; 1]. Throws ctopt::InvalidArgument naming v if it is not finite.
   static Rn exp(const Tangent& v) {
     if (!all_finite(v)) {
-      throw InvalidArgument("Rn::exp: tangent vector " + format_values(v) +
+      throw InvalidArgument(std::string(kName) + "::exp: tangent vector " + format_values(v) +
                             " has a non-finite coordinate");
     }
     return Rn(Vector(v));
@@ -163,10 +183,10 @@ using R1 = Rn<1>;
 using R2 = Rn<2>;
 using R3 = Rn<3>;
 
-/// Prints "Rn[x1, ..., xn, 1]" (the coefficients).
+/// Prints "R<N>[x1, ..., xn, 1]" (the coefficients), e.g. "R3[1, 2, 3, 1]".
 template <int N>
 std::ostream& operator<<(std::ostream& os, const Rn<N>& x) {
-  return os << "Rn" << format_values(x.coeffs());
+  return os << Rn<N>::kName << format_values(x.coeffs());
 }
 
 }  // namespace ctopt
