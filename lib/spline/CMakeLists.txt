@@ -9,4 +9,4 @@ ctopt_add_module(NAME spline
     src/lie_spline_s3_o14_16.cc
   DEPS ctopt::lie Boost::headers)
 # Fitting, quaternion association and the spline file format (helper "fit").
-target_sources(ctopt_spline PRIVATE src/association.cc src/spline_file.cc)
+target_sources(ctopt_spline PRIVATE src/association.cc src/spline_file.cc src/fit.cc)

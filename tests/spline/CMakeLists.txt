@@ -5,3 +5,4 @@ ctopt_add_test(spline_association_test SOURCES association_test.cc DEPS ctopt::s
 ctopt_add_test(spline_file_test SOURCES spline_file_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_property_s3_o2_7_test SOURCES lie_spline_property_s3_o2_7_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_property_s3_o8_13_test SOURCES lie_spline_property_s3_o8_13_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_fit_test SOURCES fit_test.cc DEPS ctopt::spline)
