@@ -2,3 +2,28 @@
 ctopt_add_test(expr_nodes_test SOURCES nodes_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_residual_test SOURCES residual_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_spline_test SOURCES spline_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_integral_test SOURCES integral_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_shared_test SOURCES shared_test.cc DEPS ctopt::expr)
+
+# Compile-fail tests: each snippet must be rejected by the compiler with the named static_assert
+# message (the control case ok.cc must compile with the same command line).
+get_target_property(_expr_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(_expr_cf_flags -std=c++20 -fsyntax-only)
+foreach(_dir ${PROJECT_SOURCE_DIR}/lib/core/include ${PROJECT_SOURCE_DIR}/lib/lie/include
+        ${PROJECT_SOURCE_DIR}/lib/spline/include ${PROJECT_SOURCE_DIR}/lib/solver/include
+        ${PROJECT_SOURCE_DIR}/lib/expr/include ${_expr_eigen_inc} ${Boost_INCLUDE_DIRS})
+  list(APPEND _expr_cf_flags -I${_dir})
+endforeach()
+add_test(NAME expr_compile_ok COMMAND ${CMAKE_CXX_COMPILER} ${_expr_cf_flags}
+         ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/ok.cc)
+function(expr_compile_fail name regex)
+  add_test(NAME expr_compile_fail_${name} COMMAND ${CMAKE_CXX_COMPILER} ${_expr_cf_flags}
+           ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cc)
+  set_tests_properties(expr_compile_fail_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+expr_compile_fail(sum_dimension "static assertion failed: ctopt::expr: operands of \\+ must have the same dimensions")
+expr_compile_fail(matrix_vector_dimension "static assertion failed: ctopt::expr: matrix \\* vector needs matrix columns == vector rows")
+expr_compile_fail(cross_dimension "static assertion failed: ctopt::expr: cross\\(a, b\\) needs two 3-vectors")
+expr_compile_fail(rotate_dimension "static assertion failed: ctopt::expr: rotate\\(q, x\\) needs a 3-vector x")
+expr_compile_fail(group_plus "static assertion failed: ctopt::expr: operator\\+ is not defined for group elements")
+expr_compile_fail(vector_times_vector "static assertion failed: ctopt::expr: vector \\* vector is ambiguous")

@@ -69,8 +69,8 @@ void check_against_lie_spline(std::uint32_t seed) {
     const int s = e.first_vertex;
     // Values.
     EXPECT_LT((evaluate(q.value(t)).coeffs() - e.value.coeffs()).norm(), 1e-13);
-    EXPECT_LT((evaluate(q.derivative<1>(t)) - e.derivatives[1]).norm(), 1e-12);
-    EXPECT_LT((evaluate(q.derivative<2>(t)) - e.derivatives[2]).norm(), 1e-11);
+    EXPECT_LT((evaluate(q.template derivative<1>(t)) - e.derivatives[1]).norm(), 1e-12);
+    EXPECT_LT((evaluate(q.template derivative<2>(t)) - e.derivatives[2]).norm(), 1e-11);
     EXPECT_LT((evaluate(q.angular_velocity_body(t)) - ref.angular_velocity_body(t)).norm(), 1e-12);
     EXPECT_LT((evaluate(q.angular_velocity_inertial(t)) - ref.angular_velocity_inertial(t)).norm(), 1e-12);
     EXPECT_LT((evaluate(q.angular_acceleration_body(t)) - ref.angular_acceleration_body(t)).norm(), 1e-11);
@@ -83,8 +83,8 @@ void check_against_lie_spline(std::uint32_t seed) {
     const auto lwb = linearize(q.angular_velocity_body(t));
     const auto lwa = linearize(q.angular_velocity_inertial(t));
     const auto lab = linearize(q.angular_acceleration_body(t));
-    const auto ld1 = linearize(q.derivative<1>(t));
-    const auto ld2 = linearize(q.derivative<2>(t));
+    const auto ld1 = linearize(q.template derivative<1>(t));
+    const auto ld2 = linearize(q.template derivative<2>(t));
     ASSERT_EQ(lv.variables.size(), static_cast<std::size_t>(O));
     for (int j = 0; j < O; ++j) {
       const double* v = data.data() + 4 * (s + j);

@@ -8,7 +8,8 @@
 //   exp<G>(φ)               J = S(φ) (Eq. 21/39, left-chart sign);
 //   rotate(q, x) = Rot_q(x) (Eq. 31) J_x = C(q), J_q = −2 (C x)^× for S3 (rotation angle = 2|φ|);
 //   rotation_matrix(q)      C(q) (Eq. 32) as a 3 × 3 matrix expression, d vec(C) column j = −2 (C e_j)^× δ.
-// rotate and rotation_matrix are defined for groups with a RotationTraits specialization (S3 here).
+// rotate and rotation_matrix are defined for groups with a RotationTraits specialization (S3, and
+// SO3 with J_q = −(C x)^× since its tangent coordinates are the rotation vector).
 #pragma once
 
 #include <ostream>
@@ -18,6 +19,7 @@
 #include "ctopt/expr/node.hpp"
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/lie/skew.hpp"
+#include "ctopt/lie/so3.hpp"
 
 namespace ctopt::expr {
 
@@ -37,6 +39,16 @@ struct RotationTraits<S3> {
   static Eigen::Matrix3d matrix(const S3& q) { return q.rotation_matrix(); }
   /// ∂ Rot_{exp(δ) q}(x) / ∂δ at 0, given y = Rot_q(x): −2 y^×.
   static Eigen::Matrix3d J_act_g(const Eigen::Vector3d& y) { return -2.0 * skew(y); }
+};
+
+/// SO(3) acts on R³ by its matrix; its tangent coordinates are the rotation vector.
+template <>
+struct RotationTraits<SO3> {
+  static constexpr bool kSupported = true;
+  static Eigen::Vector3d act(const SO3& r, const Eigen::Vector3d& x) { return r.act(x); }
+  static Eigen::Matrix3d matrix(const SO3& r) { return r.rotation_matrix(); }
+  /// ∂ (exp(δ) R x) / ∂δ at 0, given y = R x: −y^×.
+  static Eigen::Matrix3d J_act_g(const Eigen::Vector3d& y) { return -skew(y); }
 };
 
 /// a · b, the group product (left chart: J_a = 1, J_b = C(a)).
@@ -168,7 +180,7 @@ class Exp : public NodeBase<A> {
 template <Expression Q, Expression X>
 class Rotate : public NodeBase<Q, X> {
   static_assert(is_group_v<Q> && RotationTraits<value_t<Q>>::kSupported,
-                "ctopt::expr: rotate(q, x) needs a rotation group element (S3) as first argument");
+                "ctopt::expr: rotate(q, x) needs a rotation group element (S3, SO3) as first argument");
   static_assert(is_vector_v<X> && rows_v<X> == 3, "ctopt::expr: rotate(q, x) needs a 3-vector x");
   using G = value_t<Q>;
   using Traits = RotationTraits<G>;
