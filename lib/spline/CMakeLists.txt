@@ -7,6 +7,12 @@ ctopt_add_module(NAME spline
     src/lie_spline_s3_o6_9.cc
     src/lie_spline_s3_o10_13.cc
     src/lie_spline_s3_o14_16.cc
+    src/lie_spline_so3_o2_9.cc
+    src/lie_spline_so3_o10_16.cc
+    src/lie_spline_se3_o2_9.cc
+    src/lie_spline_se3_o10_16.cc
+    src/lie_spline_r3_o2_9.cc
+    src/lie_spline_r3_o10_16.cc
   DEPS ctopt::lie Boost::headers)
 # Fitting, quaternion association and the spline file format (helper "fit").
 target_sources(ctopt_spline PRIVATE src/association.cc src/spline_file.cc src/fit.cc)

@@ -31,8 +31,9 @@
 // (S3: g_{k−1}⁻¹ g_k = −1) → ctopt::InvalidArgument naming the index.
 //
 // Instantiation: the member functions are defined in lie_spline_impl.hpp. ctopt instantiates
-// LieSpline<G, O> for O = 2 … 16 and the groups listed at the bottom of this header in its own
-// translation units (extern template); for another group include lie_spline_impl.hpp.
+// LieSpline<G, O> for O = 2 … 16 and G = S3, SO3, SE3, R3 (= Rn<3>) in its own translation units
+// (extern template declarations at the bottom of this header); for another group or order include
+// lie_spline_impl.hpp.
 #pragma once
 
 #include <concepts>
@@ -41,7 +42,10 @@
 #include <Eigen/Core>
 
 #include "ctopt/lie/lie_group.hpp"
+#include "ctopt/lie/rn.hpp"
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/lie/se3.hpp"
+#include "ctopt/lie/so3.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 #include "ctopt/spline/spline_evaluation.hpp"
 
@@ -137,6 +141,9 @@ class LieSpline {
   MACRO(G, 16)
 #define CTOPT_SPLINE_EXTERN_TEMPLATE(G, O) extern template class LieSpline<G, O>;
 CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, S3)
+CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, SO3)
+CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, SE3)
+CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, R3)
 #undef CTOPT_SPLINE_EXTERN_TEMPLATE
 
 }  // namespace ctopt
