@@ -72,7 +72,8 @@ inline std::vector<QuadraturePoint> quadrature_points(double t0, double t1, int 
 /// One residual block per quadrature node for J = ∫ fᵀ W f dt (see header). `factory(t)` returns
 /// the error expression f at time t; `sqrt_weight(t)` returns S(t) with W = Sᵀ S (m × m).
 template <class Factory, class SqrtWeight>
-  requires std::invocable<SqrtWeight&, double>
+  requires(std::invocable<SqrtWeight&, double> &&
+           !std::is_base_of_v<Eigen::EigenBase<std::remove_cvref_t<SqrtWeight>>, std::remove_cvref_t<SqrtWeight>>)
 std::vector<ResidualBlock> integral_residual_blocks(Factory&& factory, double t0, double t1, int n,
                                                     QuadratureRule rule, SqrtWeight&& sqrt_weight,
                                                     std::shared_ptr<const LossFunction> loss = nullptr) {
