@@ -5,3 +5,4 @@ ctopt_add_test(solver_rotation_averaging_test SOURCES rotation_averaging_test.cc
 ctopt_add_test(solver_robust_loss_test SOURCES robust_loss_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_determinism_test SOURCES determinism_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_covariance_test SOURCES covariance_test.cc DEPS ctopt::solver)
+ctopt_add_test(solver_allocation_test SOURCES allocation_test.cc DEPS ctopt::solver)

@@ -130,6 +130,8 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   double cost = eval.cost;
   summary.initial_cost = summary.final_cost = cost;
 
+  // Reserved up front so that recording iterations does not allocate inside the loop.
+  summary.iteration_log.reserve(static_cast<std::size_t>(std::min(options.max_iterations, 100000)) + 1);
   IterationSummary it0;
   it0.cost = cost;
   if (program.num_variables() == 0) {
