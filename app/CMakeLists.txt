@@ -1,5 +1,11 @@
 # The command-line program `ctopt`: one file per subcommand, dispatched from main.cc.
-add_executable(ctopt_cli main.cc demo_command.cc)
+# The subcommands live in a small internal library so that tests can call them directly
+# (tests/spline/eval_cli_test.cc); it is not installed.
+add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc)
+target_include_directories(ctopt_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ctopt_app_commands PUBLIC ctopt::ctopt)
+
+add_executable(ctopt_cli main.cc)
 set_target_properties(ctopt_cli PROPERTIES OUTPUT_NAME ctopt)
-target_link_libraries(ctopt_cli PRIVATE ctopt::ctopt)
+target_link_libraries(ctopt_cli PRIVATE ctopt_app_commands)
 install(TARGETS ctopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

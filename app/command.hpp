@@ -18,4 +18,8 @@ struct Command {
 /// `ctopt demo`: the main job of the quick start.
 int run_demo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// `ctopt eval`: evaluates a spline file at the times of a text file, CSV on `out`
+/// (see `ctopt eval --help`). Returns 0, 1 (bad input files or times) or 2 (usage error).
+int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 }  // namespace ctopt::app

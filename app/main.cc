@@ -11,6 +11,7 @@ namespace {
 
 const ctopt::app::Command kCommands[] = {
     {"demo", "run the quick-start demonstration (the README's main job)", ctopt::app::run_demo},
+    {"eval", "evaluate a spline file at given times, CSV output", ctopt::app::run_eval},
 };
 
 void print_help(std::ostream& out) {

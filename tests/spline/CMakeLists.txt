@@ -11,3 +11,6 @@ ctopt_add_test(spline_property_se3_test SOURCES lie_spline_property_se3_o2_13_te
 ctopt_add_test(spline_property_r3_test SOURCES lie_spline_property_r3_o2_13_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_lie_spline_test SOURCES lie_spline_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_order_dispatch_test SOURCES order_dispatch_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_eval_cli_test SOURCES eval_cli_test.cc DEPS ctopt_app_commands)
+target_compile_definitions(spline_eval_cli_test PRIVATE CTOPT_CLI_PATH="$<TARGET_FILE:ctopt_cli>")
+add_dependencies(spline_eval_cli_test ctopt_cli)

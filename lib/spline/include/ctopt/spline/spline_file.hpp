@@ -35,13 +35,25 @@
 // of the wrong length for the group, a non-finite coefficient, a non-unit quaternion (the index
 // and its norm) or a non-orthonormal rotation. save_spline_file and the conversions below throw
 // ctopt::InvalidArgument for a SplineFile that would not pass the same checks.
+//
+// Conversions (templates below, for G = S3, SO3, SE3 and Rn<N>; the file's group name is
+// G::kName): spline_from_file<G>(file) builds the AnySpline<G> (checking the group name; the
+// LieSpline constructor's checks apply, e.g. consecutive S3 vertices q_{k−1}⁻¹ q_k = −1 are
+// rejected), spline_file_from(spline) stores one. Coefficients are copied unchanged both ways,
+// so file → spline → file is the identity.
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
+#include "ctopt/lie/rn.hpp"
+#include "ctopt/spline/any_spline.hpp"
 
 namespace ctopt {
 
@@ -80,5 +92,75 @@ JsonValue spline_file_to_json(const SplineFile& file);
 /// Validates and writes the spline file (pretty-printed JSON, full double precision) to `path`;
 /// throws ctopt::InvalidArgument for an invalid file or if `path` cannot be written.
 void save_spline_file(const std::string& path, const SplineFile& file);
+
+namespace detail {
+template <class G>
+struct IsRn : std::false_type {};
+template <int N>
+struct IsRn<Rn<N>> : std::true_type {
+  static constexpr int kN = N;
+};
+}  // namespace detail
+
+/// The file coordinates of g: coeffs() for S3/SO3/SE3 (column-major matrices), x for Rn<N>.
+template <LieGroup G>
+std::vector<double> spline_file_coordinates(const G& g) {
+  const auto& c = g.coeffs();
+  const int n = detail::IsRn<G>::value ? G::kDof : G::kAmbientDim;  // Rn: drop the trailing 1
+  return std::vector<double>(c.data(), c.data() + n);
+}
+
+/// The group element with the given file coordinates (G::from_coeffs, or [x; 1] for Rn<N>);
+/// throws ctopt::InvalidArgument naming the problem (wrong length, not in G).
+template <LieGroup G>
+G group_from_spline_file_coordinates(const std::vector<double>& v) {
+  const int n = detail::IsRn<G>::value ? G::kDof : G::kAmbientDim;
+  if (static_cast<int>(v.size()) != n)
+    throw InvalidArgument("spline file: control vertex with " + std::to_string(v.size()) +
+                          " numbers, expected " + std::to_string(n) + " for group " +
+                          std::string(G::kName));
+  typename G::Ambient c;
+  if constexpr (detail::IsRn<G>::value) {
+    c.template head<G::kDof>() = Eigen::Map<const Eigen::Matrix<double, G::kDof, 1>>(v.data());
+    c(G::kDof) = 1.0;
+  } else {
+    c = Eigen::Map<const typename G::Ambient>(v.data());
+  }
+  return G::from_coeffs(c);
+}
+
+/// The AnySpline<G> stored in a (validated) spline file. Throws ctopt::InvalidArgument if the
+/// file's group is not G::kName or the vertices do not form a spline (see LieSpline).
+template <LieGroup G>
+AnySpline<G> spline_from_file(const SplineFile& file) {
+  validate_spline_file(file);
+  if (file.group != G::kName)
+    throw InvalidArgument("spline file: group \"" + file.group + "\", expected \"" +
+                          std::string(G::kName) + "\"");
+  std::vector<G> vertices;
+  vertices.reserve(file.control_vertices.size());
+  for (const auto& v : file.control_vertices)
+    vertices.push_back(group_from_spline_file_coordinates<G>(v));
+  return AnySpline<G>(KnotSequence(file.knots, file.order), std::move(vertices));
+}
+
+/// The spline file of an AnySpline<G> (group G::kName, all knots, coefficients copied).
+template <LieGroup G>
+SplineFile spline_file_from(const AnySpline<G>& spline) {
+  SplineFile file;
+  file.group = std::string(G::kName);
+  file.order = spline.order();
+  file.knots = spline.knots().knots();
+  file.control_vertices.reserve(spline.control_vertices().size());
+  for (const G& g : spline.control_vertices())
+    file.control_vertices.push_back(spline_file_coordinates(g));
+  return file;
+}
+
+/// The spline file of a typed LieSpline<G, Order>.
+template <LieGroup G, int Order>
+SplineFile spline_file_from(const LieSpline<G, Order>& spline) {
+  return spline_file_from(AnySpline<G>(spline));
+}
 
 }  // namespace ctopt
