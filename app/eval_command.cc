@@ -47,7 +47,7 @@ shortest decimal that reads back to the same double).
 spline file (JSON), for example
   {"group": "S3", "order": 4,
    "knots": [0, 1, 2, 3, 4, 5, 6, 7, 8, 9],
-   "control_vertices": [[0, 0, 0, 1], [0, 0, 0.0998, 0.995], ...]}
+   "control_vertices": [[0, 0, 0, 1], [0, 0, 0.0998334166468, 0.995004165278], ...]}
   group             "S3" (vertices [x, y, z, w], unit norm within 1e-8), "R3" (vertices [x, y, z]),
                     "SO3" (9 numbers, column-major rotation matrix), "SE3" (16 numbers,
                     column-major 4x4 transform)
