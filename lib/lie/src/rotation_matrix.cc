@@ -13,21 +13,22 @@
 namespace ctopt::detail {
 
 void check_rotation_matrix(const Eigen::Matrix3d& r, double tolerance, std::string_view who) {
-  const std::string prefix(who);
+  // Strings are built only on the error paths: from_coeffs is called per evaluation by users.
+  const auto prefix = [who] { return std::string(who); };
   if (!all_finite(r)) {
-    throw InvalidArgument(prefix + ": rotation matrix " + format_values(r) +
+    throw InvalidArgument(prefix() + ": rotation matrix " + format_values(r) +
                           " has a non-finite entry");
   }
   const double defect = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(defect <= tolerance)) {
-    throw InvalidArgument(prefix + ": matrix " + format_values(r) +
+    throw InvalidArgument(prefix() + ": matrix " + format_values(r) +
                           " is not orthogonal: max |R^T R - 1| = " + format_double(defect) +
                           ", expected at most " + format_double(tolerance) +
                           " (use project for the nearest rotation)");
   }
   const double det = r.determinant();
   if (!(det > 0.0)) {
-    throw InvalidArgument(prefix + ": matrix " + format_values(r) + " has determinant " +
+    throw InvalidArgument(prefix() + ": matrix " + format_values(r) + " has determinant " +
                           format_double(det) +
                           ", expected +1 (it is a reflection, not a rotation)");
   }
@@ -59,13 +60,13 @@ Eigen::Vector4d quaternion_from_rotation_matrix(const Eigen::Matrix3d& r) {
 }
 
 Eigen::Matrix3d nearest_rotation_matrix(const Eigen::Matrix3d& m, std::string_view who) {
-  const std::string prefix(who);
+  const auto prefix = [who] { return std::string(who); };
   if (!all_finite(m)) {
-    throw InvalidArgument(prefix + ": matrix " + format_values(m) + " has a non-finite entry");
+    throw InvalidArgument(prefix() + ": matrix " + format_values(m) + " has a non-finite entry");
   }
   const double norm = m.norm();
   if (!(norm > 1e-150)) {
-    throw InvalidArgument(prefix + ": matrix " + format_values(m) + " has norm " +
+    throw InvalidArgument(prefix() + ": matrix " + format_values(m) + " has norm " +
                           format_double(norm) + ", no nearest rotation to a zero matrix");
   }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m / norm, Eigen::ComputeFullU | Eigen::ComputeFullV);
