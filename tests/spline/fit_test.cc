@@ -250,6 +250,24 @@ double lie_acceleration_integral(const LieSpline<S3, O>& spline) {
   return sum * h / 3.0;
 }
 
+TEST(FitSpline, RuntimeOrderVersionEqualsTheTypedOne) {
+  const std::vector<double> t = sample_times(0.0, 20.0, 201);
+  const std::vector<S3> samples = noisy_samples(t, 0.1, 0.2 * kDeg, 8);
+  for (int order : {2, 3, 6, 11}) {
+    const KnotSequence knots = KnotSequence::uniform(0.0, 20.0, 2.0, order);
+    FitOptions options;
+    options.acceleration_penalty = 1e-2;
+    const AnySpline<S3> any = fit_any_spline<S3>(knots, t, samples, options);
+    EXPECT_EQ(any.order(), order);
+    dispatch_order(order, [&](auto o) {
+      const auto typed = fit_spline<S3, decltype(o)::value>(knots, t, samples, options);
+      for (int k = 0; k < typed.num_control_vertices(); ++k)
+        EXPECT_EQ(typed.control_vertex(k).coeffs(), any.control_vertices()[static_cast<std::size_t>(k)].coeffs());
+    });
+    EXPECT_LT(rotation_angle_between(any.value(10.0), truth_rotation(10.0, 0.1)) / kDeg, 0.2) << order;
+  }
+}
+
 TEST(FitSpline, LargerAccelerationPenaltyGivesASmootherFit) {
   const double rate = 0.1;
   const std::vector<double> t = sample_times(0.0, 30.0, 301);

@@ -46,6 +46,7 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/lie_group.hpp"
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/spline/any_spline.hpp"
 #include "ctopt/spline/association.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 #include "ctopt/spline/lie_spline.hpp"
@@ -124,6 +125,14 @@ LieSpline<G, Order> fit_spline(const KnotSequence& knots, std::span<const double
     throw InvalidArgument("fit_spline: knot sequence of order " + std::to_string(knots.order()) +
                           ", expected order " + std::to_string(Order));
   return LieSpline<G, Order>(knots, fit_control_vertices<G>(knots, times, samples, options));
+}
+
+/// Runtime-order version of fit_spline: the fitted spline of order knots.order() (2 … 16) as an
+/// AnySpline<G>. Throws like fit_spline.
+template <LieGroup G>
+AnySpline<G> fit_any_spline(const KnotSequence& knots, std::span<const double> times,
+                            std::span<const G> samples, const FitOptions& options = {}) {
+  return AnySpline<G>(knots, fit_control_vertices<G>(knots, times, samples, options));
 }
 
 }  // namespace ctopt
