@@ -183,7 +183,8 @@ TEST(SplineFile, ParseErrorsNamePositionFieldAndProblem) {
   expect_parse_error(text_with(kGroup, "1", kKnots, kCvs),
                      "s.json:2:11: order: order 1 is not supported, expected an integer in 2 ... 16");
   expect_parse_error(text_with(kGroup, "17", kKnots, kCvs), "order 17 is not supported");
-  expect_parse_error(text_with(kGroup, "1e20", kKnots, kCvs), "order 1e+20 is not an integer");
+  expect_parse_error(text_with(kGroup, "1e20", kKnots, kCvs),
+                     "s.json:2:11: order: order 1e+20 is not supported, expected an integer in 2");
   expect_parse_error(text_with(kGroup, kOrder, "[0, 1, 2]", kCvs),
                      "s.json:3:11: knots: has 3 knots, expected at least 2 * order = 4");
   expect_parse_error(text_with(kGroup, kOrder, "[0, 1, 0.5, 3]", kCvs),

@@ -217,8 +217,11 @@ SplineFile parse_spline_json(std::string_view text, std::string_view source_name
                 .as_string();
   const JsonValue& order = required("order", "the B-spline order, an integer 2 ... 16");
   const double o = r.number(order, "order", "the B-spline order, an integer 2 ... 16");
-  if (!(o == std::floor(o)) || std::abs(o) > 1e9)
+  if (!(o == std::floor(o)))
     r.fail(order, "order " + format_double(o) + " is not an integer, expected an integer in 2 ... 16");
+  if (std::abs(o) > 1e9)
+    r.fail(order, "order: order " + format_double(o) +
+                      " is not supported, expected an integer in 2 ... 16");
   f.order = static_cast<int>(o);
   f.knots = r.numbers(required("knots", "the list of all knots"), "knots", "the list of all knots");
   const JsonValue& cvs = required("control_vertices", "the list of control vertices");
