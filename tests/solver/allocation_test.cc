@@ -1,5 +1,6 @@
-// No heap allocation per iteration after the first (CHOLMOD backend): global operator new is
-// counted, and the count must not change between the callbacks of iterations 2 … K.
+// No heap allocation per iteration after the first (CHOLMOD backend): global operator new and
+// SuiteSparse's malloc/calloc/realloc hooks are counted, and the count must not change between
+// the callbacks of iterations 2 … K.
 #include <atomic>
 #include <cstdlib>
 #include <memory>
@@ -22,6 +23,33 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+#ifdef CTOPT_TEST_CHOLMOD_MALLOC
+#include <SuiteSparse_config.h>
+namespace {
+void* counting_malloc(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n);
+}
+void* counting_calloc(std::size_t n, std::size_t s) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::calloc(n, s);
+}
+void* counting_realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::realloc(p, n);
+}
+void install_cholmod_hooks() {
+  SuiteSparse_config.malloc_func = counting_malloc;
+  SuiteSparse_config.calloc_func = counting_calloc;
+  SuiteSparse_config.realloc_func = counting_realloc;
+}
+}  // namespace
+#else
+namespace {
+void install_cholmod_hooks() {}
+}  // namespace
+#endif
 
 namespace ctopt {
 namespace {
@@ -54,6 +82,7 @@ TEST(Allocation, NoAllocationPerIterationAfterTheFirst) {
 
   for (const LinearSolverType type : {LinearSolverType::kCholmod}) {
     if (!cholmod_available()) GTEST_SKIP() << "the no-allocation guarantee is for the CHOLMOD backend";
+    install_cholmod_hooks();
     std::vector<long long> counts;
     counts.reserve(64);
     SolverOptions o;

@@ -18,6 +18,12 @@ class CholmodSolver final : public LinearSolver {
     cholmod_start(&common_);
     common_.print = 0;           // report failures through our own messages
     common_.supernodal = CHOLMOD_AUTO;
+    // The matrix arrives already in a fill-reducing block order (detail::Program), so CHOLMOD
+    // factorizes it as given: with the natural ordering a simplicial factorization of the upper
+    // triangle needs no permuted copy (no allocation per factorization).
+    common_.nmethods = 1;
+    common_.method[0].ordering = CHOLMOD_NATURAL;
+    common_.postorder = 0;
     common_.quick_return_if_not_posdef = 1;
   }
   ~CholmodSolver() override {
@@ -82,6 +88,10 @@ class CholmodSolver final : public LinearSolver {
   }
 
   void solve(const double* b, double* x) override {
+    if (!factor_->is_super && !factor_->is_ll && factor_->ordering == CHOLMOD_NATURAL) {
+      solve_simplicial_ldl(b, x);
+      return;
+    }
     cholmod_dense rhs{};
     rhs.nrow = a_.nrow;
     rhs.ncol = 1;
@@ -98,6 +108,27 @@ class CholmodSolver final : public LinearSolver {
   }
 
  private:
+  /// x = (L D Lᵀ)⁻¹ b for a simplicial LDL' factor in the natural ordering (cholmod_solve2 allocates
+  /// a workspace header on every call in this SuiteSparse version; this loop allocates nothing).
+  void solve_simplicial_ldl(const double* b, double* x) const {
+    const std::size_t n = factor_->n;
+    const int* lp = static_cast<const int*>(factor_->p);
+    const int* li = static_cast<const int*>(factor_->i);
+    const int* lnz = static_cast<const int*>(factor_->nz);
+    const double* lx = static_cast<const double*>(factor_->x);
+    std::memcpy(x, b, sizeof(double) * n);
+    for (std::size_t j = 0; j < n; ++j) {  // L y = b (unit lower triangular, column oriented)
+      const double xj = x[j];
+      for (int q = lp[j] + 1; q < lp[j] + lnz[j]; ++q) x[li[q]] -= lx[q] * xj;
+    }
+    for (std::size_t j = 0; j < n; ++j) x[j] /= lx[lp[j]];  // D z = y
+    for (std::size_t j = n; j-- > 0;) {  // Lᵀ x = z
+      double xj = x[j];
+      for (int q = lp[j] + 1; q < lp[j] + lnz[j]; ++q) xj -= lx[q] * x[li[q]];
+      x[j] = xj;
+    }
+  }
+
   void set_view(const SymmetricCscMatrix& m) {
     a_ = cholmod_sparse{};
     a_.nrow = static_cast<std::size_t>(m.n);

@@ -1,4 +1,5 @@
-// Eigen SimplicialLDLT backend (AMD ordering), always available.
+// Eigen SimplicialLDLT backend (natural ordering: the matrix arrives in a fill-reducing block
+// order from detail::Program), always available.
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -60,7 +61,7 @@ class EigenLdltSolver final : public LinearSolver {
 
  private:
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> a_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper, Eigen::AMDOrdering<int>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
   Eigen::VectorXd x_;
 };
 

@@ -5,6 +5,8 @@
 #include <cstring>
 
 #include <Eigen/Core>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
 
 #include "ctopt/core/format.hpp"
 #include "ctopt/solver/robust_correction.hpp"
@@ -22,21 +24,62 @@ bool finite_range(const double* p, std::int64_t n) {
   return true;
 }
 
+/// AMD ordering of the variable blocks (deterministic); returns the old variable index of each
+/// new position.
+std::vector<int> fill_reducing_block_order(const Problem& problem, const std::vector<int>& var_of_param, int nv) {
+  std::vector<int> order(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) order[static_cast<std::size_t>(v)] = v;
+  if (nv <= 2) return order;
+  std::vector<Eigen::Triplet<double, int>> entries;
+  std::vector<int> vars;
+  for (int r = 0; r < problem.num_residual_blocks(); ++r) {
+    vars.clear();
+    for (const ParameterBlockId b : problem.residual_block_parameters(ResidualBlockId{r})) {
+      const int v = var_of_param[static_cast<std::size_t>(b.index)];
+      if (v >= 0) vars.push_back(v);
+    }
+    for (const int a : vars) {
+      for (const int c : vars) entries.emplace_back(a, c, 1.0);
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nv, nv);
+  pattern.setFromTriplets(entries.begin(), entries.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::AMDOrdering<int> amd;
+  amd(pattern, perm);
+  // Eigen's orderings return P⁻¹ (SimplicialCholesky factorizes A(P⁻¹, P⁻¹)): perm.indices()(k) is
+  // the old index of the variable placed at position k.
+  for (int k = 0; k < nv; ++k) order[static_cast<std::size_t>(k)] = perm.indices()(k);
+  return order;
+}
+
 }  // namespace
 
 Program::Program(const Problem& problem) : problem_(&problem) {
   const int np = problem.num_parameter_blocks();
   var_of_param_.assign(static_cast<std::size_t>(np), -1);
-  var_tangent_offset_.push_back(0);
-  var_ambient_offset_.push_back(0);
+  // 1. The variable blocks, first in parameter order.
+  std::vector<int> candidates;
   for (int p = 0; p < np; ++p) {
     const ParameterBlockId id{p};
     if (problem.is_parameter_block_constant(id) || problem.parameter_block_num_residuals(id) == 0) continue;
-    var_of_param_[static_cast<std::size_t>(p)] = static_cast<int>(param_of_var_.size());
+    var_of_param_[static_cast<std::size_t>(p)] = static_cast<int>(candidates.size());
+    candidates.push_back(p);
+  }
+  // 2. Fill-reducing order of the variable blocks: AMD on the block graph (blocks adjacent if a
+  //    residual touches both). H is laid out in this order, so the linear solver can use the
+  //    natural ordering and factorize the assembled arrays in place without a permuted copy.
+  const std::vector<int> order = fill_reducing_block_order(problem, var_of_param_, static_cast<int>(candidates.size()));
+  var_tangent_offset_.push_back(0);
+  var_ambient_offset_.push_back(0);
+  for (const int old_var : order) {
+    const int p = candidates[static_cast<std::size_t>(old_var)];
+    const ParameterBlockId id{p};
     param_of_var_.push_back(p);
     var_tangent_offset_.push_back(var_tangent_offset_.back() + problem.parameter_block_tangent_size(id));
     var_ambient_offset_.push_back(var_ambient_offset_.back() + problem.parameter_block_ambient_size(id));
   }
+  for (std::size_t v = 0; v < param_of_var_.size(); ++v) var_of_param_[static_cast<std::size_t>(param_of_var_[v])] = static_cast<int>(v);
   num_tangent_ = var_tangent_offset_.back();
 
   const int nr = problem.num_residual_blocks();

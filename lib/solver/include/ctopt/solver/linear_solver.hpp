@@ -8,11 +8,17 @@
 // solve() any number of times after a successful factorize().
 //
 // Backends:
+// Ordering: both backends factorize the matrix in the order given (natural ordering). The solver
+// lays H out in a fill-reducing order of the variable BLOCKS (AMD on the block graph, computed
+// once per solve), so no backend needs a permuted copy of H per factorization.
+//
+// Backends:
 //  * kCholmod (default when built with CTOPT_WITH_CHOLMOD): SuiteSparse CHOLMOD, supernodal or
-//    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs).
-//  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT with AMD ordering (MPL2), always available;
-//    used as a cross-check and for builds without CHOLMOD. It allocates temporaries internally in
-//    each factorize() (Eigen does); the CHOLMOD path does not after the first factorization.
+//    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs). The simplicial
+//    factorization reads the upper triangle in place and allocates nothing after the first call;
+//    the supernodal one (chosen by CHOLMOD for dense fill) makes one transposed copy per call.
+//  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT (MPL2), always available; used as a cross-check
+//    and for builds without CHOLMOD. Eigen may allocate temporaries inside factorize().
 #pragma once
 
 #include <memory>
