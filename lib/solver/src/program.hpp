@@ -1,7 +1,8 @@
 // Internal: the fixed layout of one solve and the parallel residual evaluator.
 //
 // Program is built once from a Problem. Variable blocks (not constant, touched by a residual)
-// are numbered 0 … num_variables − 1 in parameter-block order and get contiguous tangent
+// are numbered 0 … num_variables − 1 in a fill-reducing order (AMD on the block graph, so the
+// linear solver can factorize H as laid out) and get contiguous tangent
 // offsets (the columns of J and of H) and ambient offsets (the backup copy used to restore a
 // rejected step). Each residual block gets its own slice of an EvaluationBuffer: m residual
 // values and one row-major m × t Jacobian block per VARIABLE block it touches (constant blocks get

@@ -2,7 +2,7 @@
 //
 // One solve:
 //  1. Structure (once per solve): the variable blocks (not constant, touched by some residual)
-//     get dense tangent offsets; per-residual storage for the weighted residual and its Jacobian
+//     are put in a fill-reducing order (AMD on the block graph) and get dense tangent offsets; per-residual storage for the weighted residual and its Jacobian
 //     blocks is allocated; the block pattern of H = Σ J̃ᵀ J̃ and the map from every (residual,
 //     block pair) to its place in the CSC arrays are computed; the linear solver's symbolic
 //     analysis (cholmod_analyze) runs once.
