@@ -142,6 +142,19 @@ void check_jacobians(unsigned seed) {
       });
       EXPECT_TRUE(jacobians_near(e.J_derivative[k], fd, 1e-6)) << "J_derivative k=" << k << " t=" << t;
     }
+    // Left equivariance (Section III.E): moving every vertex by the same exp(δ) on the left moves
+    // the value by exp(δ) and d^k g/dt^k by hat(δ) d^k g, so the blocks sum to 1 and (d^k g)^R V.
+    typename G::TangentMatrix sum = G::TangentMatrix::Zero();
+    for (int j = 0; j < O; ++j) sum += e.J_value_phi.blocks[j];
+    EXPECT_TRUE(near_rel(sum, G::TangentMatrix::Identity(), 1e-12));
+    for (int k = 0; k <= 2; ++k) {
+      Eigen::Matrix<double, G::kAmbientDim, G::kDof> ambient_sum;
+      ambient_sum.setZero();
+      for (int j = 0; j < O; ++j) ambient_sum += e.J_derivative[k].blocks[j];
+      const Eigen::Matrix<double, G::kAmbientDim, G::kDof> expected =
+          G::right_matrix(e.derivatives[k]) * G::V();
+      EXPECT_TRUE(near_rel(ambient_sum, expected, 1e-10)) << "k=" << k;
+    }
     // Convenience functions agree with evaluate().
     EXPECT_TRUE(jacobians_near(spline.J_value_phi(t), e.J_value_phi, 1e-15));
     EXPECT_TRUE(jacobians_near(spline.J_value_ambient_phi(t), e.J_derivative[0], 1e-15));
