@@ -7,8 +7,9 @@
 // Both versions implement ctopt::ResidualFunction and are called through the same virtual
 // interface with the same parameter pointers; both use the allocation-free spline kernel of
 // ctopt/expr/spline_kernel.hpp (the hand-fused one calls it directly and chains the Jacobians by
-// hand). BM_*Ratio times both in interleaved batches and reports ratio = t_expression / t_hand.
-#include <chrono>
+// hand). BM_*Ratio times both in interleaved batches (thread CPU time) and reports
+// ratio = t_expression / t_hand.
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -172,7 +173,15 @@ void BM_Residual(benchmark::State& state) {
   for (auto _ : state) buf.run(*f);
 }
 
-/// Times expression and hand-fused versions in interleaved batches; counter "ratio" = expr / hand.
+/// CPU time of this thread (robust against other processes on a loaded machine).
+double thread_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Times expression and hand-fused versions in interleaved batches (thread CPU time); counter
+/// "ratio" = expression / hand.
 template <int O, bool kGyro>
 void BM_Ratio(benchmark::State& state) {
   Setup<O> s;
@@ -181,17 +190,16 @@ void BM_Ratio(benchmark::State& state) {
       kGyro ? std::shared_ptr<const ResidualFunction>(std::make_shared<HandGyro<O>>(s))
             : std::shared_ptr<const ResidualFunction>(std::make_shared<HandBearing<O>>(s));
   Buffers<O> be(s, kGyro), bh(s, kGyro);
-  using Clock = std::chrono::steady_clock;
   double te = 0.0, th = 0.0;
   constexpr int kBatch = 2000;
   for (auto _ : state) {
-    auto t0 = Clock::now();
+    const double t0 = thread_seconds();
     for (int i = 0; i < kBatch; ++i) be.run(*fe);
-    auto t1 = Clock::now();
+    const double t1 = thread_seconds();
     for (int i = 0; i < kBatch; ++i) bh.run(*fh);
-    auto t2 = Clock::now();
-    te += std::chrono::duration<double>(t1 - t0).count();
-    th += std::chrono::duration<double>(t2 - t1).count();
+    const double t2 = thread_seconds();
+    te += t1 - t0;
+    th += t2 - t1;
   }
   state.counters["ratio"] = te / th;
   state.counters["expr_ns"] = 1e9 * te / (static_cast<double>(state.iterations()) * kBatch);

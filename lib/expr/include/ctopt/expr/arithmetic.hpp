@@ -166,17 +166,24 @@ class MatrixVectorProduct : public NodeBase<M, X> {
  public:
   using Value = Mat<kR, 1>;
   static constexpr int kTangentDim = kR;
+  static constexpr bool kConstantMatrix = requires { M::kIsConstantLeaf; };
+  struct Empty {};
   struct Cache {
     typename M::Cache m;
     typename X::Cache x;
-    Mat<kR, kC> m_value;
-    Mat<kC, 1> x_value;
+    [[no_unique_address]] std::conditional_t<kConstantMatrix, Empty, Mat<kR, kC>> m_value;
+    [[no_unique_address]] std::conditional_t<M::kDependsOnVariables, Mat<kC, 1>, Empty> x_value;
   };
   MatrixVectorProduct(M m, X x) : NodeBase<M, X>(std::move(m), std::move(x)) {}
   Value forward(const EvalContext& ctx, Cache& c) const {
-    c.m_value = this->template child<0>().forward(ctx, c.m);
-    c.x_value = this->template child<1>().forward(ctx, c.x);
-    return c.m_value * c.x_value;
+    const Mat<kC, 1> x = this->template child<1>().forward(ctx, c.x);
+    if constexpr (M::kDependsOnVariables) c.x_value = x;
+    if constexpr (kConstantMatrix) {
+      return this->template child<0>().value() * x;
+    } else {
+      c.m_value = this->template child<0>().forward(ctx, c.m);
+      return c.m_value * x;
+    }
   }
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
@@ -185,7 +192,11 @@ class MatrixVectorProduct : public NodeBase<M, X> {
       for (int j = 0; j < kC; ++j) am.template middleCols<kR>(j * kR) = c.x_value(j) * adj;
       propagate<R>(this->template child<0>(), c.m, am, sink);
     }
-    propagate<R>(this->template child<1>(), c.x, adj * c.m_value, sink);
+    if constexpr (kConstantMatrix) {
+      propagate<R>(this->template child<1>(), c.x, adj * this->template child<0>().value(), sink);
+    } else {
+      propagate<R>(this->template child<1>(), c.x, adj * c.m_value, sink);
+    }
   }
   void print(std::ostream& os) const {
     this->template child<0>().print(os);

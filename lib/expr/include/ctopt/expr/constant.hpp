@@ -69,6 +69,7 @@ class Constant : public ConstantLeafBase {
  public:
   using Value = V;
   static constexpr int kTangentDim = ValueTraits<V>::kTangentDim;
+  static constexpr bool kIsConstantLeaf = true;  ///< parents may read value() instead of caching it
   struct Cache {};
 
   /// A constant with an optional name (printed instead of the value when given).

@@ -12,6 +12,7 @@
 //   evaluate_root(...)  the allocation-free core used by the solver adapter.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -65,22 +66,34 @@ value_t<E> forward_root(const E& e, const EvalContext& ctx, typename E::Cache& c
   return e.forward(ctx, cache);
 }
 
-/// Backward pass from the root with the identity adjoint (D × D, D = the root's tangent dimension);
-/// the caller zeroes the requested blocks of `sink` first.
+/// Backward pass from the root with the identity adjoint (D × D, D = the root's tangent dimension)
+/// into the requested blocks (jacobians[i], i < num_variables, each D × tangent_size(i)); blocks
+/// that receive no contribution are zeroed.
 template <Expression E>
-void backward_root(const E& e, const typename E::Cache& cache, const JacobianSink& sink) {
+void backward_root(const E& e, const typename E::Cache& cache, double* const* jacobians,
+                   const std::vector<VariableSlot>& variables) {
   constexpr int D = E::kTangentDim;
+  const std::size_t n = variables.size();
+  for (std::size_t i = 64; i < n; ++i) {
+    if (jacobians[i] != nullptr) std::fill_n(jacobians[i], D * variables[i].tangent_size, 0.0);
+  }
+  JacobianSink sink{jacobians};
   if constexpr (E::kDependsOnVariables) {
     const Adjoint<D, D> identity = Adjoint<D, D>::Identity();
     e.template backward<D>(cache, identity, sink);
+  }
+  for (std::size_t i = 0; i < n && i < 64; ++i) {
+    if (jacobians[i] != nullptr && (sink.written & (std::uint64_t{1} << i)) == 0) {
+      std::fill_n(jacobians[i], D * variables[i].tangent_size, 0.0);
+    }
   }
 }
 
 /// The value of `e`, reading the variables' own memory.
 template <Expression E>
 value_t<E> evaluate(const E& e) {
-  typename E::Cache cache{};
-  return forward_root(e, EvalContext{}, cache);
+  typename E::Cache cache;
+  return forward_root(e, EvalContext(), cache);
 }
 
 /// Value and Jacobian blocks of an expression (see header).
@@ -104,9 +117,9 @@ Linearization<std::remove_cvref_t<E>> linearize(const E& e) {
     storage[i].assign(static_cast<std::size_t>(D * vars[i].tangent_size), 0.0);
     blocks[i] = storage[i].data();
   }
-  typename T::Cache cache{};
-  value_t<T> value = forward_root(copy, EvalContext{}, cache);
-  backward_root(copy, cache, JacobianSink{blocks.data()});
+  typename T::Cache cache;
+  value_t<T> value = forward_root(copy, EvalContext(), cache);
+  backward_root(copy, cache, blocks.data(), vars);
   std::vector<Eigen::MatrixXd> jac(vars.size());
   for (std::size_t i = 0; i < vars.size(); ++i) {
     jac[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(

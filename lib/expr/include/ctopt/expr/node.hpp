@@ -30,6 +30,7 @@
 #pragma once
 
 #include <concepts>
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -131,6 +132,11 @@ struct VariableSlot {
 /// leaf reads its own bound memory; the solver adapter passes the solver's parameter pointers, which
 /// may differ from the bound memory (trial points).
 struct EvalContext {
+  /// A context reading `parameters` (nullptr: the variables' own memory). The shared-node registry
+  /// is deliberately left uninitialized (only num_shared entries are ever read).
+  explicit EvalContext(const double* const* params = nullptr, bool jacobians_wanted = true)
+      : parameters(params), want_jacobians(jacobians_wanted) {}
+
   const double* const* parameters = nullptr;
   /// False when only the value is wanted: leaves with costly Jacobians (splines) may skip them.
   bool want_jacobians = true;
@@ -140,10 +146,10 @@ struct EvalContext {
   /// Lives in the evaluating thread's context, so evaluation stays thread-safe.
   static constexpr int kMaxShared = 16;
   struct SharedEntry {
-    const void* id = nullptr;
-    void* cache = nullptr;
+    const void* id;
+    void* cache;
   };
-  mutable SharedEntry shared[kMaxShared] = {};
+  mutable SharedEntry shared[kMaxShared];
   mutable int num_shared = 0;
 
   /// The ambient coordinates to use for a variable.
@@ -156,12 +162,25 @@ struct EvalContext {
 /// residual_dim × tangent_size matrix (nullptr = not requested). The root zeroes the blocks first.
 struct JacobianSink {
   double* const* jacobians = nullptr;
+  /// Slots below 64 that already received a contribution in this backward pass: the first
+  /// contribution is assigned, later ones are added, so blocks need no zeroing beforehand
+  /// (the root zeroes the blocks that received nothing, and blocks of slots ≥ 64 up front).
+  mutable std::uint64_t written = 0;
 
   /// Adds an R × D adjoint into the block of `v` (no-op if unbound or not requested).
   template <int R, int D, class Derived>
   void add(const VariableSlot& v, const Eigen::MatrixBase<Derived>& adjoint) const {
     if (jacobians == nullptr || v.slot < 0 || jacobians[v.slot] == nullptr) return;
-    Eigen::Map<RowMajorMat<R, D>>(jacobians[v.slot]) += adjoint;
+    Eigen::Map<RowMajorMat<R, D>> block(jacobians[v.slot]);
+    if (v.slot < 64) {
+      const std::uint64_t bit = std::uint64_t{1} << v.slot;
+      if ((written & bit) == 0) {
+        written |= bit;
+        block = adjoint;
+        return;
+      }
+    }
+    block += adjoint;
   }
 };
 

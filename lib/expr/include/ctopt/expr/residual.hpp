@@ -78,8 +78,8 @@ class ExpressionResidual final : public ResidualFunction {
 
   bool evaluate(const double* const* parameters, double* residual, double* const* jacobians) const override {
     try {
-      EvalContext ctx{parameters, jacobians != nullptr};
-      typename E::Cache cache{};
+      EvalContext ctx(parameters, jacobians != nullptr);
+      typename E::Cache cache;  // default-initialized: no zeroing of the (possibly large) cache
       const value_t<E> v = forward_root(expr_, ctx, cache);
       if constexpr (is_scalar_v<E>) {
         residual[0] = v;
@@ -87,14 +87,7 @@ class ExpressionResidual final : public ResidualFunction {
         Eigen::Map<Mat<kDim, 1>> out(residual);
         out = v;
       }
-      if (jacobians != nullptr) {
-        for (std::size_t i = 0; i < variables_.size(); ++i) {
-          if (jacobians[i] != nullptr) {
-            Eigen::Map<Eigen::VectorXd>(jacobians[i], kDim * variables_[i].tangent_size).setZero();
-          }
-        }
-        backward_root(expr_, cache, JacobianSink{jacobians});
-      }
+      if (jacobians != nullptr) backward_root(expr_, cache, jacobians, variables_);
       return true;
     } catch (const InvalidArgument&) {
       return false;
