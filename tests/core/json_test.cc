@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "ctopt/core/error.hpp"
 
@@ -208,7 +209,8 @@ TEST(Json, AcceptsMaximumDepth) {
 }
 
 TEST(Json, FilesRoundTripAndMissingFilesAreNamed) {
-  const std::string path = ::testing::TempDir() + "ctopt_json_test.json";
+  const std::string path =
+      ::testing::TempDir() + "ctopt_json_test_" + std::to_string(getpid()) + ".json";
   const JsonValue v(JsonValue::Object{{"x", JsonValue::number_array({1.0 / 3.0, -2.0})}});
   save_json_file(path, v);
   EXPECT_EQ(load_json_file(path), v);

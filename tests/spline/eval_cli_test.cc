@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,10 @@ Result eval(const std::vector<std::string>& args) {
   return r;
 }
 
-std::string temp_path(const std::string& name) { return ::testing::TempDir() + "ctopt_eval_" + name; }
+// Per-process names: several builds' test runs may share the temporary directory.
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "ctopt_eval_" + std::to_string(getpid()) + "_" + name;
+}
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/s3.hpp"
@@ -86,7 +87,8 @@ TEST(SplineFile, TextRoundTripIsBitExact) {
 
 TEST(SplineFile, SaveLoadRoundTripAndFormat) {
   const SplineFile f = s3_file();
-  const std::string path = ::testing::TempDir() + "ctopt_spline_file_test.json";
+  const std::string path =
+      ::testing::TempDir() + "ctopt_spline_file_test_" + std::to_string(getpid()) + ".json";
   save_spline_file(path, f);
   EXPECT_EQ(load_spline_file(path), f);
   const std::string text = read_text_file(path);
