@@ -1,6 +1,11 @@
 // No heap allocation per iteration after the first (CHOLMOD backend): global operator new and
 // SuiteSparse's malloc/calloc/realloc hooks are counted, and the count must not change between
 // the callbacks of iterations 2 … K.
+// The replacement operator new/delete below are a matching malloc/free pair; g++ 12 cannot see
+// that through inlining and warns (-Wmismatched-new-delete) in optimized builds.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 #include <atomic>
 #include <cstdlib>
 #include <memory>
