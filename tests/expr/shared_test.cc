@@ -1,5 +1,5 @@
 // share(): evaluated once per evaluation, adjoints of all uses summed, nested sharing, thread-safe
-// concurrent evaluation of one residual function, binding conflicts; SO3 rotation nodes.
+// concurrent evaluation of one residual function, binding conflicts; SO3 and SE3 group nodes.
 #include <random>
 #include <thread>
 
@@ -7,6 +7,7 @@
 
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/residual.hpp"
+#include "ctopt/lie/se3.hpp"
 #include "ctopt/lie/so3.hpp"
 #include "expr_test_util.hpp"
 
@@ -129,6 +130,19 @@ TEST(ExprGroupSO3, RotateAndComposeMatchFiniteDifferences) {
     expect_jacobians_match_fd(rotate(a * b, vector_variable(x, "x")));
     expect_jacobians_match_fd(log(between(a, b)));
     expect_jacobians_match_fd(rotation_matrix(a));
+  }
+}
+
+TEST(ExprGroupSE3, ComposeInverseLogMatchFiniteDifferences) {
+  std::mt19937 rng(43);
+  for (int trial = 0; trial < 3; ++trial) {
+    const SE3 g0 = SE3::exp(random_vector<6>(rng)), g1 = SE3::exp(random_vector<6>(rng));
+    Eigen::Matrix<double, SE3::kAmbientDim, 1> ga = g0.coeffs(), gb = g1.coeffs();
+    const auto a = group_variable<SE3>(ga, "Ta");
+    const auto b = group_variable<SE3>(gb, "Tb");
+    expect_jacobians_match_fd(a * b, 1e-6);
+    expect_jacobians_match_fd(inverse(a), 1e-6);
+    expect_jacobians_match_fd(log(between(a, b)), 1e-6);
   }
 }
 
