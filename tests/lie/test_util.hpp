@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 namespace ctopt::lie_test {
 
 /// max |a − b| over all coefficients.
@@ -24,20 +26,6 @@ Eigen::Matrix<double, N, 1> gaussian(std::mt19937& rng) {
   return v;
 }
 
-/// Runs f, expects it to throw E, and checks that the message contains every given substring.
-template <class E, class F>
-void expect_throw_with(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    for (const std::string& p : parts) {
-      EXPECT_NE(msg.find(p), std::string::npos) << "message \"" << msg << "\" lacks \"" << p << "\"";
-    }
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type, message: " << e.what();
-  }
-}
+using test_support::expect_throw_with;
 
 }  // namespace ctopt::lie_test

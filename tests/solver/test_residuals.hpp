@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/solver/residual_function.hpp"
 
 namespace ctopt::test {
@@ -72,15 +74,6 @@ inline Eigen::MatrixXd numeric_jacobian(const std::function<Eigen::VectorXd(cons
   return j;
 }
 
-/// Expects that calling f throws E whose message contains `needle`.
-template <class E, class F>
-void expect_throw_with(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an exception containing '" << needle << "'";
-  } catch (const E& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
-  }
-}
+using test_support::expect_throw_with;
 
 }  // namespace ctopt::test

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/core/error.hpp"
 
 namespace ctopt {
@@ -189,15 +191,7 @@ TEST(Basis, RepeatedInteriorKnotMakesInterpolatingKink) {
   EXPECT_GT(std::abs(left.b(2, 1) - b.b(0, 1)), 0.5);
 }
 
-template <class F>
-void expect_invalid(F&& f, const std::string& substring) {
-  try {
-    f();
-    FAIL() << "expected ctopt::InvalidArgument containing '" << substring << "'";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(substring), std::string::npos) << e.what();
-  }
-}
+using test_support::expect_invalid;
 
 TEST(BasisErrors, OutOfRangeAndWrongOrder) {
   const KnotSequence k = KnotSequence::uniform(0.0, 1.0, 0.5, 4);

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/spline/basis.hpp"
@@ -17,16 +19,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-template <class F>
-void expect_invalid(F&& f, const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no InvalidArgument, expected: " << what;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos)
-        << "message: " << e.what() << "\nexpected to contain: " << what;
-  }
-}
+using test_support::expect_invalid;
 
 // The truth rotation: a smooth, non-trivial attitude motion q(t) = exp(φ(t)) q0 with rotation
 // rates of about `rate` rad/s.

@@ -7,21 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/core/error.hpp"
 
 namespace ctopt {
 namespace {
 
-template <class F>
-void expect_invalid(F&& f, const std::string& substring) {
-  try {
-    f();
-    FAIL() << "expected ctopt::InvalidArgument containing '" << substring << "'";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(substring), std::string::npos)
-        << "message: " << e.what() << "\nexpected substring: " << substring;
-  }
-}
+using test_support::expect_invalid;
 
 TEST(KnotSequence, IndexMappingAndRange) {
   // I = 8 knots, O = 3: K = 5, valid range [t_3, t_6] = [knots[2], knots[5]].

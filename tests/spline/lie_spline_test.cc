@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/lie/s3.hpp"
@@ -25,16 +27,7 @@ using test::random_knots;
 using test::random_times;
 using test::random_vertices;
 
-template <class E, class F>
-void expect_throw(F&& f, const std::string& substring) {
-  try {
-    f();
-    FAIL() << "expected an exception containing '" << substring << "'";
-  } catch (const E& e) {
-    EXPECT_NE(std::string(e.what()).find(substring), std::string::npos)
-        << "message: " << e.what() << "\nexpected substring: " << substring;
-  }
-}
+using test_support::expect_throw_with;
 
 TEST(LieSpline, OrderTwoIsSlerp) {
   std::mt19937 rng(11);
@@ -161,37 +154,37 @@ TEST(LieSplineErrors, EvaluationOutsideRange) {
   const KnotSequence k = KnotSequence::uniform(1.0, 2.0, 0.25, 4);
   const LieSpline<S3, 4> spline(k, random_vertices<S3>(rng, k.num_control_vertices(), 0.3));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_throw<InvalidArgument>([&] { spline.value(0.5); }, "t = 0.5 is outside the valid range [1, 2]");
-  expect_throw<InvalidArgument>([&] { spline.value(2.5); }, "t = 2.5 is outside the valid range [1, 2]");
-  expect_throw<InvalidArgument>([&] { spline.value(nan); }, "t = nan is outside the valid range");
-  expect_throw<InvalidArgument>([&] { spline.derivative(0.0, 1); }, "t = 0 is outside");
-  expect_throw<InvalidArgument>([&] { spline.evaluate(3.0, SplineRequest{2, 2}); }, "t = 3 is outside");
-  expect_throw<InvalidArgument>([&] { spline.angular_velocity_body(nan); }, "t = nan is outside");
-  expect_throw<InvalidArgument>([&] { spline.J_omega_body_phi(-1.0); }, "t = -1 is outside");
+  expect_throw_with<InvalidArgument>([&] { spline.value(0.5); }, "t = 0.5 is outside the valid range [1, 2]");
+  expect_throw_with<InvalidArgument>([&] { spline.value(2.5); }, "t = 2.5 is outside the valid range [1, 2]");
+  expect_throw_with<InvalidArgument>([&] { spline.value(nan); }, "t = nan is outside the valid range");
+  expect_throw_with<InvalidArgument>([&] { spline.derivative(0.0, 1); }, "t = 0 is outside");
+  expect_throw_with<InvalidArgument>([&] { spline.evaluate(3.0, SplineRequest{2, 2}); }, "t = 3 is outside");
+  expect_throw_with<InvalidArgument>([&] { spline.angular_velocity_body(nan); }, "t = nan is outside");
+  expect_throw_with<InvalidArgument>([&] { spline.J_omega_body_phi(-1.0); }, "t = -1 is outside");
 }
 
 TEST(LieSplineErrors, Construction) {
   std::mt19937 rng(6);
   const KnotSequence k = KnotSequence::uniform(0.0, 1.0, 0.5, 4);  // K = 5
   std::vector<S3> g = random_vertices<S3>(rng, 5, 0.3);
-  expect_throw<InvalidArgument>([&] { LieSpline<S3, 4>(k, std::vector<S3>(g.begin(), g.end() - 1)); },
+  expect_throw_with<InvalidArgument>([&] { LieSpline<S3, 4>(k, std::vector<S3>(g.begin(), g.end() - 1)); },
                                 "4 control vertices given, expected K = I - O = 5 for 9 knots of order 4");
-  expect_throw<InvalidArgument>([&] { LieSpline<S3, 3>(k, g); },
+  expect_throw_with<InvalidArgument>([&] { LieSpline<S3, 3>(k, g); },
                                 "LieSpline: knot sequence of order 4, expected order 3");
   // A control vertex that is not in the group cannot be made with from_coeffs.
-  expect_throw<InvalidArgument>([] { S3::from_coeffs(Eigen::Vector4d(0, 0, 0, 1.5)); }, "has norm 1.5");
+  expect_throw_with<InvalidArgument>([] { S3::from_coeffs(Eigen::Vector4d(0, 0, 0, 1.5)); }, "has norm 1.5");
   // Non-finite coefficients (S3 cannot hold them; the unchecked Rn constructor can).
   std::vector<R3> bad(5);
   bad[2] = R3(Eigen::Vector3d(std::nan(""), 0, 0));
-  expect_throw<InvalidArgument>([&] { LieSpline<R3, 4>(k, bad); },
+  expect_throw_with<InvalidArgument>([&] { LieSpline<R3, 4>(k, bad); },
                                 "LieSpline: control vertex 2 [nan, 0, 0, 1] has a non-finite coefficient");
   LieSpline<R3, 4> rn(k, std::vector<R3>(5));
-  expect_throw<InvalidArgument>([&] { rn.set_control_vertex(1, bad[2]); },
+  expect_throw_with<InvalidArgument>([&] { rn.set_control_vertex(1, bad[2]); },
                                 "set_control_vertex: control vertex 1 [nan, 0, 0, 1] has a non-finite");
   // g_1⁻¹ g_2 = −1 has no logarithm.
   std::vector<S3> flip = g;
   flip[2] = S3::from_coeffs(-g[1].coeffs());
-  expect_throw<InvalidArgument>([&] { LieSpline<S3, 4>(k, flip); },
+  expect_throw_with<InvalidArgument>([&] { LieSpline<S3, 4>(k, flip); },
                                 "log(g_{k-1}^-1 g_k) is undefined for control vertices 1 and 2");
 }
 
@@ -200,31 +193,31 @@ TEST(LieSplineErrors, Accessors) {
   const KnotSequence k = KnotSequence::uniform(0.0, 1.0, 0.5, 3);  // K = 4
   const std::vector<S3> g = random_vertices<S3>(rng, 4, 0.3);
   LieSpline<S3, 3> spline(k, g);
-  expect_throw<InvalidArgument>([&] { spline.control_vertex(4); }, "index 4 is out of range, expected 0..3");
-  expect_throw<InvalidArgument>([&] { spline.control_vertex(-1); }, "index -1 is out of range");
-  expect_throw<InvalidArgument>([&] { spline.set_control_vertex(7, g[0]); }, "index 7 is out of range");
-  expect_throw<InvalidArgument>([&] { spline.log_difference(0); }, "index 0 is out of range, expected 1..3");
+  expect_throw_with<InvalidArgument>([&] { spline.control_vertex(4); }, "index 4 is out of range, expected 0..3");
+  expect_throw_with<InvalidArgument>([&] { spline.control_vertex(-1); }, "index -1 is out of range");
+  expect_throw_with<InvalidArgument>([&] { spline.set_control_vertex(7, g[0]); }, "index 7 is out of range");
+  expect_throw_with<InvalidArgument>([&] { spline.log_difference(0); }, "index 0 is out of range, expected 1..3");
   // A vertex that makes a neighbouring pair log-undefined is rejected, leaving the spline unchanged.
   const S3 minus = S3::from_coeffs(-g[1].coeffs());
-  expect_throw<InvalidArgument>([&] { spline.set_control_vertex(2, minus); },
+  expect_throw_with<InvalidArgument>([&] { spline.set_control_vertex(2, minus); },
                                 "undefined for control vertices 1 and 2");
   EXPECT_EQ(spline.control_vertex(2).coeffs(), g[2].coeffs());
   const LieSpline<S3, 3> original(k, g);
   EXPECT_EQ(spline.value(0.75).coeffs(), original.value(0.75).coeffs());
-  expect_throw<InvalidArgument>([&] { spline.derivative(0.5, 4); },
+  expect_throw_with<InvalidArgument>([&] { spline.derivative(0.5, 4); },
                                 "derivative order 4 is not supported, expected 0..3");
-  expect_throw<InvalidArgument>([&] { spline.J_derivative_phi(0.5, 3); },
+  expect_throw_with<InvalidArgument>([&] { spline.J_derivative_phi(0.5, 3); },
                                 "derivative order 3 is not supported, expected 0..2");
-  expect_throw<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{4, -1}); },
+  expect_throw_with<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{4, -1}); },
                                 "request derivatives = 4, jacobians = -1, expected derivatives in 0..3");
-  expect_throw<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{0, 3}); },
+  expect_throw_with<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{0, 3}); },
                                 "jacobians = 3");
   // The S3 functions of an evaluation need the matching request.
   const auto e = spline.evaluate(0.5, SplineRequest{1, 0});
   EXPECT_NO_THROW(angular_velocity_body(e));
-  expect_throw<InvalidArgument>([&] { angular_acceleration_body(e); },
+  expect_throw_with<InvalidArgument>([&] { angular_acceleration_body(e); },
                                 "angular_acceleration_body: the spline evaluation has derivatives = 1");
-  expect_throw<InvalidArgument>([&] { J_omega_body_phi(e); },
+  expect_throw_with<InvalidArgument>([&] { J_omega_body_phi(e); },
                                 "J_omega_body_phi: the spline evaluation has derivatives = 1, jacobians = 0, "
                                 "expected derivatives >= 1 and jacobians >= 1");
 }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
+
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/lie/s3.hpp"
@@ -17,15 +19,7 @@
 namespace ctopt {
 namespace {
 
-template <class F>
-void expect_invalid(F&& f, const std::string& substring) {
-  try {
-    f();
-    FAIL() << "expected ctopt::InvalidArgument containing '" << substring << "'";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(substring), std::string::npos) << e.what();
-  }
-}
+using test_support::expect_invalid;
 
 TEST(OrderDispatch, CallsTheMatchingOrder) {
   for (int order = kMinOrder; order <= kMaxOrder; ++order) {
