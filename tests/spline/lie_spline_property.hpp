@@ -122,13 +122,13 @@ template <int Rows, int Dof, int O>
   return ::testing::AssertionSuccess();
 }
 
-/// Analytic Jacobians of value (tangent + ambient), first and second derivative vs finite differences.
+/// Analytic Jacobians of the value (tangent + ambient) and of time derivatives 1 … 3 vs finite differences.
 template <class G, int O>
 void check_jacobians(unsigned seed) {
   std::mt19937 rng(seed);
   const LieSpline<G, O> spline = random_spline<G, O>(rng);
   for (double t : random_times(rng, spline.knots(), 3)) {
-    const auto e = spline.evaluate(t, SplineRequest{2, 2});
+    const auto e = spline.evaluate(t, SplineRequest{3, 3});
     const int s = e.first_vertex;
     ASSERT_EQ(s, spline.knots().segment(t));
     // Tangent chart: log(g(φ) g⁻¹).
@@ -136,7 +136,7 @@ void check_jacobians(unsigned seed) {
       return typename G::Tangent((sp.value(t) * e.value.inverse()).log());
     });
     EXPECT_TRUE(jacobians_near(e.J_value_phi, fd_tangent, 1e-7)) << "J_value_phi t=" << t;
-    for (int k = 0; k <= 2; ++k) {
+    for (int k = 0; k <= 3; ++k) {
       const auto fd = fd_jacobian<G::kAmbientDim>(spline, s, [&](const LieSpline<G, O>& sp) {
         return typename G::Ambient(sp.derivative(t, k));
       });
@@ -147,7 +147,7 @@ void check_jacobians(unsigned seed) {
     typename G::TangentMatrix sum = G::TangentMatrix::Zero();
     for (int j = 0; j < O; ++j) sum += e.J_value_phi.blocks[j];
     EXPECT_TRUE(near_rel(sum, G::TangentMatrix::Identity(), 1e-12));
-    for (int k = 0; k <= 2; ++k) {
+    for (int k = 0; k <= 3; ++k) {
       Eigen::Matrix<double, G::kAmbientDim, G::kDof> ambient_sum;
       ambient_sum.setZero();
       for (int j = 0; j < O; ++j) ambient_sum += e.J_derivative[k].blocks[j];
@@ -160,6 +160,10 @@ void check_jacobians(unsigned seed) {
     EXPECT_TRUE(jacobians_near(spline.J_value_ambient_phi(t), e.J_derivative[0], 1e-15));
     EXPECT_TRUE(jacobians_near(spline.J_derivative_phi(t, 1), e.J_derivative[1], 1e-12));
     EXPECT_TRUE(jacobians_near(spline.J_derivative_phi(t, 2), e.J_derivative[2], 1e-12));
+    EXPECT_TRUE(jacobians_near(spline.J_derivative_phi(t, 3), e.J_derivative[3], 1e-12));
+    // A smaller request gives the same lower-order Jacobians (the recursion does not mix orders up).
+    const auto e2 = spline.evaluate(t, SplineRequest{2, 2});
+    for (int k = 0; k <= 2; ++k) EXPECT_TRUE(jacobians_near(e2.J_derivative[k], e.J_derivative[k], 1e-12));
     if constexpr (std::is_same_v<G, S3>) {
       const auto e3 = spline.evaluate(t, SplineRequest{2, 2});
       using V3 = Eigen::Vector3d;

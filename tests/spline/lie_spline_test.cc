@@ -206,12 +206,14 @@ TEST(LieSplineErrors, Accessors) {
   EXPECT_EQ(spline.value(0.75).coeffs(), original.value(0.75).coeffs());
   expect_throw_with<InvalidArgument>([&] { spline.derivative(0.5, 4); },
                                 "derivative order 4 is not supported, expected 0..3");
-  expect_throw_with<InvalidArgument>([&] { spline.J_derivative_phi(0.5, 3); },
-                                "derivative order 3 is not supported, expected 0..2");
+  expect_throw_with<InvalidArgument>([&] { spline.J_derivative_phi(0.5, 4); },
+                                "derivative order 4 is not supported, expected 0..3");
+  expect_throw_with<InvalidArgument>([&] { spline.J_derivative_phi(0.5, -1); },
+                                "derivative order -1 is not supported, expected 0..3");
   expect_throw_with<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{4, -1}); },
                                 "request derivatives = 4, jacobians = -1, expected derivatives in 0..3");
-  expect_throw_with<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{0, 3}); },
-                                "jacobians = 3");
+  expect_throw_with<InvalidArgument>([&] { spline.evaluate(0.5, SplineRequest{0, 4}); },
+                                "jacobians = 4, expected derivatives in 0..3 and jacobians in -1..3");
   // The S3 functions of an evaluation need the matching request.
   const auto e = spline.evaluate(0.5, SplineRequest{1, 0});
   EXPECT_NO_THROW(angular_velocity_body(e));

@@ -11,7 +11,8 @@
 //   derivative(t, k)            d^k g/dt^k in the ambient algebra A, k = 0 … 3 (Eq. 15–17)
 //   J_value_phi(t)              tangent-chart Jacobian: g(t; φ) = exp(J φ) g(t) + O(φ²), blocks Dof × Dof
 //   J_value_ambient_phi(t)      ∂ coeffs(g(t)) / ∂φ, blocks kAmbientDim × Dof (Eq. 18–24)
-//   J_derivative_phi(t, k)      ∂ (d^k g/dt^k) / ∂φ, k = 1, 2, ambient blocks (Eq. 25–26)
+//   J_derivative_phi(t, k)      ∂ (d^k g/dt^k) / ∂φ, k = 0 … 3, ambient blocks (Eq. 25–26; k = 3
+//                               differentiates Eq. 17 the same way)
 //   S3 only (Section III.J; q = q_BI, inertial → body):
 //   angular_velocity_body(t)    ω_b = −2 W(q̇ q⁻¹) (Eq. 36)     J_omega_body_phi(t)     (Eq. 41)
 //   angular_velocity_inertial(t) ω_a = −2 W(q⁻¹ q̇) (Eq. 35)    J_omega_inertial_phi(t) (Eq. 41)
@@ -106,8 +107,8 @@ class LieSpline {
   TangentJacobian J_value_phi(double t) const;
   /// Jacobian of the value's ambient coordinates (Eq. 18–24).
   AmbientJacobian J_value_ambient_phi(double t) const;
-  /// Jacobian of the k-th time derivative (ambient) for k = 0, 1, 2 (Eq. 25–26); throws
-  /// ctopt::InvalidArgument for other k.
+  /// Jacobian of the k-th time derivative (ambient) for k = 0 … 3 (Eq. 25–26, and Eq. 17
+  /// differentiated for k = 3); throws ctopt::InvalidArgument for other k.
   AmbientJacobian J_derivative_phi(double t, int k) const;
 
   /// S3: body angular velocity ω_b = −2 W(q̇ q⁻¹) (Eq. 36).

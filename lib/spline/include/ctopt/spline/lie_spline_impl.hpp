@@ -14,7 +14,9 @@
 //    δφ_k = L(d_k) C(g_{k−1}⁻¹)(δ_k − δ_{k−1}) (Eq. 22/24b). The ambient Jacobian is g^R V J (Eq. 19).
 //  * Ambient Jacobians of the derivatives (Eq. 25/26): the same Leibniz recursion applied to the
 //    Jacobians, with ∂r_j = r_j^R V S β ∂φ, ∂ṙ_j = β̇ (r_j^R V ∂φ + Φ^L ∂r_j),
-//    ∂r̈_j = r_j^R (β̇² (Φ^L + Φ^R) + β̈) V ∂φ + (β̇² Φ² + β̈ Φ)^L ∂r_j.
+//    ∂r̈_j = r_j^R (β̇² (Φ^L + Φ^R) + β̈) V ∂φ + (β̇² Φ² + β̈ Φ)^L ∂r_j,
+//    ∂r⃛_j = r_j^R (β̇³ ((Φ²)^L + Φ^L Φ^R + (Φ²)^R) + 3 β̇ β̈ (Φ^L + Φ^R) + β⃛) V ∂φ
+//           + (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ)^L ∂r_j.
 #pragma once
 
 #include <cmath>
@@ -142,14 +144,14 @@ void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& 
   using AmbientMatrix = typename G::AmbientMatrix;
   using AmbientBlock = Eigen::Matrix<double, G::kAmbientDim, G::kDof>;
   if (request.derivatives < 0 || request.derivatives > 3 || request.jacobians < -1 ||
-      request.jacobians > 2) {
+      request.jacobians > 3) {
     throw InvalidArgument("LieSpline::evaluate: request derivatives = " +
                           std::to_string(request.derivatives) + ", jacobians = " +
                           std::to_string(request.jacobians) +
-                          ", expected derivatives in 0..3 and jacobians in -1..2");
+                          ", expected derivatives in 0..3 and jacobians in -1..3");
   }
   const int nd = std::max(request.derivatives, request.jacobians);  // derivatives to compute
-  const int nj = request.jacobians;                                  // -1 … 2
+  const int nj = request.jacobians;                                  // -1 … 3
   const CumulativeBasisValues<Order> basis = cumulative_basis<Order>(knots_, t);
   const int s = basis.first_vertex;
   const auto& beta = basis.beta;
@@ -172,7 +174,7 @@ void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& 
     out.J_value_phi.blocks[0].setIdentity();
   }
   // JP[k].blocks[l]: ∂P^(k)/∂φ_{s+l} for the derivative recursion (only when nj ≥ 1).
-  std::array<AmbientJacobian, 3>& JP = out.J_derivative;
+  std::array<AmbientJacobian, 4>& JP = out.J_derivative;
   if (nj >= 1) {
     for (int k = 0; k <= nj; ++k) {
       JP[k].first_vertex = s;
@@ -220,19 +222,26 @@ void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& 
       const AmbientMatrix rR = G::right_matrix(rd[0]);
       const AmbientMatrix PhiL = G::left_matrix(Phi);
       // dr[n] = ∂r_j^(n)/∂φ_{s+j} (chain through φ = log d: right factor dphi applied below).
-      std::array<AmbientBlock, 3> dr;
+      std::array<AmbientBlock, 4> dr;
       const AmbientBlock rRV = rR * V;
       dr[0] = rRV * S_beta;
       dr[1] = b1 * (rRV + PhiL * dr[0]);
       if (nj >= 2) {
         const AmbientMatrix PhiR = G::right_matrix(Phi);
-        const Ambient M = b1 * b1 * G::algebra_product(Phi, Phi) + b2 * Phi;
+        const Ambient PhiPhi = G::algebra_product(Phi, Phi);
+        const Ambient M = b1 * b1 * PhiPhi + b2 * Phi;
         dr[2] = rR * ((b1 * b1) * (PhiL + PhiR) * V + b2 * V) + G::left_matrix(M) * dr[0];
+        if (nj >= 3) {
+          const Ambient M3 = b1 * b1 * b1 * G::algebra_product(Phi, PhiPhi) + 3.0 * b1 * b2 * PhiPhi + b3 * Phi;
+          const AmbientMatrix cubic = G::left_matrix(PhiPhi) + PhiL * PhiR + G::right_matrix(PhiPhi);
+          dr[3] = rR * (((b1 * b1 * b1) * cubic + (3.0 * b1 * b2) * (PhiL + PhiR)) * V + b3 * V) +
+                  G::left_matrix(M3) * dr[0];
+        }
       }
       const TangentMatrix& dphi = dphi_[static_cast<std::size_t>(s + j)];
-      std::array<AmbientBlock, 3> dr_phi;  // ∂r_j^(n)/∂φ_{vertex s+j}; minus for vertex s+j−1
+      std::array<AmbientBlock, 4> dr_phi;  // ∂r_j^(n)/∂φ_{vertex s+j}; minus for vertex s+j−1
       for (int n = 0; n <= nj; ++n) dr_phi[n] = dr[n] * dphi;
-      std::array<AmbientMatrix, 3> rdR, PL;
+      std::array<AmbientMatrix, 4> rdR, PL;
       for (int n = 0; n <= nj; ++n) {
         rdR[n] = G::right_matrix(rd[n]);
         PL[n] = G::left_matrix(P[n]);
@@ -317,9 +326,9 @@ typename LieSpline<G, Order>::AmbientJacobian LieSpline<G, Order>::J_value_ambie
 template <LieGroup G, int Order>
 typename LieSpline<G, Order>::AmbientJacobian LieSpline<G, Order>::J_derivative_phi(double t,
                                                                                     int k) const {
-  if (k < 0 || k > 2) {
+  if (k < 0 || k > 3) {
     throw InvalidArgument("LieSpline::J_derivative_phi: derivative order " + std::to_string(k) +
-                          " is not supported, expected 0..2");
+                          " is not supported, expected 0..3");
   }
   Evaluation e;
   evaluate(t, SplineRequest{k, k}, e);

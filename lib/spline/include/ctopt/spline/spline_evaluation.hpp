@@ -39,8 +39,8 @@ struct SplineRequest {
   /// Time derivatives 1 … derivatives of the value in the ambient algebra (0 … 3, Eq. 15–17).
   int derivatives = 0;
   /// −1: no Jacobians; 0: Jacobians of the value (tangent chart and ambient, Eq. 18);
-  /// 1 or 2: also of the first / second time derivative (ambient, Eq. 25–26). Values ≥ 1 imply
-  /// derivatives ≥ jacobians.
+  /// 1, 2 or 3: also of the time derivatives 1 … jacobians (ambient, Eq. 25–26 and the third
+  /// derivative of Eq. 17). Values ≥ 1 imply derivatives ≥ jacobians.
   int jacobians = -1;
 };
 
@@ -60,8 +60,8 @@ struct LieSplineEvaluation {
   std::array<Ambient, 4> derivatives;
   /// Jacobian in the tangent chart of the value: g(t; φ) = exp(J φ) g(t) + O(φ²).
   TangentJacobian J_value_phi;
-  /// J_derivative[k] = ∂/∂φ (d^k/dt^k g(t)) in ambient coordinates, k = 0 (value, Eq. 18), 1, 2.
-  std::array<AmbientJacobian, 3> J_derivative;
+  /// J_derivative[k] = ∂/∂φ (d^k/dt^k g(t)) in ambient coordinates, k = 0 (value, Eq. 18), 1, 2, 3.
+  std::array<AmbientJacobian, 4> J_derivative;
 };
 
 }  // namespace ctopt
