@@ -14,3 +14,8 @@ ctopt_add_test(spline_order_dispatch_test SOURCES order_dispatch_test.cc DEPS ct
 ctopt_add_test(spline_eval_cli_test SOURCES eval_cli_test.cc DEPS ctopt_app_commands)
 target_compile_definitions(spline_eval_cli_test PRIVATE CTOPT_CLI_PATH="$<TARGET_FILE:ctopt_cli>")
 add_dependencies(spline_eval_cli_test ctopt_cli)
+ctopt_add_test(spline_segment_kernel_s3_test SOURCES segment_kernel_s3_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_segment_kernel_so3_test SOURCES segment_kernel_so3_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_segment_kernel_se3_test SOURCES segment_kernel_se3_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_segment_kernel_r3_test SOURCES segment_kernel_r3_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_segment_kernel_s1_test SOURCES segment_kernel_s1_test.cc DEPS ctopt::spline)
