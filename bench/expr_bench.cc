@@ -6,8 +6,8 @@
 //
 // Both versions implement ctopt::ResidualFunction and are called through the same virtual
 // interface with the same parameter pointers; both use the allocation-free spline kernel of
-// ctopt/expr/spline_kernel.hpp (the hand-fused one calls it directly and chains the Jacobians by
-// hand). BM_*Ratio times both in interleaved batches (thread CPU time) and reports
+// ctopt/spline/segment_kernel.hpp (the hand-fused one calls it directly, chains the residual's
+// Jacobian into one seed by hand and runs one reverse sweep). BM_*Ratio times both in interleaved batches (thread CPU time) and reports
 // ratio = t_expression / t_hand.
 #include <ctime>
 #include <memory>
@@ -20,7 +20,7 @@
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/residual.hpp"
 #include "ctopt/expr/spline.hpp"
-#include "ctopt/expr/spline_kernel.hpp"
+#include "ctopt/spline/segment_kernel.hpp"
 
 namespace {
 
@@ -77,9 +77,9 @@ class HandBearing final : public ResidualFunction {
   bool evaluate(const double* const* p, double* r, double* const* jac) const override {
     std::array<S3, O> g;
     for (int j = 0; j < O; ++j) g[j] = S3::from_coeffs(Eigen::Map<const Eigen::Vector4d>(p[j]));
-    GroupSplineKernel<S3, O> k;
-    k.compute(g, beta_, SplineLevel::kValue, jac != nullptr);
-    const Eigen::Vector3d rb = k.value.act(b_);
+    SegmentKernel<S3, O> k;
+    k.compute(g, beta_, SegmentLevel::kValue, jac != nullptr);
+    const Eigen::Vector3d rb = k.value().act(b_);
     const Eigen::Vector3d v = C_SB_ * rb;
     const double n = v.norm();
     const Eigen::Vector3d u = v / n;
@@ -87,9 +87,10 @@ class HandBearing final : public ResidualFunction {
     out = y_ - u;
     if (jac) {
       const Eigen::Matrix3d A = ((u * u.transpose() - Eigen::Matrix3d::Identity()) / n) * C_SB_ * (-2.0 * skew(rb));
-      std::array<Eigen::Matrix3d, O> gen, vert;
-      for (int j = 0; j < O; ++j) gen[j].noalias() = A * k.J_value[j];
-      k.template to_vertices<3>(gen, vert);
+      SegmentSeeds<3, 3> seeds;
+      seeds.value = A;
+      std::array<Eigen::Matrix3d, O> vert;
+      k.backward(seeds, vert);
       for (int j = 0; j < O; ++j) {
         if (jac[j]) Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jac[j], 3, 3) = vert[j];
       }
@@ -114,16 +115,17 @@ class HandGyro final : public ResidualFunction {
   bool evaluate(const double* const* p, double* r, double* const* jac) const override {
     std::array<S3, O> g;
     for (int j = 0; j < O; ++j) g[j] = S3::from_coeffs(Eigen::Map<const Eigen::Vector4d>(p[j]));
-    GroupSplineKernel<S3, O> k;
-    k.compute(g, beta_, SplineLevel::kRate, jac != nullptr);
+    SegmentKernel<S3, O> k;
+    k.compute(g, beta_, SegmentLevel::kRate, jac != nullptr);
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();
     for (int j = 0; j < O; ++j) bias += weights_(j) * Eigen::Map<const Eigen::Vector3d>(p[O + j]);
     Eigen::Map<Eigen::Vector3d> out(r);
-    out = w_ + 2.0 * k.w - bias;
+    out = w_ + 2.0 * k.rate() - bias;
     if (jac) {
-      std::array<Eigen::Matrix3d, O> gen, vert;
-      for (int j = 0; j < O; ++j) gen[j] = 2.0 * k.J_w[j];
-      k.template to_vertices<3>(gen, vert);
+      SegmentSeeds<3, 3> seeds;
+      seeds.rate = 2.0 * Eigen::Matrix3d::Identity();
+      std::array<Eigen::Matrix3d, O> vert;
+      k.backward(seeds, vert);
       for (int j = 0; j < O; ++j) {
         if (jac[j]) Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jac[j], 3, 3) = vert[j];
         if (jac[O + j]) {

@@ -46,7 +46,10 @@ std::vector<Eigen::MatrixXd> numeric_jacobians(const E& e, double h = 1e-6) {
       v.plus(saved.data(), delta.data(), v.data);
       const auto fm = evaluate(e);
       std::copy(saved.begin(), saved.end(), v.data);
-      j.col(k) = (value_minus(fp, f0) - value_minus(fm, f0)) / (2.0 * h);
+      // Element-wise: the vectorized column assignment makes GCC 12 warn (-Warray-bounds, a false
+      // positive) for 1-dimensional values such as S1 rates.
+      const Eigen::VectorXd dp = value_minus(fp, f0), dm = value_minus(fm, f0);
+      for (int r = 0; r < D; ++r) j(r, k) = (dp(r) - dm(r)) / (2.0 * h);
     }
     out.push_back(j);
   }

@@ -1,11 +1,12 @@
 // ctopt/expr/spline.hpp — splines whose control vertices are design variables, as expression leaves.
 //
 //   GroupSplineVariables<S3, 4> q(knots, vertex_pointers, "q");
-//   q.value(t)                        g(t) ∈ G                      (Eq. 12)
-//   q.derivative<1>(t), derivative<2>  ġ, g̈ in ambient coordinates  (Eq. 15–17)
-//   q.body_rate(t)                    w with ġ g⁻¹ = w (tangent coordinates)
+//   q.value(t)                          g(t) ∈ G                                  (Eq. 12)
+//   q.derivative<K>(t), K = 1, 2, 3     ġ, g̈, g⃛ in ambient coordinates            (Eq. 15–17)
+//   q.body_rate(t)                      w with ġ g⁻¹ = hat(w) (tangent coordinates)
+//   q.body_rate_derivative<K>(t)        ẇ (K = 1), ẅ (K = 2)
 //   S3 only (q = q_BI):  q.angular_velocity_body(t) ω_b (Eq. 36), q.angular_velocity_inertial(t) ω_a
-//   (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37).
+//   (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37), q.angular_jerk_body(t) dα_b/dt.
 //   VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
 //   b.value(t), b.derivative<K>(t) for K = 0 … 3.
 //
@@ -13,8 +14,8 @@
 // group vertex, N for a vector vertex); a leaf at time t knows its O active vertices s(i) … i when
 // it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
 // The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
-// reads the vertices from the solver's parameters (GroupSplineKernel, spline_kernel.hpp) and
-// allocates nothing.
+// reads the vertices from the solver's parameters and runs ctopt::SegmentKernel (ctopt/spline/segment_kernel.hpp:
+// O(O) forward, one O(O) reverse sweep per backward pass whatever the quantity) and allocates nothing.
 //
 // Errors: knots of another order, a wrong number of vertices or a null vertex pointer throw
 // ctopt::InvalidArgument; t outside [t_min, t_max] throws from KnotSequence (ctopt::InvalidArgument
@@ -31,16 +32,28 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/expr/node.hpp"
-#include "ctopt/expr/spline_kernel.hpp"
 #include "ctopt/expr/variable.hpp"
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/spline/basis.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
+#include "ctopt/spline/segment_kernel.hpp"
 
 namespace ctopt::expr {
 
 /// The quantity a group-spline leaf produces.
-enum class SplineQuantity { kValue, kDerivative1, kDerivative2, kBodyRate, kOmegaBody, kOmegaInertial, kAlphaBody };
+enum class SplineQuantity {
+  kValue,                 ///< g(t)
+  kDerivative1,           ///< ġ (ambient)
+  kDerivative2,           ///< g̈ (ambient)
+  kDerivative3,           ///< g⃛ (ambient)
+  kBodyRate,              ///< w, ġ g⁻¹ = hat(w)
+  kBodyRateDerivative1,   ///< ẇ
+  kBodyRateDerivative2,   ///< ẅ
+  kOmegaBody,             ///< S3: ω_b = −2 w
+  kOmegaInertial,         ///< S3: ω_a = C(q)ᵀ ω_b
+  kAlphaBody,             ///< S3: α_b = −2 ẇ
+  kJerkBody               ///< S3: dα_b/dt = −2 ẅ
+};
 
 namespace detail {
 inline std::vector<double*> contiguous_vertices(double* data, int count, int stride) {
@@ -65,28 +78,47 @@ inline void check_vertices(const KnotSequence& knots, int order, const std::vect
     }
   }
 }
+
+/// Kernel level a quantity needs: 0 value, 1 w, 2 ẇ, 3 ẅ.
+constexpr SegmentLevel level_of(SplineQuantity q) {
+  switch (q) {
+    case SplineQuantity::kValue: return SegmentLevel::kValue;
+    case SplineQuantity::kDerivative1:
+    case SplineQuantity::kBodyRate:
+    case SplineQuantity::kOmegaBody:
+    case SplineQuantity::kOmegaInertial: return SegmentLevel::kRate;
+    case SplineQuantity::kDerivative2:
+    case SplineQuantity::kBodyRateDerivative1:
+    case SplineQuantity::kAlphaBody: return SegmentLevel::kRateDerivative;
+    default: return SegmentLevel::kRateSecondDerivative;
+  }
+}
+/// Time-derivative order K of the ambient derivative quantities (−1 for the others).
+constexpr int ambient_derivative_order(SplineQuantity q) {
+  return q == SplineQuantity::kDerivative1   ? 1
+         : q == SplineQuantity::kDerivative2 ? 2
+         : q == SplineQuantity::kDerivative3 ? 3
+                                             : -1;
+}
 }  // namespace detail
 
 /// A quantity of a G-valued spline at a fixed time t; the O active vertices are design variables.
 template <LieGroup G, int O, SplineQuantity Q>
 class GroupSplineAt : public ExpressionTag {
   static constexpr bool kS3Only = Q == SplineQuantity::kOmegaBody || Q == SplineQuantity::kOmegaInertial ||
-                                  Q == SplineQuantity::kAlphaBody;
+                                  Q == SplineQuantity::kAlphaBody || Q == SplineQuantity::kJerkBody;
   static_assert(!kS3Only || std::same_as<G, S3>, "ctopt::expr: angular velocity/acceleration leaves need an S3 spline");
   static constexpr int D = G::kDof;
-  static constexpr SplineLevel kLevel =
-      (Q == SplineQuantity::kValue) ? SplineLevel::kValue
-      : (Q == SplineQuantity::kDerivative2 || Q == SplineQuantity::kAlphaBody) ? SplineLevel::kRateDerivative
-                                                                                : SplineLevel::kRate;
+  static constexpr SegmentLevel kLevel = detail::level_of(Q);
+  static constexpr int kAmbientOrder = detail::ambient_derivative_order(Q);
 
  public:
   using Value = std::conditional_t<Q == SplineQuantity::kValue, G,
-                                   std::conditional_t<Q == SplineQuantity::kDerivative1 || Q == SplineQuantity::kDerivative2,
-                                                      typename G::Ambient, typename G::Tangent>>;
+                                   std::conditional_t<(kAmbientOrder > 0), typename G::Ambient, typename G::Tangent>>;
   static constexpr int kTangentDim = ValueTraits<Value>::kTangentDim;
   static constexpr bool kDependsOnVariables = true;
   struct Cache {
-    GroupSplineKernel<G, O> kernel;
+    SegmentKernel<G, O> kernel;
   };
 
   /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t.
@@ -97,64 +129,55 @@ class GroupSplineAt : public ExpressionTag {
     std::array<G, O> g;
     for (int j = 0; j < O; ++j) g[j] = G::from_coeffs(Eigen::Map<const typename G::Ambient>(ctx.read(slots_[j])));
     c.kernel.compute(g, beta_, kLevel, ctx.want_jacobians);
-    const GroupSplineKernel<G, O>& k = c.kernel;
+    const SegmentKernel<G, O>& k = c.kernel;
     if constexpr (Q == SplineQuantity::kValue) {
-      return k.value;
-    } else if constexpr (Q == SplineQuantity::kDerivative1) {
-      return G::algebra_product(G::hat(k.w), k.value.coeffs());
-    } else if constexpr (Q == SplineQuantity::kDerivative2) {
-      const typename G::Ambient xi = G::hat(k.w);
-      return G::algebra_product(G::hat(k.w_dot) + G::algebra_product(xi, xi), k.value.coeffs());
+      return k.value();
+    } else if constexpr (kAmbientOrder > 0) {
+      return k.derivative(kAmbientOrder);
     } else if constexpr (Q == SplineQuantity::kBodyRate) {
-      return k.w;
+      return k.rate();
+    } else if constexpr (Q == SplineQuantity::kBodyRateDerivative1) {
+      return k.rate_derivative();
+    } else if constexpr (Q == SplineQuantity::kBodyRateDerivative2) {
+      return k.rate_second_derivative();
     } else if constexpr (Q == SplineQuantity::kOmegaBody) {
-      return -2.0 * k.w;
+      return -2.0 * k.rate();
     } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
-      return -2.0 * (k.value.rotation_matrix().transpose() * k.w);
+      return -2.0 * (k.value().rotation_matrix().transpose() * k.rate());
+    } else if constexpr (Q == SplineQuantity::kAlphaBody) {
+      return -2.0 * k.rate_derivative();
     } else {
-      return -2.0 * k.w_dot;
+      return -2.0 * k.rate_second_derivative();
     }
   }
 
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
-    const GroupSplineKernel<G, O>& k = c.kernel;
-    std::array<Adjoint<R, D>, O> gen, out;
+    const SegmentKernel<G, O>& k = c.kernel;
+    SegmentSeeds<R, D> seeds;
     if constexpr (Q == SplineQuantity::kValue) {
-      for (int j = 0; j < O; ++j) gen[j].noalias() = adj * k.J_value[j];
-    } else if constexpr (Q == SplineQuantity::kBodyRate || Q == SplineQuantity::kOmegaBody) {
-      const double s = Q == SplineQuantity::kOmegaBody ? -2.0 : 1.0;
-      const Adjoint<R, D> a = s * adj;
-      for (int j = 0; j < O; ++j) gen[j].noalias() = a * k.J_w[j];
-    } else if constexpr (Q == SplineQuantity::kAlphaBody) {
-      const Adjoint<R, D> a = -2.0 * adj;
-      for (int j = 0; j < O; ++j) gen[j].noalias() = a * k.J_w_dot[j];
+      seeds.value = adj;
+    } else if constexpr (kAmbientOrder > 0) {
+      k.template seed_derivative<R>(kAmbientOrder, adj, seeds);
+    } else if constexpr (Q == SplineQuantity::kBodyRate) {
+      seeds.rate = adj;
+    } else if constexpr (Q == SplineQuantity::kBodyRateDerivative1) {
+      seeds.rate_derivative = adj;
+    } else if constexpr (Q == SplineQuantity::kBodyRateDerivative2) {
+      seeds.rate_second_derivative = adj;
+    } else if constexpr (Q == SplineQuantity::kOmegaBody) {
+      seeds.rate = -2.0 * adj;
     } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
       // ω_a = −2 C(g)ᵀ w:  dω_a = −2 Cᵀ (dw + ad(w) ε_g).
-      const Adjoint<R, D> b = -2.0 * adj * k.value.rotation_matrix().transpose();
-      const Adjoint<R, D> bw = b * G::ad(k.w);
-      for (int j = 0; j < O; ++j) gen[j].noalias() = b * k.J_w[j] + bw * k.J_value[j];
+      seeds.rate.noalias() = -2.0 * adj * k.value().rotation_matrix().transpose();
+      seeds.value.noalias() = seeds.rate * G::ad(k.rate());
+    } else if constexpr (Q == SplineQuantity::kAlphaBody) {
+      seeds.rate_derivative = -2.0 * adj;
     } else {
-      using AM = typename G::AmbientMatrix;
-      const Eigen::Matrix<double, G::kAmbientDim, D> gRV = G::right_matrix(k.value.coeffs()) * G::V();
-      const typename G::Ambient xi = G::hat(k.w);
-      if constexpr (Q == SplineQuantity::kDerivative1) {
-        // ġ = ξ g:  dġ = gRV dw + ξ^L gRV ε_g.
-        const Adjoint<R, D> b1 = adj * gRV;
-        const Adjoint<R, D> b2 = adj * G::left_matrix(xi) * gRV;
-        for (int j = 0; j < O; ++j) gen[j].noalias() = b1 * k.J_w[j] + b2 * k.J_value[j];
-      } else {
-        // g̈ = (ξ̇ + ξξ) g:  dg̈ = gRV dẇ + ((ξ g)^R V + ξ^L gRV) dw + (ξ̇ + ξξ)^L gRV ε_g.
-        const typename G::Ambient xi_g = G::algebra_product(xi, k.value.coeffs());
-        const AM xiL = G::left_matrix(xi);
-        const Adjoint<R, D> b1 = adj * gRV;
-        const Adjoint<R, D> b2 = adj * (G::right_matrix(xi_g) * G::V() + xiL * gRV);
-        const Adjoint<R, D> b3 =
-            adj * G::left_matrix(G::hat(k.w_dot) + G::algebra_product(xi, xi)) * gRV;
-        for (int j = 0; j < O; ++j) gen[j].noalias() = b1 * k.J_w_dot[j] + b2 * k.J_w[j] + b3 * k.J_value[j];
-      }
+      seeds.rate_second_derivative = -2.0 * adj;
     }
-    k.template to_vertices<R>(gen, out);
+    std::array<Adjoint<R, D>, O> out;
+    k.template backward<R>(seeds, out);
     for (int j = 0; j < O; ++j) sink.template add<R, D>(slots_[j], out[j]);
   }
 
@@ -167,7 +190,9 @@ class GroupSplineAt : public ExpressionTag {
     for (const VariableSlot& s : slots_) f(s);
   }
   void print(std::ostream& os) const {
-    constexpr const char* kPrefix[] = {"", "d1 ", "d2 ", "w ", "omega_body ", "omega_inertial ", "alpha_body "};
+    constexpr const char* kPrefix[] = {"",         "d1 ",         "d2 ",          "d3 ",
+                                       "w ",       "d1 w ",       "d2 w ",        "omega_body ",
+                                       "omega_inertial ", "alpha_body ", "jerk_body "};
     os << kPrefix[static_cast<int>(Q)] << name_ << "(t=" << format_double(t_) << ")";
   }
   /// Index of the first active control vertex.
@@ -200,14 +225,24 @@ class GroupSplineVariables {
 
   /// g(t) (Eq. 12).
   auto value(double t) const { return make<SplineQuantity::kValue>(t); }
-  /// d^K g/dt^K in ambient coordinates, K = 1, 2 (Eq. 15–17).
+  /// d^K g/dt^K in ambient coordinates, K = 1 … 3 (Eq. 15–17; the value itself is value(t)).
   template <int K>
   auto derivative(double t) const {
-    static_assert(K == 1 || K == 2, "ctopt::expr: group-spline derivative<K> supports K = 1, 2");
-    return make<K == 1 ? SplineQuantity::kDerivative1 : SplineQuantity::kDerivative2>(t);
+    static_assert(K >= 1 && K <= 3, "ctopt::expr: group-spline derivative<K> supports K = 1 … 3 (K = 0: value(t))");
+    return make<K == 1   ? SplineQuantity::kDerivative1
+                : K == 2 ? SplineQuantity::kDerivative2
+                         : SplineQuantity::kDerivative3>(t);
   }
-  /// w with ġ g⁻¹ = w (tangent coordinates).
+  /// w with ġ g⁻¹ = hat(w) (tangent coordinates).
   auto body_rate(double t) const { return make<SplineQuantity::kBodyRate>(t); }
+  /// d^K w/dt^K, K = 0 … 2 (K = 0 is body_rate).
+  template <int K>
+  auto body_rate_derivative(double t) const {
+    static_assert(K >= 0 && K <= 2, "ctopt::expr: body_rate_derivative<K> supports K = 0 … 2");
+    return make<K == 0 ? SplineQuantity::kBodyRate
+                : K == 1 ? SplineQuantity::kBodyRateDerivative1
+                         : SplineQuantity::kBodyRateDerivative2>(t);
+  }
   /// S3: ω_b = −2 W(q̇ q⁻¹) (Eq. 36).
   auto angular_velocity_body(double t) const requires std::same_as<G, S3> {
     return make<SplineQuantity::kOmegaBody>(t);
@@ -219,6 +254,10 @@ class GroupSplineVariables {
   /// S3: α_b = −2 W(q̈ q⁻¹) (Eq. 37).
   auto angular_acceleration_body(double t) const requires std::same_as<G, S3> {
     return make<SplineQuantity::kAlphaBody>(t);
+  }
+  /// S3: the body angular jerk dα_b/dt = −2 ẅ (Eq. 37 differentiated once more).
+  auto angular_jerk_body(double t) const requires std::same_as<G, S3> {
+    return make<SplineQuantity::kJerkBody>(t);
   }
 
  private:
