@@ -65,6 +65,14 @@ TEST(SegmentKernel, ErrorsNameTheProblem) {
   std::array<S3, 4> bad = k.vertices;
   bad[1] = S3::from_coeffs(-bad[0].coeffs());
   EXPECT_THROW(k.kernel.compute(bad, k.basis.beta, SegmentLevel::kValue, false), DomainError);
+  // ... and the kernel no longer answers with the previous evaluation's numbers.
+  expect_throw_with<InvalidArgument>([&] { k.kernel.value(); },
+                                     "SegmentKernel::value: no successful compute() (never run, or the last one threw)");
+  expect_throw_with<InvalidArgument>([&] { k.kernel.rate(); }, "SegmentKernel::rate: no successful compute()");
+  expect_throw_with<InvalidArgument>([&] { k.kernel.derivative(0); }, "SegmentKernel::derivative: no successful");
+  expect_throw_with<InvalidArgument>([&] { k.kernel.backward(seeds, out); }, "SegmentKernel::backward: no successful");
+  const SegmentKernel<S3, 4> fresh;
+  expect_throw_with<InvalidArgument>([&] { fresh.level(); }, "SegmentKernel::level: no successful compute()");
 }
 
 }  // namespace

@@ -33,9 +33,10 @@
 // backward O(O) products of R × Dof by Dof × Dof matrices. No heap allocation.
 //
 // Errors: compute() throws ctopt::DomainError if some g_{j−1}⁻¹ g_j has no logarithm (S3: −1) and
-// ctopt::InvalidArgument for a level outside 0 … 3; derivative(k) and the rate accessors throw
-// ctopt::InvalidArgument if the last compute() did not reach that level, and backward() if it was
-// run without Jacobians or with a seed above the computed level.
+// ctopt::InvalidArgument for a level outside 0 … 3; every accessor throws ctopt::InvalidArgument
+// before a successful compute() (a compute() that threw leaves the kernel in that state);
+// derivative(k) and the rate accessors throw it if the last compute() did not reach that level,
+// and backward() if compute() ran without Jacobians or a seed lies above the computed level.
 #pragma once
 
 #include <array>
@@ -83,8 +84,8 @@ class SegmentKernel {
     if (lv < 0 || lv > 3) {
       throw InvalidArgument("SegmentKernel::compute: level " + std::to_string(lv) + " is invalid, expected 0..3");
     }
-    level_ = lv;
-    jacobians_ = jacobians;
+    level_ = -1;  // until this compute() has succeeded (log may throw below)
+    jacobians_ = false;
     beta_ = beta;
     G P = g[0];
     for (int j = 1; j < O; ++j) {
@@ -93,7 +94,7 @@ class SegmentKernel {
       const Tangent v = beta(j, 0) * phi;
       if (lv >= 1 || jacobians) AdP_[j] = P.adjoint();
       if (jacobians) {
-        M_[j] = d.log_jacobian() * g[j - 1].inverse().adjoint();
+        M_[j] = G::exp_jacobian_inverse(phi) * g[j - 1].inverse().adjoint();  // L(d_j) = S(φ_j)⁻¹
         T_[j] = (beta(j, 0) * AdP_[j]) * G::exp_jacobian(v);
       }
       if (lv >= 1) a_[j] = AdP_[j] * phi;
@@ -117,12 +118,17 @@ class SegmentKernel {
       }
       w_ += beta(j, 1) * a_[j];
     }
+    level_ = lv;
+    jacobians_ = jacobians;
   }
 
-  /// The level of the last compute().
-  SegmentLevel level() const { return static_cast<SegmentLevel>(level_); }
+  /// The level of the last successful compute() (throws if there was none).
+  SegmentLevel level() const {
+    checked(level_, 0, "level");
+    return static_cast<SegmentLevel>(level_);
+  }
   /// g(t) (Eq. 12).
-  const G& value() const { return value_; }
+  const G& value() const { return checked(value_, 0, "value"); }
   /// w with ġ g⁻¹ = hat(w); S3: ω_b = −2 w (Eq. 36).
   const Tangent& rate() const { return checked(w_, 1, "rate"); }
   /// ẇ; S3: α_b = −2 ẇ (Eq. 37).
@@ -187,6 +193,7 @@ class SegmentKernel {
   /// quantity whose adjoints on the value, w, ẇ and ẅ are `seeds`.
   template <int R>
   void backward(const SegmentSeeds<R, G::kDof>& seeds, std::array<Row<R>, O>& out) const {
+    checked(level_, 0, "backward");
     if (!jacobians_) {
       throw InvalidArgument("SegmentKernel::backward: compute() was run without Jacobians");
     }
@@ -238,7 +245,12 @@ class SegmentKernel {
   }
 
  private:
-  const Tangent& checked(const Tangent& x, int needed, const char* what) const {
+  template <class T>
+  const T& checked(const T& x, int needed, const char* what) const {
+    if (level_ < 0) {
+      throw InvalidArgument(std::string("SegmentKernel::") + what +
+                            ": no successful compute() (never run, or the last one threw)");
+    }
     if (level_ < needed) {
       throw InvalidArgument(std::string("SegmentKernel::") + what + ": computed to level " + std::to_string(level_) +
                             ", expected level >= " + std::to_string(needed));
@@ -246,6 +258,7 @@ class SegmentKernel {
     return x;
   }
   void check_level(int k, const char* what) const {
+    checked(level_, 0, what);
     if (k < 0 || k > level_) {
       throw InvalidArgument(std::string("SegmentKernel::") + what + ": derivative order " + std::to_string(k) +
                             " is not available, expected 0.." + std::to_string(level_) + " (the computed level)");
