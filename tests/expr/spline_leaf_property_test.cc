@@ -2,7 +2,8 @@
 // for S3, SO3, SE3, R3 and S1 at orders 2, 3, 4, 6, 9: values equal ctopt::LieSpline (Eq. 12,
 // 15–17), ambient-derivative Jacobians equal LieSpline's J_derivative (Eq. 25–26 and their k = 3
 // extension), rate derivatives equal finite differences in time, and every leaf's Jacobian equals
-// central finite differences through the expression in the left chart. S3 adds the angular jerk.
+// central finite differences through the expression in the left chart. S3 and SO3 add the angular
+// rates; an SO3 spline through C(q_k) has the angular rates of the S3 spline through q_k.
 // Fixed seeds.
 #include <random>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/lie/s1.hpp"
 #include "ctopt/lie/se3.hpp"
+#include "ctopt/lie/skew.hpp"
 #include "ctopt/lie/so3.hpp"
 #include "ctopt/spline/lie_spline_impl.hpp"
 #include "expr_test_util.hpp"
@@ -107,16 +109,47 @@ TYPED_TEST(GroupSplineLeaf, ValuesDerivativesAndJacobians) {
     expect_fd(q.body_rate(t), 1e-6, "w");
     expect_fd(q.template body_rate_derivative<1>(t), 1e-6, "d1 w");
     expect_fd(q.template body_rate_derivative<2>(t), 1e-6, "d2 w");
-    if constexpr (std::is_same_v<G, S3>) {
+    if constexpr (std::is_same_v<G, S3> || std::is_same_v<G, SO3>) {
       const Eigen::Vector3d fd_jerk = (evaluate(q.angular_acceleration_body(t + h)) -
                                        evaluate(q.angular_acceleration_body(t - h))) / (2 * h);
       EXPECT_TRUE(near_rel(evaluate(q.angular_jerk_body(t)), fd_jerk, 1e-6));
       expect_fd(q.angular_jerk_body(t), 1e-6, "jerk_body");
       expect_fd(q.angular_velocity_inertial(t), 1e-6, "omega_inertial");
+      expect_fd(q.angular_velocity_body(t), 1e-6, "omega_body");
+      expect_fd(q.angular_acceleration_body(t), 1e-6, "alpha_body");
       EXPECT_EQ(to_string(q.angular_jerk_body(t)), "jerk_body g(t=" + format_double(t) + ")");
     }
     EXPECT_EQ(to_string(q.template derivative<3>(t)), "d3 g(t=" + format_double(t) + ")");
     EXPECT_EQ(to_string(q.template body_rate_derivative<2>(t)), "d2 w g(t=" + format_double(t) + ")");
+  }
+}
+
+TEST(GroupSplineLeaf, So3AngularRatesEqualS3) {
+  // q ↦ C(q) is a homomorphism that commutes with exp and log here (steps well inside the injectivity
+  // radius), so the SO3 spline through R_k = C(q_k) is C(q(t)) and its angular rates are those of q.
+  constexpr int O = 5;
+  std::mt19937 rng(6200);
+  const KnotSequence knots = random_knots(rng, O, 3);
+  const std::vector<S3> qs = random_vertices<S3>(rng, knots.num_control_vertices(), 0.3);
+  std::vector<double> qd, rd;
+  for (const S3& q : qs) {
+    qd.insert(qd.end(), q.coeffs().data(), q.coeffs().data() + 4);
+    const Eigen::Matrix3d C = q.rotation_matrix();
+    rd.insert(rd.end(), C.data(), C.data() + 9);
+  }
+  const GroupSplineVariables<S3, O> q(knots, qd.data(), "q");
+  const GroupSplineVariables<SO3, O> R(knots, rd.data(), "R");
+  for (const double t : {knots.t_min() + 0.1, 0.5 * (knots.t_min() + knots.t_max()), knots.t_max() - 0.1}) {
+    const Eigen::Matrix3d C = evaluate(q.value(t)).rotation_matrix();
+    EXPECT_TRUE(near_rel(evaluate(R.value(t)).rotation_matrix(), C, 1e-13));
+    EXPECT_TRUE(near_rel(evaluate(R.angular_velocity_body(t)), evaluate(q.angular_velocity_body(t)), 1e-12));
+    EXPECT_TRUE(near_rel(evaluate(R.angular_velocity_inertial(t)), evaluate(q.angular_velocity_inertial(t)), 1e-12));
+    EXPECT_TRUE(near_rel(evaluate(R.angular_acceleration_body(t)), evaluate(q.angular_acceleration_body(t)), 1e-11));
+    EXPECT_TRUE(near_rel(evaluate(R.angular_jerk_body(t)), evaluate(q.angular_jerk_body(t)), 1e-10));
+    // Ṙ = −ω_b^× R for R = C_BI.
+    const Eigen::Matrix<double, 9, 1> R_dot = evaluate(R.template derivative<1>(t));
+    const Eigen::Matrix3d expected = -skew(evaluate(q.angular_velocity_body(t))) * C;
+    EXPECT_TRUE(near_rel(Eigen::Map<const Eigen::Matrix3d>(R_dot.data()), expected, 1e-12));
   }
 }
 

@@ -18,5 +18,6 @@ int main() {
   const auto jerk = spline.derivative<3>(0.5) + spline.derivative<1>(0.5);
   (void)jerk;
   (void)sizeof(ctopt::expr::GroupSplineAt<ctopt::S3, 2, ctopt::expr::SplineQuantity::kJerkBody>);
+  (void)sizeof(ctopt::expr::GroupSplineAt<ctopt::SO3, 2, ctopt::expr::SplineQuantity::kJerkBody>);
   return 0;
 }

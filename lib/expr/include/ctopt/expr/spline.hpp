@@ -5,8 +5,10 @@
 //   q.derivative<K>(t), K = 1, 2, 3     ġ, g̈, g⃛ in ambient coordinates            (Eq. 15–17)
 //   q.body_rate(t)                      w with ġ g⁻¹ = hat(w) (tangent coordinates)
 //   q.body_rate_derivative<K>(t)        ẇ (K = 1), ẅ (K = 2)
-//   S3 only (q = q_BI):  q.angular_velocity_body(t) ω_b (Eq. 36), q.angular_velocity_inertial(t) ω_a
-//   (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37), q.angular_jerk_body(t) dα_b/dt.
+//   rotation splines (S3 with q = q_BI, or SO3 with R = C_BI = C(q_BI)):  q.angular_velocity_body(t) ω_b
+//   (Eq. 36), q.angular_velocity_inertial(t) ω_a (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37),
+//   q.angular_jerk_body(t) dα_b/dt. With w the body rate, ω_b = −2 w for S3 and ω_b = −w for SO3
+//   (Ṙ Rᵀ = −ω_b^×); ω_a = C(g)ᵀ ω_b.
 //   VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
 //   b.value(t), b.derivative<K>(t) for K = 0 … 3.
 //
@@ -34,6 +36,7 @@
 #include "ctopt/expr/node.hpp"
 #include "ctopt/expr/variable.hpp"
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/lie/so3.hpp"
 #include "ctopt/spline/basis.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 #include "ctopt/spline/segment_kernel.hpp"
@@ -49,10 +52,10 @@ enum class SplineQuantity {
   kBodyRate,              ///< w, ġ g⁻¹ = hat(w)
   kBodyRateDerivative1,   ///< ẇ
   kBodyRateDerivative2,   ///< ẅ
-  kOmegaBody,             ///< S3: ω_b = −2 w
-  kOmegaInertial,         ///< S3: ω_a = C(q)ᵀ ω_b
-  kAlphaBody,             ///< S3: α_b = −2 ẇ
-  kJerkBody               ///< S3: dα_b/dt = −2 ẅ
+  kOmegaBody,             ///< rotation splines: ω_b = c w (c = −2 for S3, −1 for SO3)
+  kOmegaInertial,         ///< rotation splines: ω_a = C(g)ᵀ ω_b
+  kAlphaBody,             ///< rotation splines: α_b = c ẇ
+  kJerkBody               ///< rotation splines: dα_b/dt = c ẅ
 };
 
 namespace detail {
@@ -78,6 +81,14 @@ inline void check_vertices(const KnotSequence& knots, int order, const std::vect
     }
   }
 }
+
+/// Whether G is a rotation group with angular-rate leaves (S3, SO3).
+template <class G>
+inline constexpr bool is_rotation_group_v = std::same_as<G, S3> || std::same_as<G, SO3>;
+/// ω_b = c w for the body rate w of a rotation spline: S3 c = −2 (Eq. 36, half-angle quaternions),
+/// SO3 c = −1 (R = C_BI: Ṙ Rᵀ = −ω_b^×).
+template <class G>
+inline constexpr double angular_rate_scale_v = std::same_as<G, S3> ? -2.0 : -1.0;
 
 /// Kernel level a quantity needs: 0 value, 1 w, 2 ẇ, 3 ẅ.
 constexpr SegmentLevel level_of(SplineQuantity q) {
@@ -105,9 +116,11 @@ constexpr int ambient_derivative_order(SplineQuantity q) {
 /// A quantity of a G-valued spline at a fixed time t; the O active vertices are design variables.
 template <LieGroup G, int O, SplineQuantity Q>
 class GroupSplineAt : public ExpressionTag {
-  static constexpr bool kS3Only = Q == SplineQuantity::kOmegaBody || Q == SplineQuantity::kOmegaInertial ||
+  static constexpr bool kRotationOnly = Q == SplineQuantity::kOmegaBody || Q == SplineQuantity::kOmegaInertial ||
                                   Q == SplineQuantity::kAlphaBody || Q == SplineQuantity::kJerkBody;
-  static_assert(!kS3Only || std::same_as<G, S3>, "ctopt::expr: angular velocity/acceleration leaves need an S3 spline");
+  static_assert(!kRotationOnly || detail::is_rotation_group_v<G>,
+                "ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline");
+  static constexpr double kRateScale = detail::angular_rate_scale_v<G>;
   static constexpr int D = G::kDof;
   static constexpr SegmentLevel kLevel = detail::level_of(Q);
   static constexpr int kAmbientOrder = detail::ambient_derivative_order(Q);
@@ -141,13 +154,13 @@ class GroupSplineAt : public ExpressionTag {
     } else if constexpr (Q == SplineQuantity::kBodyRateDerivative2) {
       return k.rate_second_derivative();
     } else if constexpr (Q == SplineQuantity::kOmegaBody) {
-      return -2.0 * k.rate();
+      return kRateScale * k.rate();
     } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
-      return -2.0 * (k.value().rotation_matrix().transpose() * k.rate());
+      return kRateScale * (k.value().rotation_matrix().transpose() * k.rate());
     } else if constexpr (Q == SplineQuantity::kAlphaBody) {
-      return -2.0 * k.rate_derivative();
+      return kRateScale * k.rate_derivative();
     } else {
-      return -2.0 * k.rate_second_derivative();
+      return kRateScale * k.rate_second_derivative();
     }
   }
 
@@ -166,15 +179,15 @@ class GroupSplineAt : public ExpressionTag {
     } else if constexpr (Q == SplineQuantity::kBodyRateDerivative2) {
       seeds.rate_second_derivative = adj;
     } else if constexpr (Q == SplineQuantity::kOmegaBody) {
-      seeds.rate = -2.0 * adj;
+      seeds.rate = kRateScale * adj;
     } else if constexpr (Q == SplineQuantity::kOmegaInertial) {
-      // ω_a = −2 C(g)ᵀ w:  dω_a = −2 Cᵀ (dw + ad(w) ε_g).
-      seeds.rate.noalias() = -2.0 * adj * k.value().rotation_matrix().transpose();
+      // ω_a = c C(g)ᵀ w:  dω_a = c Cᵀ (dw + ad(w) ε_g)  (C(exp(ε) g)ᵀ w ≈ Cᵀ (w + ad(w) ε) for S3 and SO3).
+      seeds.rate.noalias() = kRateScale * adj * k.value().rotation_matrix().transpose();
       seeds.value.noalias() = seeds.rate * G::ad(k.rate());
     } else if constexpr (Q == SplineQuantity::kAlphaBody) {
-      seeds.rate_derivative = -2.0 * adj;
+      seeds.rate_derivative = kRateScale * adj;
     } else {
-      seeds.rate_second_derivative = -2.0 * adj;
+      seeds.rate_second_derivative = kRateScale * adj;
     }
     std::array<Adjoint<R, D>, O> out;
     k.template backward<R>(seeds, out);
@@ -243,20 +256,20 @@ class GroupSplineVariables {
                 : K == 1 ? SplineQuantity::kBodyRateDerivative1
                          : SplineQuantity::kBodyRateDerivative2>(t);
   }
-  /// S3: ω_b = −2 W(q̇ q⁻¹) (Eq. 36).
-  auto angular_velocity_body(double t) const requires std::same_as<G, S3> {
+  /// Rotation splines: ω_b (S3: −2 W(q̇ q⁻¹), Eq. 36; SO3: −vee(Ṙ Rᵀ)).
+  auto angular_velocity_body(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kOmegaBody>(t);
   }
-  /// S3: ω_a = −2 W(q⁻¹ q̇) (Eq. 35).
-  auto angular_velocity_inertial(double t) const requires std::same_as<G, S3> {
+  /// Rotation splines: ω_a = C(g)ᵀ ω_b (S3: −2 W(q⁻¹ q̇), Eq. 35).
+  auto angular_velocity_inertial(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kOmegaInertial>(t);
   }
-  /// S3: α_b = −2 W(q̈ q⁻¹) (Eq. 37).
-  auto angular_acceleration_body(double t) const requires std::same_as<G, S3> {
+  /// Rotation splines: α_b = dω_b/dt (S3: −2 W(q̈ q⁻¹), Eq. 37).
+  auto angular_acceleration_body(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kAlphaBody>(t);
   }
-  /// S3: the body angular jerk dα_b/dt = −2 ẅ (Eq. 37 differentiated once more).
-  auto angular_jerk_body(double t) const requires std::same_as<G, S3> {
+  /// Rotation splines: the body angular jerk dα_b/dt (Eq. 37 differentiated once more).
+  auto angular_jerk_body(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kJerkBody>(t);
   }
 
