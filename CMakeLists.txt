@@ -23,6 +23,7 @@ option(CTOPT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CTOPT_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (GPL supernodal module) as default linear solver" ON)
 option(CTOPT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CTOPT_WERROR "Treat warnings as errors" OFF)
+set(CTOPT_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the test executables only (e.g. -O0)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

@@ -33,10 +33,15 @@ function(ctopt_add_module)
 endfunction()
 
 # ctopt_add_test(<name> SOURCES ... [DEPS ...])
-#   One GoogleTest executable registered with CTest (tests discovered per TEST()).
+#   One GoogleTest executable registered with CTest (tests discovered per TEST()). The options in
+#   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (scripts/test.sh compiles the
+#   sanitizer build's tests at -O0: they are template-heavy and run briefly, the libraries keep -O1).
 function(ctopt_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if(CTOPT_TEST_COMPILE_OPTIONS)
+    target_compile_options(${name} PRIVATE ${CTOPT_TEST_COMPILE_OPTIONS})
+  endif()
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README command 2: install what is missing, build and run the whole test suite twice:
 # a Release build (tests and benchmarks compiled, tests run) and an AddressSanitizer +
-# UndefinedBehaviorSanitizer build at -O1 with assertions on (tests run).
+# UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
+# keep the template-heavy test build short; tests run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -13,7 +14,7 @@ cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
 echo "== Sanitizer build (address, undefined) =="
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_TEST_COMPILE_OPTIONS=-O0 -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"

@@ -29,5 +29,7 @@ expr_compile_fail(group_plus "static assertion failed: ctopt::expr: operator\\+ 
 expr_compile_fail(vector_times_vector "static assertion failed: ctopt::expr: vector \\* vector is ambiguous")
 expr_compile_fail(group_spline_derivative_order "static assertion failed: ctopt::expr: group-spline derivative<K> supports K = 1 .* 3 \\(K = 0: value\\(t\\)\\)")
 expr_compile_fail(omega_needs_rotation "static assertion failed: ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline")
-ctopt_add_test(expr_spline_leaf_property_test SOURCES spline_leaf_property_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_spline_leaf_s3_test SOURCES spline_leaf_s3_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_spline_leaf_so3_se3_test SOURCES spline_leaf_so3_se3_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_spline_leaf_r3_s1_test SOURCES spline_leaf_r3_s1_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_allocation_test SOURCES allocation_test.cc DEPS ctopt::expr)

@@ -1,10 +1,14 @@
-// Every group-spline leaf (value, d^K g/dt^K for K = 1 … 3, body rate w and its derivatives ẇ, ẅ)
-// for S3, SO3, SE3, R3 and S1 at orders 2, 3, 4, 6, 9: values equal ctopt::LieSpline (Eq. 12,
+// Property check of every group-spline leaf (value, d^K g/dt^K for K = 1 … 3, body rate w and its
+// derivatives ẇ, ẅ; angular rates for S3 and SO3), instantiated per group in spline_leaf_*_test.cc
+// (S3 at orders 2, 3, 4, 6, 9; SO3, SE3, R3, S1 at 2, 4, 7 — the leaves only map seeds, the
+// order-dependent kernel is tested at every order in tests/spline): values equal ctopt::LieSpline (Eq. 12,
 // 15–17), ambient-derivative Jacobians equal LieSpline's J_derivative (Eq. 25–26 and their k = 3
 // extension), rate derivatives equal finite differences in time, and every leaf's Jacobian equals
 // central finite differences through the expression in the left chart. S3 and SO3 add the angular
 // rates; an SO3 spline through C(q_k) has the angular rates of the S3 spline through q_k.
 // Fixed seeds.
+#pragma once
+
 #include <random>
 #include <vector>
 
@@ -21,20 +25,12 @@
 #include "expr_test_util.hpp"
 #include "spline/lie_spline_property.hpp"
 
-namespace ctopt::expr {
-namespace {
+namespace ctopt::expr::testing {
 
-using testing::numeric_jacobians;
 using ::ctopt::test::near_rel;
 using ::ctopt::test::random_knots;
 using ::ctopt::test::random_tangent;
 using ::ctopt::test::random_vertices;
-
-template <class G_, int O_>
-struct LeafCase {
-  using G = G_;
-  static constexpr int O = O_;
-};
 
 /// Analytic Jacobians of `e` vs central differences (relative tolerance per block).
 template <Expression E>
@@ -47,18 +43,9 @@ void expect_fd(const E& e, double tol, const char* what) {
   }
 }
 
-template <class Case>
-class GroupSplineLeaf : public ::testing::Test {};
-
-#define CTOPT_LEAF_ORDERS(G) LeafCase<G, 2>, LeafCase<G, 3>, LeafCase<G, 4>, LeafCase<G, 6>, LeafCase<G, 9>
-using LeafCases = ::testing::Types<CTOPT_LEAF_ORDERS(S3), CTOPT_LEAF_ORDERS(SO3), CTOPT_LEAF_ORDERS(SE3),
-                                   CTOPT_LEAF_ORDERS(R3), CTOPT_LEAF_ORDERS(S1)>;
-#undef CTOPT_LEAF_ORDERS
-TYPED_TEST_SUITE(GroupSplineLeaf, LeafCases);
-
-TYPED_TEST(GroupSplineLeaf, ValuesDerivativesAndJacobians) {
-  using G = typename TypeParam::G;
-  constexpr int O = TypeParam::O;
+/// Every leaf of a G-valued spline of order O vs LieSpline and finite differences (see header).
+template <class G, int O>
+void check_group_spline_leaves() {
   constexpr int A = G::kAmbientDim;
   std::mt19937 rng(6000 + O + 100 * G::kDof + 1000 * A);
   const KnotSequence knots = random_knots(rng, O, 3);
@@ -124,59 +111,4 @@ TYPED_TEST(GroupSplineLeaf, ValuesDerivativesAndJacobians) {
   }
 }
 
-TEST(GroupSplineLeaf, So3AngularRatesEqualS3) {
-  // q ↦ C(q) is a homomorphism that commutes with exp and log here (steps well inside the injectivity
-  // radius), so the SO3 spline through R_k = C(q_k) is C(q(t)) and its angular rates are those of q.
-  constexpr int O = 5;
-  std::mt19937 rng(6200);
-  const KnotSequence knots = random_knots(rng, O, 3);
-  const std::vector<S3> qs = random_vertices<S3>(rng, knots.num_control_vertices(), 0.3);
-  std::vector<double> qd, rd;
-  for (const S3& q : qs) {
-    qd.insert(qd.end(), q.coeffs().data(), q.coeffs().data() + 4);
-    const Eigen::Matrix3d C = q.rotation_matrix();
-    rd.insert(rd.end(), C.data(), C.data() + 9);
-  }
-  const GroupSplineVariables<S3, O> q(knots, qd.data(), "q");
-  const GroupSplineVariables<SO3, O> R(knots, rd.data(), "R");
-  for (const double t : {knots.t_min() + 0.1, 0.5 * (knots.t_min() + knots.t_max()), knots.t_max() - 0.1}) {
-    const Eigen::Matrix3d C = evaluate(q.value(t)).rotation_matrix();
-    EXPECT_TRUE(near_rel(evaluate(R.value(t)).rotation_matrix(), C, 1e-13));
-    EXPECT_TRUE(near_rel(evaluate(R.angular_velocity_body(t)), evaluate(q.angular_velocity_body(t)), 1e-12));
-    EXPECT_TRUE(near_rel(evaluate(R.angular_velocity_inertial(t)), evaluate(q.angular_velocity_inertial(t)), 1e-12));
-    EXPECT_TRUE(near_rel(evaluate(R.angular_acceleration_body(t)), evaluate(q.angular_acceleration_body(t)), 1e-11));
-    EXPECT_TRUE(near_rel(evaluate(R.angular_jerk_body(t)), evaluate(q.angular_jerk_body(t)), 1e-10));
-    // Ṙ = −ω_b^× R for R = C_BI.
-    const Eigen::Matrix<double, 9, 1> R_dot = evaluate(R.template derivative<1>(t));
-    const Eigen::Matrix3d expected = -skew(evaluate(q.angular_velocity_body(t))) * C;
-    EXPECT_TRUE(near_rel(Eigen::Map<const Eigen::Matrix3d>(R_dot.data()), expected, 1e-12));
-  }
-}
-
-TEST(GroupSplineLeaf, ThirdDerivativeInAResidual) {
-  // A jerk prior in the spirit of Eq. (54): e = W (I jerk_b + ω × I α_b) with shared ω and α —
-  // sharing must not change the Jacobian.
-  constexpr int O = 5;
-  std::mt19937 rng(6100);
-  const KnotSequence knots = KnotSequence::uniform(0.0, 6.0, 0.75, O);
-  std::vector<double> data;
-  S3 g = S3::identity();
-  for (int k = 0; k < knots.num_control_vertices(); ++k) {
-    g = S3::exp(random_tangent<S3>(rng, 0.3)) * g;
-    data.insert(data.end(), g.coeffs().data(), g.coeffs().data() + 4);
-  }
-  const GroupSplineVariables<S3, O> q(knots, data.data(), "q");
-  const Eigen::Matrix3d I = Eigen::Vector3d(27, 17, 25).asDiagonal();
-  const double t = 2.2;
-  const auto w = share(q.angular_velocity_body(t), "w");
-  const auto e = I * q.angular_jerk_body(t) + cross(w, I * q.angular_acceleration_body(t));
-  const auto e2 = I * q.angular_jerk_body(t) + cross(q.angular_velocity_body(t), I * q.angular_acceleration_body(t));
-  expect_fd(e, 1e-6, "jerk residual");
-  const auto a = linearize(e);
-  const auto b = linearize(e2);
-  ASSERT_EQ(a.jacobians.size(), b.jacobians.size());
-  for (std::size_t i = 0; i < a.jacobians.size(); ++i) EXPECT_TRUE(near_rel(a.jacobians[i], b.jacobians[i], 1e-13));
-}
-
-}  // namespace
-}  // namespace ctopt::expr
+}  // namespace ctopt::expr::testing
