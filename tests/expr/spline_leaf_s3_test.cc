@@ -2,22 +2,16 @@
 // rates against the S3 spline through C(q_k), and a jerk residual with a shared subexpression.
 #include "spline_leaf_property.hpp"
 
+#define CTOPT_LEAF_CASES                                                                                      \
+  ::testing::Types<ctopt::test::SplineCase<ctopt::S3, 2>, ctopt::test::SplineCase<ctopt::S3, 3>,               \
+                   ctopt::test::SplineCase<ctopt::S3, 4>, ctopt::test::SplineCase<ctopt::S3, 6>,               \
+                   ctopt::test::SplineCase<ctopt::S3, 9>>
+#include "spline_leaf_suite.hpp"
+
 namespace ctopt::expr {
 namespace {
 
 using namespace ::ctopt::expr::testing;
-
-template <int O_>
-struct Order {
-  static constexpr int O = O_;
-};
-
-template <class Case>
-class S3SplineLeaf : public ::testing::Test {};
-using S3Orders = ::testing::Types<Order<2>, Order<3>, Order<4>, Order<6>, Order<9>>;
-TYPED_TEST_SUITE(S3SplineLeaf, S3Orders);
-
-TYPED_TEST(S3SplineLeaf, ValuesDerivativesAndJacobians) { check_group_spline_leaves<S3, TypeParam::O>(); }
 
 TEST(GroupSplineLeaf, So3AngularRatesEqualS3) {
   // q ↦ C(q) is a homomorphism that commutes with exp and log here (steps well inside the injectivity
