@@ -1,1 +1,2 @@
-# Spacecraft attitude problem modules (seed paper Section IV) are added here by later issues.
+# Problem modules built on the libraries (seed paper Section IV); nothing in lib/ depends on them.
+add_subdirectory(spacecraft)

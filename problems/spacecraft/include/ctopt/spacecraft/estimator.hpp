@@ -1,0 +1,88 @@
+// ctopt/spacecraft/estimator.hpp — the one small interface behind which every attitude estimator
+// sits (spline estimators of any order here; the MEKF and Vandersteen baselines later).
+//
+//   const std::unique_ptr<Estimator> e = make_estimator("spl6");
+//   const EstimateResult r = e->estimate(data.readings, settings);
+//   if (r.converged) made(truth, *r.trajectory, T, 100.0);
+//
+// The estimator configuration of Section IV.E is EstimatorSettings: the prior N(μ_A, P_A) on the
+// attitude at t = 0 (on SO(3), in the left chart: the error is the rotation vector of
+// q(0) μ_A⁻¹), the prior N(μ_b, P_b) on the gyro bias at t = 0, the knot spacing, the sensors used,
+// the noise model the estimator assumes and the spacecraft model (inertia and known torque, used by
+// the dynamics-based form). The system dynamics model is used if and only if the gyroscope is not.
+//
+// An estimator never throws for data it cannot fit: a solve that fails or does not converge comes
+// back with converged = false and a message (the experiment counts it in "failed" and goes on).
+// Configuration errors (an unknown estimator name, no bearing sensor, too few knots) throw
+// ctopt::InvalidArgument naming the value, before any work.
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ctopt/lie/s3.hpp"
+#include "ctopt/spacecraft/model.hpp"
+#include "ctopt/spacecraft/readings.hpp"
+#include "ctopt/spacecraft/trajectory.hpp"
+
+namespace ctopt::spacecraft {
+
+/// Degrees to radians.
+inline constexpr double kDegree = 3.14159265358979323846 / 180.0;
+/// deg/h to rad/s.
+inline constexpr double kDegreePerHour = kDegree / 3600.0;
+
+/// The estimator configuration (Section IV.E; see header).
+struct EstimatorSettings {
+  SensorSet sensors{true, true, true};   ///< sensors used; dynamics model iff !sensors.gyro
+  SensorNoise noise = SensorNoise::paper(1.0);  ///< the noise model assumed
+  SpacecraftModel model;                 ///< inertia, known thruster torque, Q_d
+  S3 prior_attitude_mean;                ///< μ_A (q_BI at t = 0)
+  double prior_attitude_sigma = 180.0 * kDegree;  ///< P_A = σ² 1, rotation angle, rad
+  Eigen::Vector3d prior_bias_mean = Eigen::Vector3d::Zero();  ///< μ_b, rad/s
+  double prior_bias_sigma = 0.2 * kDegreePerHour;             ///< P_b = σ² 1, rad/s
+  /// Knot spacing, s; 0 = the default of Section IV.E: the sensor period for linear splines
+  /// (order 2), twice the sensor period otherwise.
+  double knot_spacing = 0.0;
+  /// λ of the rough initialization fit (Section III.G).
+  double accel_penalty = 1e4;
+  /// Length of the gyro-integration sub-batches of the initialization, s (about 10 min).
+  double init_subbatch = 600.0;
+  int max_iterations = 100;              ///< of each solve
+  std::ostream* log = nullptr;           ///< if set, the solver's iteration log of every solve
+};
+
+/// What an estimator returns.
+struct EstimateResult {
+  std::shared_ptr<const AttitudeTrajectory> trajectory;  ///< null only if even the setup failed
+  bool converged = false;     ///< the final solve converged to a finite cost
+  std::string message;        ///< the solver's brief report, or why it failed
+  int iterations = 0;         ///< solver iterations of the final solve
+  double solve_seconds = 0.0; ///< wall time of the whole estimate (initialization included)
+  double final_cost = 0.0;    ///< the objective J at the estimate
+};
+
+/// An attitude estimator (see header).
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  /// The label used on the command line and in results ("spl6", …).
+  virtual std::string name() const = 0;
+  /// Estimates q_BI over [0, readings.duration]. Throws ctopt::InvalidArgument for an impossible
+  /// configuration (see header); a failed solve is reported in the result instead.
+  virtual EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const = 0;
+};
+
+/// The estimator called `name`: "splO" for O = 2 … 16. Throws ctopt::InvalidArgument naming the
+/// name and the known ones.
+std::unique_ptr<Estimator> make_estimator(std::string_view name);
+
+/// The names make_estimator knows, in a readable order ("spl2", …, "spl16").
+std::vector<std::string> known_estimator_names();
+
+}  // namespace ctopt::spacecraft

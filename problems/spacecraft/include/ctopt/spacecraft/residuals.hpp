@@ -1,0 +1,71 @@
+// ctopt/spacecraft/residuals.hpp — the error terms of the spacecraft problems (Section IV) as
+// expressions (lib/expr), written next to the equations they implement.
+//
+// q is the attitude spline q_BI(t) (an S3 spline whose control vertices are design variables), b the
+// gyro-bias spline (R³, same order and knots). Every function returns an expression; the problem
+// builders (ctopt/spacecraft/spline_problem.hpp) turn them into weighted residual blocks:
+//
+//   J_y = ½ Σ e_yᵀ R⁻¹ e_y,  e_y = y − C(q(t_m)) b_I                         bearing_error   (Eq. 44, 45)
+//   J_ω = ½ Σ e_ωᵀ R_gω⁻¹ e_ω, e_ω = ϖ_g − ω_b(t_g) − b(t_g)                  gyro_error      (Eq. 47, 48)
+//   J_b = ½ ∫ e_bᵀ Q_b⁻¹ e_b dt, e_b = ḃ(t)                                   bias_rate_error (Eq. 49, 50)
+//   J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt, e_d = I ω̇ + ω × I ω − u(t)                   dynamics_error  (Eq. 54, 55)
+//   priors at t = 0: e_A = rotation vector of q(0) μ_A⁻¹ (= 2 log(q(0) μ_A⁻¹) for S3's half-angle
+//   exp), e_b0 = b(0) − μ_b                                      attitude_prior_error, bias_prior_error
+//
+// A new sensor is one more function of the same kind; e.g. a star tracker measuring q_SI = q_SB q(t)
+// would contribute e = 2 log(q_meas (q_SB q(t))⁻¹) (docs/SPACECRAFT.md works this example through).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "ctopt/expr.hpp"
+#include "ctopt/expr/spline.hpp"
+#include "ctopt/lie/s3.hpp"
+#include "ctopt/spacecraft/model.hpp"
+#include "ctopt/spacecraft/readings.hpp"
+
+namespace ctopt::spacecraft {
+
+/// e = y − C(q(t)) b_I for one bearing reading (Eq. 44; h = identity, C_SB = 1).
+template <int O>
+auto bearing_error(const expr::GroupSplineVariables<S3, O>& q, const BearingReading& reading) {
+  return reading.measured - expr::rotate(q.value(reading.t), reading.reference);
+}
+
+/// e = ϖ − ω_b(t) − b(t) for one gyroscope reading (Eq. 47; ω_b of Eq. 36).
+template <int O>
+auto gyro_error(const expr::GroupSplineVariables<S3, O>& q, const expr::VectorSplineVariables<3, O>& b,
+                const GyroReading& reading) {
+  return reading.rate - q.angular_velocity_body(reading.t) - b.value(reading.t);
+}
+
+/// e_b(t) = ḃ(t), the bias-motion error (Eq. 49).
+template <int O>
+auto bias_rate_error(const expr::VectorSplineVariables<3, O>& b, double t) {
+  return b.template derivative<1>(t);
+}
+
+/// e_d(t) = I ω̇ + ω × I ω − u(t), the Euler-dynamics error (Eq. 54), ω = ω_b shared by its two uses.
+template <int O>
+auto dynamics_error(const expr::GroupSplineVariables<S3, O>& q, const SpacecraftModel& model, double t) {
+  const Eigen::Matrix3d& I = model.inertia;
+  const auto w = expr::share(q.angular_velocity_body(t), "w");
+  return I * q.angular_acceleration_body(t) + expr::cross(w, I * w) - model.torque(t);
+}
+
+/// e_A = 2 log(q(t0) μ⁻¹): the rotation vector (angle in rad) of the attitude error in the left
+/// chart, for the prior N(μ, P_A) on SO(3) (Section IV.E).
+template <int O>
+auto attitude_prior_error(const expr::GroupSplineVariables<S3, O>& q, double t0, const S3& mean) {
+  return 2.0 * expr::log(q.value(t0) * expr::constant(mean.inverse(), "mu_A^-1"));
+}
+
+/// e_b0 = b(t0) − μ_b, for the prior N(μ_b, P_b) on the gyro bias.
+template <int O>
+auto bias_prior_error(const expr::VectorSplineVariables<3, O>& b, double t0, const Eigen::Vector3d& mean) {
+  return b.value(t0) - mean;
+}
+
+}  // namespace ctopt::spacecraft

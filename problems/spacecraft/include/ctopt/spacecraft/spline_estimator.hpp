@@ -1,0 +1,48 @@
+// ctopt/spacecraft/spline_estimator.hpp — the spline estimators "splO" of Section IV.D: the
+// gyro-based (Section IV.A) or dynamics-based (Section IV.B) batch estimate with an S3 attitude
+// spline of order O, as an Estimator (ctopt/spacecraft/estimator.hpp).
+//
+// estimate() runs the pipeline of Section IV.E:
+//   1. the initial attitude sequence (ctopt/spacecraft/initialization.hpp): the q-method with both
+//      bearing sensors; with the gyro and one bearing sensor, gyro integration from the prior mean
+//      in n = max(1, round(T / settings.init_subbatch)) equal sub-batches [t_k, t_{k+1}], where
+//      after each sub-batch but the last the full problem over [0, t_{k+1}] (all sensors) is solved
+//      from the sequence so far, the sequence is replaced by that estimate at its times, and the
+//      next sub-batch is integrated from its final attitude with its final bias; otherwise the
+//      prior mean at every bearing-reading time;
+//   2. the rough fit of Section III.G (sign association, additive fit with settings.accel_penalty,
+//      projection) of that sequence onto the knots;
+//   3. the full batch solve (Levenberg–Marquardt, CHOLMOD) of SplineAttitudeProblem<O>.
+// Knot spacing: settings.knot_spacing, or by default the sensor period for O = 2 and twice the
+// sensor period otherwise (Section IV.E).
+//
+// The result is converged when the final solve ends on one of the solver's convergence criteria
+// with a finite cost; numerical failures anywhere in the pipeline (a DomainError or an
+// InvalidArgument from the fit or the solver) come back as converged = false with the reason.
+// Configuration errors (no bearing sensor, a knot spacing longer than T, bad σ's, …) throw
+// ctopt::InvalidArgument before any work.
+#pragma once
+
+#include "ctopt/spacecraft/estimator.hpp"
+
+namespace ctopt::spacecraft {
+
+/// The spline estimator of order O ∈ 2 … 16 (see header).
+class SplineEstimator final : public Estimator {
+ public:
+  /// Throws ctopt::InvalidArgument for an order outside 2 … 16.
+  explicit SplineEstimator(int order);
+  /// "spl<O>".
+  std::string name() const override;
+  /// The pipeline of the header comment.
+  EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override;
+  /// The spline order O.
+  int order() const { return order_; }
+  /// The knot spacing used for `readings` (settings.knot_spacing or the Section IV.E default).
+  double knot_spacing(const SensorReadings& readings, const EstimatorSettings& settings) const;
+
+ private:
+  int order_;
+};
+
+}  // namespace ctopt::spacecraft

@@ -1,0 +1,87 @@
+// The order-independent parts of SplineAttitudeProblem (ctopt/spacecraft/spline_problem.hpp).
+#include <cmath>
+#include <string>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+#include "spline_problem_impl.hpp"
+
+namespace ctopt::spacecraft::detail {
+
+namespace {
+void check_positive(double value, const char* name) {
+  if (!std::isfinite(value) || !(value > 0.0)) {
+    throw InvalidArgument(std::string("SplineAttitudeProblem: ") + name + " = " + format_double(value) +
+                          ", expected a finite value > 0");
+  }
+}
+bool any_reading_in(const auto& list, double t_end) {
+  for (const auto& r : list)
+    if (in_interval(r.t, t_end)) return true;
+  return false;
+}
+}  // namespace
+
+KnotSequence spline_problem_knots(const SplineGrid& grid, int order) {
+  check_positive(grid.t_end, "t_end");
+  check_positive(grid.knot_spacing, "knot spacing");
+  if (grid.knot_spacing > grid.t_end) {
+    throw InvalidArgument("SplineAttitudeProblem: knot spacing " + format_double(grid.knot_spacing) +
+                          " s is longer than the estimation interval [0, " + format_double(grid.t_end) +
+                          "] s, expected a spacing <= " + format_double(grid.t_end) + " s");
+  }
+  // Linear splines: knots half a spacing before the readings (see spline_problem.hpp).
+  const double t_begin = order == 2 ? -0.5 * grid.knot_spacing : 0.0;
+  return KnotSequence::uniform(t_begin, grid.t_end, grid.knot_spacing, order);
+}
+
+}  // namespace ctopt::spacecraft::detail
+
+namespace ctopt::spacecraft {
+
+void validate_spline_problem(const SensorReadings& readings, const EstimatorSettings& s, SplineGrid grid) {
+  (void)detail::spline_problem_knots(grid, 2);  // t_end and spacing (the order does not matter)
+  const double t_end = grid.t_end;
+  using detail::any_reading_in;
+  using detail::check_positive;
+  if (s.sensors.num_bearing() == 0) {
+    throw InvalidArgument(
+        "SplineAttitudeProblem: no bearing sensor, expected sun or tam among the sensors (the gyro alone "
+        "cannot observe the attitude)");
+  }
+  const auto need = [&](bool used, bool present, const char* name) {
+    if (used && !present) {
+      throw InvalidArgument(std::string("SplineAttitudeProblem: sensor ") + name + " is used but has no reading in [0, " +
+                            format_double(t_end) + "] s");
+    }
+  };
+  need(s.sensors.gyro, any_reading_in(readings.gyro, t_end), "gyro");
+  need(s.sensors.sun, any_reading_in(readings.sun, t_end), "sun");
+  need(s.sensors.tam, any_reading_in(readings.tam, t_end), "tam");
+  if (s.sensors.gyro) {
+    check_positive(s.noise.gyro_rate, "noise.gyro_rate");
+    check_positive(s.noise.gyro_bias_walk, "noise.gyro_bias_walk");
+    check_positive(s.prior_bias_sigma, "prior_bias_sigma");
+  } else {
+    check_positive(s.model.torque_noise_density, "model.torque_noise_density");
+  }
+  if (s.sensors.sun) check_positive(s.noise.sun, "noise.sun");
+  if (s.sensors.tam) check_positive(s.noise.tam, "noise.tam");
+  check_positive(s.prior_attitude_sigma, "prior_attitude_sigma");
+  if (!std::isfinite(s.accel_penalty) || s.accel_penalty < 0.0) {
+    throw InvalidArgument("SplineAttitudeProblem: accel_penalty = " + format_double(s.accel_penalty) +
+                          ", expected a finite value >= 0");
+  }
+}
+
+}  // namespace ctopt::spacecraft
+
+namespace ctopt::spacecraft::detail {
+
+Eigen::MatrixXd isotropic_sqrt_information(double sigma) {
+  return Eigen::MatrixXd::Identity(3, 3) / sigma;
+}
+
+int simpson_nodes(int num_knots) { return 2 * num_knots + 1; }
+
+}  // namespace ctopt::spacecraft::detail

@@ -1,0 +1,157 @@
+// The definitions of SplineAttitudeProblem<O> (ctopt/spacecraft/spline_problem.hpp), included by the
+// translation units that instantiate it for groups of orders (src/spline_problem_o*.cc).
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+#include "ctopt/spacecraft/residuals.hpp"
+#include "ctopt/spacecraft/spline_problem.hpp"
+#include "ctopt/spline/basis.hpp"
+#include "ctopt/spline/fit.hpp"
+
+namespace ctopt::spacecraft {
+
+namespace detail {
+
+/// Validates the grid and returns the uniform knots of order O over [0, t_end].
+KnotSequence spline_problem_knots(const SplineGrid& grid, int order);
+/// 1/σ · 1 (3 × 3) as a square-root information matrix.
+Eigen::MatrixXd isotropic_sqrt_information(double sigma);
+/// The number of Simpson nodes for an integral over a spline with `num_knots` knots: 2 I + 1.
+int simpson_nodes(int num_knots);
+/// True if reading time t lies in [0, t_end] (with 1e-9 s of round-off at the end).
+inline bool in_interval(double t, double t_end) { return t >= 0.0 && t <= t_end + 1e-9; }
+
+}  // namespace detail
+
+template <int O>
+SplineAttitudeProblem<O>::SplineAttitudeProblem(const SensorReadings& readings, const EstimatorSettings& settings,
+                                                SplineGrid grid, std::span<const double> init_times,
+                                                std::span<const S3> init_attitudes)
+    : knots_((validate_spline_problem(readings, settings, grid), detail::spline_problem_knots(grid, O))),
+      gyro_based_(settings.sensors.gyro),
+      t_end_(grid.t_end),
+      q_data_(static_cast<std::size_t>(4 * knots_.num_control_vertices())),
+      b_data_(static_cast<std::size_t>(3 * knots_.num_control_vertices())),
+      q_(knots_, q_data_.data(), "q"),
+      b_(knots_, b_data_.data(), "b") {
+  // Rough fit of the attitude sequence (Section III.G); the bias starts at its prior mean.
+  FitOptions fit;
+  fit.acceleration_penalty = settings.accel_penalty;
+  if (init_times.size() != init_attitudes.size()) {
+    throw InvalidArgument("SplineAttitudeProblem: " + std::to_string(init_times.size()) + " initialization times but " +
+                          std::to_string(init_attitudes.size()) + " attitudes, expected one attitude per time");
+  }
+  std::vector<double> times;  // the samples inside the spline's valid range
+  std::vector<S3> attitudes;
+  for (std::size_t k = 0; k < init_times.size(); ++k) {
+    if (knots_.contains(init_times[k])) {
+      times.push_back(init_times[k]);
+      attitudes.push_back(init_attitudes[k]);
+    }
+  }
+  // Hold the first and last attitude out to the ends of the valid range (linear splines start half a
+  // spacing before the first reading; see the header), so that every vertex has samples.
+  if (!times.empty() && times.front() > knots_.t_min()) {
+    times.insert(times.begin(), knots_.t_min());
+    attitudes.insert(attitudes.begin(), attitudes.front());
+  }
+  if (!times.empty() && times.back() < knots_.t_max()) {
+    times.push_back(knots_.t_max());
+    attitudes.push_back(attitudes.back());
+  }
+  const std::vector<S3> vertices = fit_control_vertices<S3>(knots_, times, attitudes, fit);
+  for (std::size_t k = 0; k < vertices.size(); ++k) {
+    Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
+    Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = settings.prior_bias_mean;
+  }
+  add_terms(readings, settings);
+}
+
+template <int O>
+void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const EstimatorSettings& settings) {
+  using expr::make_residual_block;
+  const EstimatorSettings& s = settings;
+  // J_y: bearing sensors (Eq. 44, 45).
+  const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma) {
+    const Eigen::MatrixXd S = detail::isotropic_sqrt_information(sigma);
+    for (const BearingReading& r : list) {
+      if (!detail::in_interval(r.t, t_end_)) continue;
+      add_block(make_residual_block(bearing_error(q_, r), S));
+      ++terms_.bearing;
+    }
+  };
+  if (s.sensors.sun) add_bearings(readings.sun, s.noise.sun);
+  if (s.sensors.tam) add_bearings(readings.tam, s.noise.tam);
+
+  // Prior on the attitude at t = 0, with the sign of μ_A matching the initial q(0).
+  const S3 q0 = attitude().value(0.0);
+  S3 mean = s.prior_attitude_mean;
+  if ((q0 * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
+  add_block(make_residual_block(attitude_prior_error(q_, 0.0, mean),
+                                detail::isotropic_sqrt_information(s.prior_attitude_sigma)));
+  ++terms_.priors;
+
+  const int nodes = detail::simpson_nodes(knots_.num_knots());
+  if (gyro_based_) {
+    // J_ω (Eq. 47, 48).
+    const Eigen::MatrixXd Sg = detail::isotropic_sqrt_information(s.noise.gyro_rate);
+    for (const GyroReading& r : readings.gyro) {
+      if (!detail::in_interval(r.t, t_end_)) continue;
+      add_block(make_residual_block(gyro_error(q_, b_, r), Sg));
+      ++terms_.gyro;
+    }
+    // J_b = ½ ∫ ḃᵀ Q_b⁻¹ ḃ dt (Eq. 49, 50).
+    for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
+             [this](double t) { return bias_rate_error(b_, t); }, 0.0, t_end_, nodes, expr::QuadratureRule::kSimpson,
+             detail::isotropic_sqrt_information(s.noise.gyro_bias_walk))) {
+      add_block(block);
+      ++terms_.bias_rate;
+    }
+    // Prior on the bias at t = 0.
+    add_block(make_residual_block(bias_prior_error(b_, 0.0, s.prior_bias_mean),
+                                  detail::isotropic_sqrt_information(s.prior_bias_sigma)));
+    ++terms_.priors;
+  } else {
+    // J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt (Eq. 54, 55).
+    const SpacecraftModel& model = s.model;
+    for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
+             [this, &model](double t) { return dynamics_error(q_, model, t); }, 0.0, t_end_, nodes,
+             expr::QuadratureRule::kSimpson, detail::isotropic_sqrt_information(model.torque_noise_density))) {
+      add_block(block);
+      ++terms_.dynamics;
+    }
+  }
+}
+
+template <int O>
+Summary SplineAttitudeProblem<O>::solve(const SolverOptions& options) {
+  return ctopt::solve(problem_, options);
+}
+
+template <int O>
+LieSpline<S3, O> SplineAttitudeProblem<O>::attitude() const {
+  std::vector<S3> vertices;
+  vertices.reserve(static_cast<std::size_t>(knots_.num_control_vertices()));
+  for (int k = 0; k < knots_.num_control_vertices(); ++k) {
+    // The left-chart updates keep |q| = 1 up to round-off; project removes that round-off.
+    vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
+  }
+  return LieSpline<S3, O>(knots_, std::move(vertices));
+}
+
+template <int O>
+Eigen::Vector3d SplineAttitudeProblem<O>::bias(double t) const {
+  if (!gyro_based_) return Eigen::Vector3d::Zero();
+  const BasisValues<O> basis = basis_values<O>(knots_, t);
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (int j = 0; j < O; ++j) {
+    v += basis.b(j, 0) * Eigen::Map<const Eigen::Vector3d>(b_data_.data() + 3 * (basis.first_vertex + j));
+  }
+  return v;
+}
+
+}  // namespace ctopt::spacecraft
