@@ -81,7 +81,9 @@ TEST(SpacecraftAccuracy, ErrorsAreDistributedAsTheEstimatedCovariance) {
     s.prior_attitude_mean = data.prior_attitude_mean;
     const AttitudeSequence init = qmethod_sequence(data.readings, data.noise, config.duration);
     SplineAttitudeProblem<4> p(data.readings, s, {config.duration, 2.0}, init.times, init.attitudes);
-    ASSERT_TRUE(p.solve(SolverOptions{}).converged());
+    SolverOptions options;
+    options.damping = Damping::kIdentity;  // as SplineEstimator solves
+    ASSERT_TRUE(p.solve(options).converged());
     const double t = 360.0;
     const auto lin = expr::linearize(p.attitude_variables().value(t));
     std::vector<ParameterBlockId> ids;

@@ -106,7 +106,7 @@ TEST_P(NoiseFreeGyroBased, RecoversTheTrajectoryFromA120DegreePrior) {
   EXPECT_TRUE(std::isfinite(r.final_cost));
 }
 
-INSTANTIATE_TEST_SUITE_P(Orders, NoiseFreeGyroBased, ::testing::Values(2, 3, 4, 6, 9, 12));
+INSTANTIATE_TEST_SUITE_P(Orders, NoiseFreeGyroBased, ::testing::Values(2, 3, 4, 6, 9, 13, 16));
 
 TEST(SplineEstimator, DynamicsBasedRecoversTorqueFreeMotion) {
   const Scenario sc = principal_axis_scenario();

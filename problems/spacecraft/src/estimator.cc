@@ -81,6 +81,11 @@ EstimateResult SplineEstimator::estimate(const SensorReadings& readings, const E
   validate_spline_problem(readings, settings, {T, spacing});
 
   SolverOptions options;
+  // Levenberg's identity damping: Marquardt's scaled diagonal (the solver's default) needs 15
+  // iterations at order 4 in the default configuration and does not converge within 100 at orders
+  // >= 12 with 2 s knots, whose near-null vertex directions it barely damps; the identity converges
+  // in 3 and about 60 (docs/SPACECRAFT.md).
+  options.damping = Damping::kIdentity;
   options.max_iterations = settings.max_iterations;
   options.log = settings.log;
 

@@ -12,7 +12,9 @@
 //      prior mean at every bearing-reading time;
 //   2. the rough fit of Section III.G (sign association, additive fit with settings.accel_penalty,
 //      projection) of that sequence onto the knots;
-//   3. the full batch solve (Levenberg–Marquardt, CHOLMOD) of SplineAttitudeProblem<O>.
+//   3. the full batch solve of SplineAttitudeProblem<O>: Levenberg–Marquardt with identity damping
+//      (Levenberg's; see estimator.cc for the measured reason), initial λ 1e-4, at most
+//      settings.max_iterations iterations, CHOLMOD.
 // Knot spacing: settings.knot_spacing, or by default the sensor period for O = 2 and twice the
 // sensor period otherwise (Section IV.E).
 //
