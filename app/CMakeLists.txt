@@ -1,9 +1,11 @@
 # The command-line program `ctopt`: one file per subcommand, dispatched from main.cc.
 # The subcommands live in a small internal library so that tests can call them directly
 # (tests/spline/eval_cli_test.cc); it is not installed.
-add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc)
+# Options are parsed with CLI11 (Debian: libcli11-dev, header-only), through cli_support.hpp.
+find_package(CLI11 CONFIG REQUIRED)
+add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc attitude_command.cc cli_support.cc)
 target_include_directories(ctopt_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ctopt_app_commands PUBLIC ctopt::ctopt)
+target_link_libraries(ctopt_app_commands PUBLIC ctopt::ctopt ctopt::spacecraft PRIVATE CLI11::CLI11)
 
 add_executable(ctopt_cli main.cc)
 set_target_properties(ctopt_cli PROPERTIES OUTPUT_NAME ctopt)

@@ -6,8 +6,10 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "command.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
@@ -22,26 +24,25 @@ namespace ctopt::app {
 
 namespace {
 
-constexpr const char* kEvalHelp = R"(usage: ctopt eval --spline FILE --times FILE [--what LIST]
+constexpr const char* kEvalUsage = "ctopt eval --spline FILE --times FILE [--what LIST]";
 
-Evaluates the spline stored in a spline file at every time listed in a times file and
+constexpr const char* kEvalDescription =
+    R"(Evaluates the spline stored in a spline file at every time listed in a times file and
 prints CSV on standard output: a header row, then one row per time, in file order.
+)";
 
-options:
-  --spline FILE   the spline file (JSON, format below)
-  --times FILE    the times file (text, format below)
-  --what LIST     comma-separated quantities, printed in this order (default: value):
-                    value           S3: qx,qy,qz,qw (q = [eps; eta], vector part first)
-                                    R3: x1,x2,x3
-                                    SO3: r00,r10,r20,r01,...,r22 (matrix entries, column-major)
-                                    SE3: m00,m10,m20,m30,m01,...,m33 (column-major)
-                    omega_body      S3 only: omega_body_x,_y,_z = -2 W(dq/dt q^-1)   (Eq. 36)
-                    omega_inertial  S3 only: omega_inertial_x,_y,_z = -2 W(q^-1 dq/dt) (Eq. 35)
-                    alpha_body      S3 only: alpha_body_x,_y,_z = -2 W(d2q/dt2 q^-1) (Eq. 37)
-                  (q = q_BI maps inertial to body coordinates; rad/s and rad/s^2 if t is in s.)
-  -h, --help      this text
+constexpr const char* kWhatDescription =
+    R"(comma-separated quantities, printed in this order (default: value):
+  value           S3: qx,qy,qz,qw (q = [eps; eta], vector part first)
+                  R3: x1,x2,x3
+                  SO3: r00,r10,r20,r01,...,r22 (matrix entries, column-major)
+                  SE3: m00,m10,m20,m30,m01,...,m33 (column-major)
+  omega_body      S3 only: omega_body_x,_y,_z = -2 W(dq/dt q^-1)   (Eq. 36)
+  omega_inertial  S3 only: omega_inertial_x,_y,_z = -2 W(q^-1 dq/dt) (Eq. 35)
+  alpha_body      S3 only: alpha_body_x,_y,_z = -2 W(d2q/dt2 q^-1) (Eq. 37)
+(q = q_BI maps inertial to body coordinates; rad/s and rad/s^2 if t is in s.))";
 
-Every row starts with the column t. Numbers are printed with full double precision (the
+constexpr const char* kEvalFooter = R"(Every row starts with the column t. Numbers are printed with full double precision (the
 shortest decimal that reads back to the same double).
 
 spline file (JSON), for example
@@ -76,13 +77,10 @@ struct Options {
   std::vector<Quantity> what{Quantity::kValue};
 };
 
-/// A usage error: exit code 2.
-struct UsageError {
-  std::string message;
-};
-
-std::vector<Quantity> parse_what(const std::string& list) {
+/// The --what list, or the usage message for a bad one (as the second member).
+std::pair<std::vector<Quantity>, std::string> parse_what(const std::string& list) {
   std::vector<Quantity> out;
+  if (list.empty()) return {out, "option --what needs a non-empty value"};
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = list.find(',', start);
@@ -96,52 +94,59 @@ std::vector<Quantity> parse_what(const std::string& list) {
     else if (item == "alpha_body")
       out.push_back(Quantity::kAlphaBody);
     else
-      throw UsageError{"unknown --what item '" + item +
+      return {out, "unknown --what item '" + item +
                        "', expected a comma-separated list of value, omega_body, omega_inertial, "
                        "alpha_body"};
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  return out;
+  return {out, ""};
 }
 
+/// A validator for a path option: any non-empty text.
+CLI::Validator non_empty(const std::string& flag) {
+  return text_check([flag](const std::string& text) {
+    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
+  });
+}
+
+/// Defines the options of `ctopt eval` on `app`, bound to the strings given.
+void define_options(CLI::App& app, std::string& spline, std::string& times, std::string& what) {
+  configure_command(app, kEvalUsage, 18);
+  app.description(kEvalDescription);
+  app.footer(kEvalFooter);
+  app.add_option("--spline", spline, "the spline file (JSON, format below)")
+      ->option_text("FILE")
+      ->check(non_empty("--spline"));
+  app.add_option("--times", times, "the times file (text, format below)")
+      ->option_text("FILE")
+      ->check(non_empty("--times"));
+  app.add_option("--what", what, kWhatDescription)
+      ->option_text("LIST")
+      ->check(text_check([](const std::string& text) { return parse_what(text).second; }));
+  app.set_help_flag("-h,--help", "this text");  // again, to list it last
+}
+
+/// Parses the arguments; throws UsageError.
 Options parse_options(const std::vector<std::string>& args) {
+  CLI::App app;
+  std::string spline, times, what;
+  define_options(app, spline, times, what);
+  parse_arguments(app, args, "eval");
+  if (app.count("--spline") == 0) throw UsageError("missing option --spline FILE (see ctopt eval --help)");
+  if (app.count("--times") == 0) throw UsageError("missing option --times FILE (see ctopt eval --help)");
   Options o;
-  bool have_spline = false, have_times = false, have_what = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string name = args[i], value;
-    bool inline_value = false;
-    if (const std::size_t eq = name.find('='); name.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
-    }
-    bool* seen = nullptr;
-    if (name == "--spline")
-      seen = &have_spline;
-    else if (name == "--times")
-      seen = &have_times;
-    else if (name == "--what")
-      seen = &have_what;
-    else
-      throw UsageError{"unknown option '" + args[i] + "' (see ctopt eval --help)"};
-    if (*seen) throw UsageError{"option " + name + " given twice"};
-    *seen = true;
-    if (!inline_value) {
-      if (i + 1 >= args.size()) throw UsageError{"option " + name + " needs a value"};
-      value = args[++i];
-    }
-    if (value.empty()) throw UsageError{"option " + name + " needs a non-empty value"};
-    if (name == "--spline")
-      o.spline_path = value;
-    else if (name == "--times")
-      o.times_path = value;
-    else
-      o.what = parse_what(value);
-  }
-  if (!have_spline) throw UsageError{"missing option --spline FILE (see ctopt eval --help)"};
-  if (!have_times) throw UsageError{"missing option --times FILE (see ctopt eval --help)"};
+  o.spline_path = spline;
+  o.times_path = times;
+  if (app.count("--what") > 0) o.what = parse_what(what).first;
   return o;
+}
+
+std::string help_text() {
+  CLI::App app;
+  std::string spline, times, what;
+  define_options(app, spline, times, what);
+  return app.help();
 }
 
 struct TimeEntry {
@@ -274,16 +279,15 @@ std::string evaluate_csv(const SplineFile& file, const Options& options,
 }  // namespace
 
 int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  for (const auto& a : args)
-    if (a == "--help" || a == "-h") {
-      out << kEvalHelp;
-      return 0;
-    }
+  if (asks_for_help(args)) {
+    out << help_text();
+    return 0;
+  }
   Options options;
   try {
     options = parse_options(args);
   } catch (const UsageError& e) {
-    err << "ctopt eval: " << e.message << "\n";
+    err << "ctopt eval: " << e.what() << "\n";
     return 2;
   }
   try {

@@ -1,4 +1,5 @@
 // The `ctopt` command-line program. `ctopt --help` lists the subcommands.
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -10,8 +11,10 @@
 namespace {
 
 const ctopt::app::Command kCommands[] = {
-    {"demo", "run the quick-start demonstration (the README's main job)", ctopt::app::run_demo},
+    {"demo", "a short tour of unit quaternions and a fitted quaternion spline", ctopt::app::run_demo},
     {"eval", "evaluate a spline file at given times, CSV output", ctopt::app::run_eval},
+    {"attitude", "run a spacecraft attitude experiment (Sec. V) over many seeds, MADE table",
+     ctopt::app::run_attitude},
 };
 
 void print_help(std::ostream& out) {
@@ -20,7 +23,10 @@ void print_help(std::ostream& out) {
          "usage: ctopt <command> [options]\n"
          "       ctopt --help | --version\n\n"
          "commands:\n";
-  for (const auto& c : kCommands) out << "  " << c.name << "\t" << c.summary << "\n";
+  std::size_t width = 0;
+  for (const auto& c : kCommands) width = std::max(width, std::string(c.name).size());
+  for (const auto& c : kCommands)
+    out << "  " << c.name << std::string(width + 2 - std::string(c.name).size(), ' ') << c.summary << "\n";
   out << "\n`ctopt <command> --help` describes a command's options.\n";
 }
 

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev        # Eigen
   libsuitesparse-dev   # CHOLMOD
   libboost-dev         # Boost.Hana (header-only)
+  libcli11-dev         # CLI11, the ctopt program's option parser (header-only)
   libgtest-dev googletest
   libbenchmark-dev
 )

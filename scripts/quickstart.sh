@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# README command 1: install what is missing, build ctopt (Release) and run the main job.
+# README command 1: install what is missing, build ctopt (Release) and run the main job: the paper's
+# default spacecraft experiment (spl2, spl4, spl6 from a prior 120 deg off) on 5 seeds, in parallel.
+# Arguments, if any, replace the experiment's flags: bash scripts/quickstart.sh --preset sun-tam --seeds 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -7,4 +9,8 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF >/dev/null
 cmake --build build/release --target ctopt_cli -j "$jobs"
 echo
-./build/release/app/ctopt demo "$@"
+if (($#)); then
+  ./build/release/app/ctopt attitude "$@"
+else
+  ./build/release/app/ctopt attitude --preset default --seeds 5 --threads "$jobs"
+fi

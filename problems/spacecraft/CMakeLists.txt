@@ -3,6 +3,8 @@
 #   ctopt::spacecraft_sim         simulator: environment, dynamics, sensors (no estimator knowledge)
 #   ctopt::spacecraft_estimators  metric, q-method, initialization, the gyro-based and the
 #                                 dynamics-based spline estimators (every residual an expression)
+#   ctopt::spacecraft             the experiment runner behind `ctopt attitude` (presets, seeds in
+#                                 parallel, JSON/CSV results); link this one for everything.
 ctopt_add_module(NAME spacecraft_sim
   SOURCES
     src/model.cc
@@ -25,3 +27,11 @@ ctopt_add_module(NAME spacecraft_estimators
     src/spline_problem_o11_13.cc
     src/spline_problem_o14_16.cc
   DEPS ctopt::spacecraft_sim ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
+
+ctopt_add_module(NAME spacecraft
+  SOURCES
+    src/experiment.cc
+    src/presets.cc
+    src/results.cc
+    src/dump.cc
+  DEPS ctopt::spacecraft_estimators ctopt::spacecraft_sim Threads::Threads)

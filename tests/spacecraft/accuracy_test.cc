@@ -32,6 +32,14 @@
 namespace ctopt::spacecraft {
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer build checks memory and undefined behaviour on two seeds (ten take minutes there);
+// the accuracy claims are made by the Release build's ten.
+constexpr int kSeeds = 2;
+#else
+constexpr int kSeeds = 10;
+#endif
+
 /// MADE(100 s) of `estimator` with `sensors` on the default simulation of `seed`; fails the test
 /// (and returns a large value) if the estimate does not converge.
 double default_made(std::uint64_t seed, const std::string& estimator, SensorSet sensors) {
@@ -55,11 +63,11 @@ TEST(SpacecraftAccuracy, DefaultConfigurationGyroBasedSplinesNearTheBound) {
   ASSERT_NEAR(defaults.prior_error * 180.0 / 3.14159265358979323846, 120.0, 1e-12);
   ASSERT_EQ(defaults.initial_bias, 0.0);
   std::map<std::string, double> sum;
-  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
     for (const char* estimator : {"spl2", "spl4", "spl6"}) {
       const double error = default_made(seed, estimator, {true, true, true});
       EXPECT_LT(error, 0.03) << estimator << " seed " << seed;
-      sum[estimator] += error / 10.0;
+      sum[estimator] += error / kSeeds;
       EXPECT_GT(error, 1e-4) << estimator << " seed " << seed << ": better than the sensors allow?";
     }
   }
@@ -71,7 +79,7 @@ TEST(SpacecraftAccuracy, ErrorsAreDistributedAsTheEstimatedCovariance) {
   // coordinates) and P = J C Jᵀ, C the joint covariance of the 4 active vertices, J the Jacobians of
   // q(t) with respect to them.
   double nees = 0.0;
-  const int seeds = 10;
+  const int seeds = kSeeds;
   for (int seed = 0; seed < seeds; ++seed) {
     const SimulationConfig config;
     const SimulatedData data = simulate(config, static_cast<std::uint64_t>(seed));
@@ -100,12 +108,14 @@ TEST(SpacecraftAccuracy, ErrorsAreDistributedAsTheEstimatedCovariance) {
     nees += e.dot(P.ldlt().solve(e)) / seeds;
   }
   // 10 samples of χ²₃: mean 3, standard deviation of the mean √(6/10) ≈ 0.77.
-  EXPECT_GT(nees, 0.9);
-  EXPECT_LT(nees, 6.5);
+  if (seeds == 10) {
+    EXPECT_GT(nees, 0.9);
+    EXPECT_LT(nees, 6.5);
+  }
 }
 
 TEST(SpacecraftAccuracy, DynamicsBasedSpl6OnSunAndTamBelowFiveHundredthsDegree) {
-  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
     const double error = default_made(seed, "spl6", {false, true, true});
     EXPECT_LT(error, 0.05) << "seed " << seed;
   }

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "command.hpp"
+#include "common/cli_test_support.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/spline/spline_file.hpp"
@@ -24,24 +25,11 @@
 namespace ctopt {
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = test_support::CommandResult;
 
-Result eval(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  Result r;
-  r.code = app::run_eval(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+Result eval(const std::vector<std::string>& args) { return test_support::run_command(app::run_eval, args); }
 
-// Per-process names: several builds' test runs may share the temporary directory.
-std::string temp_path(const std::string& name) {
-  return ::testing::TempDir() + "ctopt_eval_" + std::to_string(getpid()) + "_" + name;
-}
+std::string temp_path(const std::string& name) { return test_support::temp_path("ctopt_eval_", name); }
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);

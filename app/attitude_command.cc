@@ -1,0 +1,415 @@
+// `ctopt attitude`: runs one spacecraft attitude experiment of the seed paper's Section V over an
+// ensemble of seeds (ctopt/spacecraft/experiment.hpp) and prints the MADE table; optional JSON
+// results and a CSV dump of the first seed. This file only parses flags, calls the module and
+// prints.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <ostream>
+#include <string>
+#include <stop_token>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "command.hpp"
+#include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
+#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/spacecraft/presets.hpp"
+#include "ctopt/spacecraft/results.hpp"
+
+namespace ctopt::app {
+
+namespace {
+
+namespace sc = ctopt::spacecraft;
+
+constexpr const char* kDescription =
+    R"(Simulates the spacecraft of Section IV (circular orbit at 350 km, 35 deg inclination,
+Euler dynamics, gyroscope, sun sensor and magnetometer (TAM)) once per seed, runs every
+estimator on the readings and scores it with MADE(Delta T) of Eq. (64): the mean angle between
+estimated and true attitude over the 10 Hz truth times in ]T - Delta T, T]. With the gyroscope
+the splines use it (Sec. IV.A); without it they use the dynamics model (Sec. IV.B). A seed on
+which an estimator does not converge counts as failed for it and is left out of its mean and
+standard deviation. Flags given with --preset override the preset; without --preset the
+defaults are those of the preset `default`, the paper's default configuration (Sec. IV.E).
+)";
+
+constexpr const char* kFooter = R"(output: a table on standard output, one row per estimator: mean and sample standard
+deviation (n - 1) of the MADE over the converged seeds (deg), the failed seeds, and the mean
+iterations and mean solve time (s) over all seeds. Progress goes to standard error (one line
+rewritten in place on a terminal, a line every 10 % or 10 s otherwise).
+
+--json FILE writes
+  {"preset": NAME or null, "parameter": null,
+   "config": {every setting, the unit in the key name: "sensors", "sensor_period_s",
+              "duration_s", "duration_h", "estimators", "knot_spacing_s" (one per estimator),
+              "noise_factor",
+              "thruster_factor", "prior_error_deg", "initial_bias_deg_per_h", "made_window_s",
+              "accel_penalty", "seeds", "first_seed", "threads", "truth_period_s",
+              "prior_attitude_sigma_deg", "prior_bias_sigma_deg_per_h"},
+   "results": [{"value": null, "estimator": "spl4", "made_deg": [one per seed, null if failed],
+                "mean_deg": ..., "std_deg": ..., "failed": [seed numbers],
+                "iterations": [per seed], "solve_seconds": [per seed]}, ...]}
+--dump DIR writes, for the first seed, CSV with a header row at full precision:
+  truth.csv              t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz  (10 Hz; q = q_BI, rad/s)
+  gyro.csv, sun.csv, tam.csv (the sensors used)
+                         t,x,y,z / t,x,y,z,sx,sy,sz / t,x,y,z,bx,by,bz (measured in the body
+                         frame, then the true inertial direction or field; rad/s, nT)
+  estimate_<name>.csv    t,qx,qy,qz,qw at the truth times (not written if <name> failed)
+
+exit status: 0 on success (also when seeds failed); 1 if the run stops with an error or an
+output file cannot be written; 2 for a usage error (unknown option, a value out of range, an
+unknown sensor, estimator or preset, no bearing sensor).
+)";
+
+/// The option texts, bound to CLI11 and converted after parsing.
+struct AttitudeOptions {
+  std::string sensors, sensor_period, duration, estimators, knot_spacing, noise_factor, thruster_factor,
+      prior_error, initial_bias, made_window, accel_penalty, seeds, first_seed, threads, preset, json, dump;
+  bool list_presets = false;
+  bool verbose = false;
+};
+
+std::string d(double x) { return format_double(x); }
+
+/// A validator from a library parse function that throws ctopt::InvalidArgument with the message.
+template <class Parse>
+CLI::Validator library_check(Parse parse) {
+  return text_check([parse](const std::string& text) -> std::string {
+    try {
+      parse(text);
+      return "";
+    } catch (const InvalidArgument& e) {
+      return e.what();
+    }
+  });
+}
+
+CLI::Validator path_check(const std::string& flag) {
+  return text_check([flag](const std::string& text) {
+    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
+  });
+}
+
+void define_options(CLI::App& app, AttitudeOptions& o) {
+  const sc::ExperimentConfig def = sc::preset_config("default");
+  configure_command(app, "ctopt attitude [options]", 28);
+  app.description(kDescription);
+  app.footer(kFooter);
+  const auto add = [&app](const char* name, std::string& target, const char* placeholder, const std::string& text,
+                          const CLI::Validator& check) {
+    app.add_option(name, target, text)->option_text(placeholder)->check(check);
+  };
+  const auto positive = [](double x) { return x > 0.0; };
+  const auto non_negative = [](double x) { return x >= 0.0; };
+  add("--sensors", o.sensors, "LIST",
+      "sensors the estimators use, comma-separated of gyro, sun, tam, at\nleast one of sun, tam; "
+      "without gyro the dynamics model is used\n(default: " +
+          sc::format_sensor_list(def.sensors) + ")",
+      library_check([](const std::string& t) { sc::parse_sensor_list(t); }));
+  add("--sensor-period", o.sensor_period, "S",
+      "period of every sensor, s, > 0 and <= T (default: " + d(def.sensor_period) + ")",
+      number_check("--sensor-period", positive, "a number of seconds > 0"));
+  add("--duration", o.duration, "H",
+      "observation time T, hours, > 0 (default: " + d(def.duration / 3600.0) + ")",
+      number_check("--duration", positive, "a number of hours > 0"));
+  std::string names;
+  for (const std::string& n : def.estimators) names += (names.empty() ? "" : ",") + n;
+  add("--estimators", o.estimators, "LIST",
+      "comma-separated estimators splO, O = 2 ... 16 the B-spline order\n(default: " + names + ")",
+      library_check([](const std::string& t) { sc::parse_estimator_list(t); }));
+  add("--knot-spacing", o.knot_spacing, "S",
+      "knot spacing of the splines, s, > 0 and <= T (default: the sensor\nperiod for spl2, twice it "
+      "otherwise)",
+      number_check("--knot-spacing", positive, "a number of seconds > 0"));
+  add("--noise-factor", o.noise_factor, "F",
+      "factor F on every sensor noise sigma and the bias random walk, > 0\n(default: " +
+          d(def.noise_factor) + ")",
+      number_check("--noise-factor", positive, "a number > 0"));
+  add("--thruster-factor", o.thruster_factor, "F",
+      "thruster power factor of Eq. (61), >= 0, 1 = 100 % (default: " + d(def.thruster_factor) + ")",
+      number_check("--thruster-factor", non_negative, "a number >= 0 (1 = 100 %)"));
+  add("--prior-error", o.prior_error, "DEG",
+      "angle of the prior attitude mean from the true attitude at t = 0,\ndeg, 0 ... 180 (default: " +
+          d(def.prior_error_deg) + ")",
+      number_check("--prior-error", [](double x) { return x >= 0.0 && x <= 180.0; }, "an angle in [0, 180] deg"));
+  add("--initial-bias", o.initial_bias, "DEG_PER_H",
+      "simulated initial gyro bias on each axis, deg/h (default: " + d(def.initial_bias_deg_per_h) + ")",
+      number_check("--initial-bias", [](double) { return true; }, "a finite number of deg/h"));
+  add("--made-window", o.made_window, "S",
+      "window Delta T of MADE(Delta T), s, > 0 and <= T (default: " + d(def.made_window) + ")",
+      number_check("--made-window", positive, "a number of seconds > 0"));
+  add("--accel-penalty", o.accel_penalty, "X",
+      "acceleration penalty of the rough initialization fit (Sec. III.G),\n>= 0 (default: " +
+          d(def.accel_penalty) + ")",
+      number_check("--accel-penalty", non_negative, "a number >= 0"));
+  add("--seeds", o.seeds, "N", "number of seeds (simulated runs), >= 1 (default: " + std::to_string(def.seeds) + ")",
+      integer_check("--seeds", 1, 2147483647, "an integer >= 1"));
+  add("--first-seed", o.first_seed, "K",
+      "first seed; the seeds are K ... K + N - 1 (default: " + std::to_string(def.first_seed) + ")",
+      integer_check("--first-seed", 0, static_cast<std::int64_t>(sc::kMaxSeed), "an integer in [0, 2^53]"));
+  add("--threads", o.threads, "N",
+      "run the seeds in parallel on N threads, >= 1; the results are\nidentical for any N (default: " +
+          std::to_string(def.threads) + ")",
+      integer_check("--threads", 1, 2147483647, "an integer >= 1"));
+  add("--preset", o.preset, "NAME",
+      "start from the named configuration (default: default; see\n--list-presets)",
+      library_check([](const std::string& t) { sc::find_preset(t); }));
+  app.add_flag("--list-presets", o.list_presets, "list the presets and exit");
+  add("--json", o.json, "FILE", "write the results as JSON to FILE (layout below)", path_check("--json"));
+  add("--dump", o.dump, "DIR", "write the first seed's truth, readings and estimates as CSV into\nDIR (below)",
+      path_check("--dump"));
+  app.add_flag("--verbose", o.verbose,
+               "print the solver's iteration log of every solve on standard error,\nin seed order");
+  app.set_help_flag("-h,--help", "this text (every option with its default and unit)");
+}
+
+/// The configuration: the preset (or `default`'s values), then every flag given.
+sc::ExperimentConfig make_config(const CLI::App& app, const AttitudeOptions& o) {
+  const bool has_preset = app.count("--preset") > 0;
+  sc::ExperimentConfig c = sc::preset_config(has_preset ? o.preset : "default");
+  if (!has_preset) c.preset.reset();
+  const auto given = [&app](const char* name) { return app.count(name) > 0; };
+  if (given("--sensors")) c.sensors = sc::parse_sensor_list(o.sensors);
+  if (given("--sensor-period")) c.sensor_period = *to_double(o.sensor_period);
+  if (given("--duration")) c.duration = *to_double(o.duration) * 3600.0;
+  if (given("--estimators")) c.estimators = sc::parse_estimator_list(o.estimators);
+  if (given("--knot-spacing")) c.knot_spacing = *to_double(o.knot_spacing);
+  if (given("--noise-factor")) c.noise_factor = *to_double(o.noise_factor);
+  if (given("--thruster-factor")) c.thruster_factor = *to_double(o.thruster_factor);
+  if (given("--prior-error")) c.prior_error_deg = *to_double(o.prior_error);
+  if (given("--initial-bias")) c.initial_bias_deg_per_h = *to_double(o.initial_bias);
+  if (given("--made-window")) c.made_window = *to_double(o.made_window);
+  if (given("--accel-penalty")) c.accel_penalty = *to_double(o.accel_penalty);
+  if (given("--seeds")) c.seeds = static_cast<int>(*to_integer(o.seeds));
+  if (given("--first-seed")) c.first_seed = static_cast<std::uint64_t>(*to_integer(o.first_seed));
+  if (given("--threads")) c.threads = static_cast<int>(*to_integer(o.threads));
+  return c;
+}
+
+std::string help_text() {
+  CLI::App app;
+  AttitudeOptions o;
+  define_options(app, o);
+  return app.help();
+}
+
+void list_presets(std::ostream& out) {
+  std::size_t width = 0;
+  for (const sc::ExperimentPreset& p : sc::experiment_presets()) width = std::max(width, p.name.size());
+  for (const sc::ExperimentPreset& p : sc::experiment_presets())
+    out << p.name << std::string(width + 2 - p.name.size(), ' ') << p.caption << "\n";
+}
+
+/// "12.3 s", "4 min 05 s", "2 h 07 min".
+std::string format_duration(double s) {
+  char buffer[64];
+  if (s < 60.0) {
+    std::snprintf(buffer, sizeof buffer, "%.1f s", s);
+  } else if (s < 3600.0) {
+    const long total = std::lround(s);
+    std::snprintf(buffer, sizeof buffer, "%ld min %02ld s", total / 60, total % 60);
+  } else {
+    const long minutes = std::lround(s / 60.0);
+    std::snprintf(buffer, sizeof buffer, "%ld h %02ld min", minutes / 60, minutes % 60);
+  }
+  return buffer;
+}
+
+/// The progress line on standard error: on a terminal one line rewritten in place (after every
+/// finished seed and once a second, so the clock runs during long seeds); otherwise a plain line
+/// whenever another 10 % of the seeds are done or 10 s have passed. Every write to the stream goes
+/// through this object (it is called from the runner's threads and its own ticker thread).
+class ProgressLine {
+ public:
+  ProgressLine(std::ostream& err, bool terminal) : err_(err), terminal_(terminal) {}
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  ~ProgressLine() { stop(); }
+
+  /// A new state of the run (from RunHooks::progress); starts the ticker on the first call.
+  void update(const sc::ExperimentProgress& p) {
+    const std::lock_guard lock(mutex_);
+    if (!started_) {
+      started_ = true;
+      start_ = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                       std::chrono::duration<double>(p.elapsed_seconds));
+      ticker_ = std::jthread([this](std::stop_token stop) { tick(stop); });
+    }
+    state_ = p;
+    const int decile = p.seeds_total > 0 ? 10 * p.seeds_done / p.seeds_total : 10;
+    show(decile > last_decile_, p.elapsed_seconds);
+    last_decile_ = std::max(last_decile_, decile);
+  }
+  /// Writes `text` (whole lines) above the in-place line.
+  void print(const std::string& text) {
+    const std::lock_guard lock(mutex_);
+    clear();
+    err_ << text;
+    draw();
+  }
+  /// Stops the ticker and ends the in-place line.
+  void stop() {
+    if (ticker_.joinable()) {
+      ticker_.request_stop();
+      wake_.notify_all();
+      ticker_.join();
+    }
+    const std::lock_guard lock(mutex_);
+    if (terminal_ && shown_ > 0) err_ << "\n";
+    shown_ = 0;
+    line_.clear();
+  }
+
+ private:
+  void tick(std::stop_token stop) {
+    std::unique_lock lock(mutex_);
+    while (!stop.stop_requested()) {
+      wake_.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; });
+      if (stop.stop_requested()) return;
+      show(false, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    }
+  }
+  /// Prints the state at `elapsed` s (mutex held): always on a terminal, else if `force` or 10 s
+  /// passed. The remaining time is the estimate at the last finished seed, counted down since.
+  void show(bool force, double elapsed) {
+    const sc::ExperimentProgress& p = state_;
+    std::string line = "ctopt attitude: seeds " + std::to_string(p.seeds_done) + "/" + std::to_string(p.seeds_total) +
+                       " done, " + format_duration(elapsed) + " elapsed";
+    if (const auto remaining = p.estimated_remaining_seconds(); remaining && p.seeds_done < p.seeds_total)
+      line += ", about " + format_duration(std::max(0.0, *remaining - (elapsed - p.elapsed_seconds))) + " remaining";
+    if (terminal_) {
+      line_ = line;
+      draw();
+    } else if (force || elapsed - last_print_ >= 10.0) {
+      err_ << line << "\n";
+      last_print_ = elapsed;
+    }
+  }
+  void clear() {
+    if (terminal_ && shown_ > 0) err_ << "\r" << std::string(shown_, ' ') << "\r";
+    shown_ = 0;
+  }
+  void draw() {
+    if (!terminal_ || line_.empty()) return;
+    err_ << "\r" << line_;
+    if (line_.size() < shown_) err_ << std::string(shown_ - line_.size(), ' ');
+    shown_ = std::max(shown_, line_.size());
+    err_.flush();
+  }
+
+  std::ostream& err_;
+  const bool terminal_;
+  std::mutex mutex_;
+  std::condition_variable_any wake_;
+  std::jthread ticker_;
+  bool started_ = false;
+  std::chrono::steady_clock::time_point start_;
+  sc::ExperimentProgress state_;
+  std::string line_;
+  std::size_t shown_ = 0;
+  int last_decile_ = -1;
+  double last_print_ = 0.0;
+};
+
+/// Throws ctopt::InvalidArgument if the JSON file cannot be created (checked before the run).
+void check_writable_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) throw InvalidArgument("cannot write --json '" + path + "': it is a directory");
+  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InvalidArgument("cannot write --json '" + path + "': directory '" + parent.string() + "' does not exist");
+  if (access(parent.c_str(), W_OK) != 0 || (fs::exists(p, ec) && access(p.c_str(), W_OK) != 0))
+    throw InvalidArgument("cannot write --json '" + path + "': permission denied");
+}
+
+}  // namespace
+
+int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (asks_for_help(args)) {
+    out << help_text();
+    return 0;
+  }
+  CLI::App app;
+  AttitudeOptions options;
+  define_options(app, options);
+  sc::ExperimentConfig config;
+  try {
+    parse_arguments(app, args, "attitude");
+    if (options.list_presets) {
+      list_presets(out);
+      return 0;
+    }
+    config = make_config(app, options);
+    sc::validate_experiment(config);
+  } catch (const UsageError& e) {
+    err << "ctopt attitude: " << e.what() << "\n";
+    return 2;
+  } catch (const InvalidArgument& e) {
+    err << "ctopt attitude: " << e.what() << "\n";
+    return 2;
+  }
+
+  const bool terminal = &err == &std::cerr && isatty(STDERR_FILENO) == 1;
+  ProgressLine progress(err, terminal);
+  try {
+    if (!options.json.empty()) check_writable_file(options.json);
+    if (!options.dump.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options.dump, ec);
+      if (ec || !std::filesystem::is_directory(options.dump))
+        throw InvalidArgument("cannot create the --dump directory '" + options.dump + "'" +
+                              (ec ? ": " + ec.message() : std::string()));
+    }
+    sc::RunHooks hooks;
+    hooks.progress = [&progress](const sc::ExperimentProgress& p) { progress.update(p); };
+    hooks.keep_first_seed = !options.dump.empty();
+    if (options.verbose) {
+      hooks.capture_solver_logs = true;
+      hooks.seed_finished = [&](const sc::SeedOutcome& seed) {
+        std::string text;
+        for (std::size_t k = 0; k < seed.estimates.size(); ++k) {
+          const std::string& log = seed.estimates[k].solver_log;
+          text += "-- solver log: seed " + std::to_string(seed.seed) + ", " + config.estimators[k] + " --\n" + log;
+          if (!log.empty() && log.back() != '\n') text += "\n";
+        }
+        progress.print(text);
+      };
+    }
+    const sc::ExperimentResults results = sc::run_experiment(config, hooks);
+    progress.stop();
+    out << sc::format_results_table(results);
+    out.flush();
+    for (const sc::EstimatorResults& r : results.estimators) {
+      if (r.failed.empty()) continue;
+      const std::size_t first = static_cast<std::size_t>(
+          std::find(results.seeds.begin(), results.seeds.end(), r.failed.front()) - results.seeds.begin());
+      err << "ctopt attitude: " << r.estimator << " failed on " << r.failed.size() << " of " << results.seeds.size()
+          << " seeds; seed " << r.failed.front() << ": " << r.failures[first] << "\n";
+    }
+    if (!options.json.empty()) sc::save_experiment_json(options.json, results);
+    if (!options.dump.empty()) {
+      const sc::DumpReport report = sc::write_first_seed_dump(options.dump, results);
+      for (const std::string& line : report.skipped) err << "ctopt attitude: --dump: " << line << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    progress.stop();
+    err << "ctopt attitude: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace ctopt::app

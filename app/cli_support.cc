@@ -1,0 +1,138 @@
+// The CLI11 layer shared by the subcommands (app/cli_support.hpp).
+#include "cli_support.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <system_error>
+
+namespace ctopt::app {
+
+HelpFormatter::HelpFormatter(std::string usage, std::size_t column_width) : usage_(std::move(usage)) {
+  this->column_width(column_width);
+}
+
+std::string HelpFormatter::make_help(const CLI::App* app, std::string, CLI::AppFormatMode mode) const {
+  std::ostringstream out;
+  out << "usage: " << usage_ << "\n\n";
+  const std::string description = app->get_description();
+  out << description;
+  if (!description.empty() && description.back() != '\n') out << "\n";
+  out << make_groups(app, mode);
+  if (!app->get_footer().empty()) out << "\n" << app->get_footer();
+  return out.str();
+}
+
+std::string HelpFormatter::make_option_name(const CLI::Option* option, bool is_positional) const {
+  std::string names;
+  for (const char c : CLI::Formatter::make_option_name(option, is_positional)) {
+    names += c;
+    if (c == ',') names += ' ';
+  }
+  return names;
+}
+
+void configure_command(CLI::App& app, const std::string& usage, std::size_t column_width) {
+  app.formatter(std::make_shared<HelpFormatter>(usage, column_width));
+  app.option_defaults()->group("options");
+  app.set_help_flag("-h,--help", "this text");
+  app.allow_extras();
+}
+
+bool asks_for_help(const std::vector<std::string>& args) {
+  return std::any_of(args.begin(), args.end(), [](const std::string& a) { return a == "-h" || a == "--help"; });
+}
+
+namespace {
+
+/// The option of `app` whose name starts `message` ("--x: ..."), if any.
+const CLI::Option* option_named_in(const CLI::App& app, const std::string& message) {
+  const std::size_t colon = message.find(':');
+  if (colon == std::string::npos) return nullptr;
+  return app.get_option_no_throw(message.substr(0, colon));
+}
+
+std::string translate(const CLI::App& app, const CLI::ParseError& e) {
+  const std::string message = e.what();
+  const CLI::Option* option = option_named_in(app, message);
+  if (dynamic_cast<const CLI::ValidationError*>(&e) && option) {
+    // "<name>: <the validator's whole message>"
+    return message.substr(message.find(':') + 2);
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) && option) {
+    if (message.find("missing") != std::string::npos) return "option " + option->get_name() + " needs a value";
+    if (message.find("At Most") != std::string::npos) return "option " + option->get_name() + " given twice";
+  }
+  return message;
+}
+
+}  // namespace
+
+void parse_arguments(CLI::App& app, const std::vector<std::string>& args, const std::string& command) {
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(std::move(reversed));
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(translate(app, e));
+  }
+  for (const CLI::Option* option : app.get_options())
+    if (option->get_type_size() != 0 && option->count() > 1)
+      throw UsageError("option " + option->get_name() + " given twice");
+  const std::vector<std::string> extras = app.remaining();
+  if (!extras.empty()) {
+    const std::string& first = extras.front();
+    if (first.size() > 1 && first[0] == '-')
+      throw UsageError("unknown option '" + first.substr(0, first.find('=')) + "' (see ctopt " + command +
+                       " --help)");
+    throw UsageError("unexpected argument '" + first + "' (see ctopt " + command + " --help)");
+  }
+}
+
+std::optional<double> to_double(std::string_view text) {
+  double x = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(x))
+    return std::nullopt;
+  return x;
+}
+
+std::optional<std::int64_t> to_integer(std::string_view text) {
+  std::int64_t x = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) return std::nullopt;
+  return x;
+}
+
+CLI::Validator number_check(std::string flag, std::function<bool(double)> accept, std::string expected) {
+  return text_check([flag = std::move(flag), accept = std::move(accept), expected = std::move(expected)](
+                        const std::string& text) -> std::string {
+    const std::optional<double> x = to_double(text);
+    if (!x) return flag + " '" + text + "': not a finite number, expected " + expected;
+    if (!accept(*x)) return flag + " " + text + ": out of range, expected " + expected;
+    return "";
+  });
+}
+
+CLI::Validator integer_check(std::string flag, std::int64_t min, std::int64_t max, std::string expected) {
+  return text_check([flag = std::move(flag), min, max, expected = std::move(expected)](const std::string& text)
+                        -> std::string {
+    const std::optional<std::int64_t> x = to_integer(text);
+    if (!x) {
+      const std::optional<double> real = to_double(text);
+      if (real && std::floor(*real) == *real && text.find_first_of(".eE") == std::string::npos)
+        return flag + " " + text + ": out of range, expected " + expected;  // beyond int64
+      if (real) return flag + " " + text + ": not an integer, expected " + expected;
+      return flag + " '" + text + "': not an integer, expected " + expected;
+    }
+    if (*x < min || *x > max) return flag + " " + text + ": out of range, expected " + expected;
+    return "";
+  });
+}
+
+CLI::Validator text_check(std::function<std::string(const std::string&)> check) {
+  return CLI::Validator([check = std::move(check)](std::string& text) { return check(text); }, "");
+}
+
+}  // namespace ctopt::app

@@ -1,0 +1,79 @@
+// app/cli_support.hpp — what every `ctopt` subcommand shares on top of CLI11: the help layout,
+// strict number validators, and parsing with ctopt's usage-error messages and exit code 2.
+//
+// CLI11 parses, converts and validates; this layer keeps the program's conventions:
+//   * `-h`/`--help` anywhere prints the help and exits 0 (checked before parsing, so that a bad
+//     value elsewhere does not hide it);
+//   * every usage error is one line "ctopt <command>: <message>" naming the flag, the value and the
+//     valid range (the validators below write the whole message), exit code 2: unknown options
+//     ("unknown option '--x'"), a missing value ("option --x needs a value"), an option given
+//     twice ("option --x given twice"), values out of range;
+//   * numbers are read with std::from_chars (decimal or exponent form, the whole text, finite), so
+//     "010" is ten and "0x10", "1,5", "nan" are rejected; options therefore bind to strings and are
+//     converted with to_double / to_integer after a successful parse.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace ctopt::app {
+
+/// A usage error (exit code 2); the message has no "ctopt <command>: " prefix.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Prints "usage: <usage>", the app's description, the options (name, value placeholder set with
+/// Option::option_text, description) and the footer.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  /// `usage` without the "usage: " prefix; `column_width` is where the descriptions start.
+  HelpFormatter(std::string usage, std::size_t column_width);
+  /// The whole help text (CLI::Formatter interface).
+  std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override;
+  /// The option's names joined by ", " ("-h, --help").
+  std::string make_option_name(const CLI::Option* option, bool is_positional) const override;
+
+ private:
+  std::string usage_;
+};
+
+/// Prepares `app` for a ctopt subcommand: HelpFormatter, options in the group "options", a
+/// "-h,--help" entry described as "this text", unknown arguments collected (parse_arguments
+/// reports them).
+void configure_command(CLI::App& app, const std::string& usage, std::size_t column_width);
+
+/// True if `args` contains "-h" or "--help".
+bool asks_for_help(const std::vector<std::string>& args);
+
+/// Parses `args` (the arguments after the subcommand name) into `app`. Throws UsageError with the
+/// program's message (see header) for any parse or validation error, an unknown option or
+/// argument, or a value option given more than once.
+void parse_arguments(CLI::App& app, const std::vector<std::string>& args, const std::string& command);
+
+/// The number in `text` if all of it is a finite decimal (std::from_chars general format).
+std::optional<double> to_double(std::string_view text);
+
+/// The integer in `text` if all of it is a decimal integer in the range of std::int64_t.
+std::optional<std::int64_t> to_integer(std::string_view text);
+
+/// A validator accepting finite numbers x with `accept(x)`; otherwise its message is
+/// "<flag> <text>: out of range, expected <expected>" (or "... is not a number, expected ...").
+CLI::Validator number_check(std::string flag, std::function<bool(double)> accept, std::string expected);
+
+/// A validator accepting integers in [min, max]; message like number_check, `expected` describing
+/// the range (e.g. "an integer >= 1").
+CLI::Validator integer_check(std::string flag, std::int64_t min, std::int64_t max, std::string expected);
+
+/// A validator that runs `check` on the text: `check` returns "" to accept or the whole message.
+CLI::Validator text_check(std::function<std::string(const std::string&)> check);
+
+}  // namespace ctopt::app

@@ -1,0 +1,72 @@
+// ctopt/spacecraft/results.hpp — writing the results of an experiment: the JSON document, the
+// summary table and the CSV dump of the first seed (ctopt attitude --json, stdout, --dump).
+//
+// JSON (experiment_results_json), with numbers at full round-trip precision:
+//   {"preset": "default" | null,
+//    "parameter": null,                 // the swept parameter of a sweep; null for one run
+//    "config": {"sensors": ["gyro", "sun", "tam"], "sensor_period_s": 1,
+//               "duration_s": 720, "duration_h": 0.2,
+//               "estimators": ["spl2", "spl4", "spl6"],
+//               "knot_spacing_s": [1, 2, 2],          // effective, one per estimator
+//               "noise_factor": 1, "thruster_factor": 0, "prior_error_deg": 120,
+//               "initial_bias_deg_per_h": 0, "made_window_s": 100, "accel_penalty": 10000,
+//               "seeds": 100, "first_seed": 0, "threads": 1,
+//               "truth_period_s": 0.1,                // fixed: the 10 Hz ground truth of MADE
+//               "prior_attitude_sigma_deg": 180, "prior_bias_sigma_deg_per_h": 0.2},  // fixed
+//    "results": [{"value": null,          // the swept parameter's value; null for one run
+//                 "estimator": "spl6",
+//                 "made_deg": [...],      // one per seed in seed order, null for a failed seed
+//                 "mean_deg": ..., "std_deg": ...,  // over the converged seeds (null if none / < 2)
+//                 "failed": [...],        // seed numbers
+//                 "iterations": [...], "solve_seconds": [...]}, ...]}   // per seed
+// "threads" and "solve_seconds" are the only members that depend on the thread count. Values that
+// are unit conversions of a setting (duration_h, the prior sigmas in deg and deg/h) are rounded to
+// 12 significant digits (0.2, not 0.20000000000000004); duration_s is the exact duration used.
+//
+// CSV dump (write_first_seed_dump), first seed only, a header row, numbers at full precision:
+//   truth.csv               t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz   (10 Hz: q_BI, ω_b rad/s, bias rad/s)
+//   gyro.csv                t,x,y,z                           (ϖ, rad/s)
+//   sun.csv                 t,x,y,z,sx,sy,sz                  (measured unit vector in B, true s_I)
+//   tam.csv                 t,x,y,z,bx,by,bz                  (measured field in B, true B_I, nT)
+//   estimate_<name>.csv     t,qx,qy,qz,qw                     (at the truth times)
+// A sensor file is written only for a sensor the experiment uses. An estimate is written at every
+// truth time where the estimate is defined, with the quaternion sign of the truth's hemisphere
+// (q̂ and −q̂ are the same rotation; this keeps the curves comparable); no file is written for an
+// estimator that failed on the first seed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ctopt/core/json.hpp"
+#include "ctopt/spacecraft/experiment.hpp"
+
+namespace ctopt::spacecraft {
+
+/// The "config" member of the results document (see header).
+JsonValue experiment_config_json(const ExperimentConfig& config);
+
+/// The results document (see header for the exact layout).
+JsonValue experiment_results_json(const ExperimentResults& results);
+
+/// Writes experiment_results_json, pretty-printed, to `path`; throws ctopt::InvalidArgument naming
+/// the path if it cannot be written.
+void save_experiment_json(const std::string& path, const ExperimentResults& results);
+
+/// The summary for a terminal: a line naming the setting, then one aligned row per estimator with
+/// mean and standard deviation of the MADE (deg), the failed seeds (their numbers if at most five),
+/// the mean iterations and the mean solve time (s) over all seeds.
+std::string format_results_table(const ExperimentResults& results);
+
+/// What write_first_seed_dump wrote.
+struct DumpReport {
+  std::vector<std::string> written;  ///< paths of the files written
+  std::vector<std::string> skipped;  ///< one line per estimator without a file, with the reason
+};
+
+/// Writes the CSV files of the first seed (see header) into `directory`, creating it if needed.
+/// Needs results.first_seed (RunHooks::keep_first_seed); throws ctopt::InvalidArgument if it is
+/// missing or a file cannot be written (naming the path).
+DumpReport write_first_seed_dump(const std::string& directory, const ExperimentResults& results);
+
+}  // namespace ctopt::spacecraft

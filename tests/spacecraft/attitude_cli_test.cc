@@ -1,0 +1,314 @@
+// Tests of `ctopt attitude` (app/attitude_command.cc): called directly with string streams, and
+// through the built `ctopt` program (path from CMake, CTOPT_CLI_PATH).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "command.hpp"
+#include "common/cli_test_support.hpp"
+#include "ctopt/core/json.hpp"
+#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/spacecraft/presets.hpp"
+
+#ifndef CTOPT_CLI_PATH
+#error "CTOPT_CLI_PATH must name the built ctopt program"
+#endif
+
+namespace ctopt {
+namespace {
+
+using Result = test_support::CommandResult;
+
+Result attitude(const std::vector<std::string>& args) { return test_support::run_command(app::run_attitude, args); }
+
+std::string temp_path(const std::string& name) { return test_support::temp_path("ctopt_attitude_", name); }
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> keys(const JsonValue& object) {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : object.as_object()) out.push_back(k);
+  return out;
+}
+
+/// The document without the members that depend on the thread count.
+JsonValue without_timing(const JsonValue& v) {
+  if (v.is_array()) {
+    JsonValue::Array a;
+    for (const JsonValue& x : v.as_array()) a.push_back(without_timing(x));
+    return JsonValue(std::move(a));
+  }
+  if (!v.is_object()) return v;
+  JsonValue::Object o;
+  for (const auto& [k, x] : v.as_object())
+    if (k != "solve_seconds" && k != "threads") o.emplace_back(k, without_timing(x));
+  return JsonValue(std::move(o));
+}
+
+// A short real run: T = 0.02 h = 72 s, MADE(36 s), 2 seeds, spl4.
+const std::vector<std::string> kShortRun{"--duration", "0.02", "--made-window", "36", "--seeds", "2",
+                                         "--estimators", "spl4"};
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+TEST(AttitudeCommand, HelpListsEveryOptionWithItsDefault) {
+  const Result r = attitude({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.err, "");
+  for (const char* s :
+       {"usage: ctopt attitude [options]", "--sensors LIST", "--sensor-period S", "--duration H", "--estimators LIST",
+        "--knot-spacing S", "--noise-factor F", "--thruster-factor F", "--prior-error DEG",
+        "--initial-bias DEG_PER_H", "--made-window S", "--accel-penalty X", "--seeds N", "--first-seed K",
+        "--threads N", "--preset NAME", "--list-presets", "--json FILE", "--dump DIR", "--verbose", "-h, --help",
+        "(default: gyro,sun,tam)", "(default: spl2,spl4,spl6)", "(default: 100)", "(default: 0.2)",
+        "(default: 120)", "(default: 10000)", "hours", "deg/h", "exit status", "truth.csv", "\"made_deg\""})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  // -h anywhere wins over a bad value elsewhere.
+  EXPECT_EQ(attitude({"--seeds", "0", "-h"}).code, 0);
+}
+
+TEST(AttitudeCommand, UsageErrorsExitTwoNamingTheFlagTheValueAndTheRange) {
+  const struct {
+    std::vector<std::string> args;
+    const char* message;
+  } cases[] = {
+      {{"--sensors", "gyro,gps"}, "--sensors 'gyro,gps': unknown sensor 'gps', expected a comma-separated list of gyro, sun, tam"},
+      {{"--sensors", "gyro"}, "--sensors gyro: no bearing sensor, expected at least one of sun, tam"},
+      {{"--estimators", "spl1"}, "--estimators 'spl1': spline order 1 is outside 2 ... 16, expected splO with O = 2 ... 16"},
+      {{"--estimators", "spl4,spl17"}, "--estimators 'spl17': spline order 17 is outside 2 ... 16"},
+      {{"--estimators", "mekf"}, "--estimators 'mekf': unknown estimator 'mekf'"},
+      {{"--estimators", "spl4,spl4"}, "--estimators 'spl4,spl4': estimator 'spl4' given twice"},
+      {{"--seeds", "0"}, "--seeds 0: out of range, expected an integer >= 1"},
+      {{"--seeds", "2.5"}, "--seeds 2.5: not an integer, expected an integer >= 1"},
+      {{"--seeds", "many"}, "--seeds 'many': not an integer"},
+      {{"--threads", "0"}, "--threads 0: out of range, expected an integer >= 1"},
+      {{"--noise-factor", "0"}, "--noise-factor 0: out of range, expected a number > 0"},
+      {{"--sensor-period", "-1"}, "--sensor-period -1: out of range, expected a number of seconds > 0"},
+      {{"--sensor-period", "1000"}, "--sensor-period 1000 s: longer than the duration T = 720 s (--duration 0.2 h)"},
+      {{"--duration", "nan"}, "--duration 'nan': not a finite number, expected a number of hours > 0"},
+      {{"--duration", "0.02"}, "--made-window 100 s: longer than the duration T = 72 s (--duration 0.02 h), expected a window in ]0, 72 s]"},
+      {{"--knot-spacing", "0"}, "--knot-spacing 0: out of range, expected a number of seconds > 0"},
+      {{"--prior-error", "200"}, "--prior-error 200: out of range, expected an angle in [0, 180] deg"},
+      {{"--thruster-factor", "-1"}, "--thruster-factor -1: out of range, expected a number >= 0 (1 = 100 %)"},
+      {{"--first-seed", "-1"}, "--first-seed -1: out of range, expected an integer in [0, 2^53]"},
+      {{"--preset", "fig99"}, "--preset 'fig99': unknown preset, expected one of default, gyro-tam, sun-tam, tam"},
+      {{"--bogus"}, "unknown option '--bogus' (see ctopt attitude --help)"},
+      {{"--bogus=3"}, "unknown option '--bogus'"},
+      {{"extra"}, "unexpected argument 'extra'"},
+      {{"--seeds"}, "option --seeds needs a value"},
+      {{"--seeds", "2", "--seeds", "3"}, "option --seeds given twice"},
+      {{"--json", ""}, "option --json needs a non-empty value"},
+  };
+  for (const auto& c : cases) {
+    const Result r = attitude(c.args);
+    EXPECT_EQ(r.code, 2) << c.message;
+    EXPECT_EQ(r.err.rfind("ctopt attitude: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << "stderr: " << r.err << "\nexpected: " << c.message;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+TEST(AttitudeCommand, ListPresets) {
+  const Result r = attitude({"--list-presets"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), spacecraft::experiment_presets().size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const spacecraft::ExperimentPreset& p = spacecraft::experiment_presets()[i];
+    EXPECT_EQ(lines[i].rfind(p.name + " ", 0), 0u) << lines[i];
+    EXPECT_NE(lines[i].find(p.caption), std::string::npos) << lines[i];
+  }
+  EXPECT_NE(lines[0].find("T = 0.2 h"), std::string::npos);
+}
+
+std::vector<std::string> read_lines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(AttitudeCommand, ShortRealRunPrintsTheTableWritesJsonAndDump) {
+  const std::string json = temp_path("run.json");
+  const std::filesystem::path dump = temp_path("dump");
+  std::filesystem::remove_all(dump);
+  const Result r = attitude(with(kShortRun, {"--json", json, "--dump", dump.string()}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The table: a title, the header, one row.
+  const std::vector<std::string> table = lines_of(r.out);
+  ASSERT_EQ(table.size(), 3u) << r.out;
+  EXPECT_EQ(table[0], "MADE(36 s) in deg over 2 seeds (0 ... 1); T = 0.02 h, sensors gyro,sun,tam every 1 s");
+  EXPECT_EQ(table[1].rfind("estimator  MADE mean deg  MADE std deg  failed", 0), 0u) << table[1];
+  EXPECT_EQ(table[2].rfind("spl4 ", 0), 0u) << table[2];
+  // Progress on stderr (not a terminal here: plain lines).
+  EXPECT_NE(r.err.find("ctopt attitude: seeds 0/2 done"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ctopt attitude: seeds 2/2 done"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+
+  // The JSON parses back with ctopt's parser and has the specified members.
+  const JsonValue doc = load_json_file(json);
+  EXPECT_EQ(keys(doc), (std::vector<std::string>{"preset", "parameter", "config", "results"}));
+  EXPECT_TRUE(doc.find("preset")->is_null());  // no --preset given
+  EXPECT_TRUE(doc.find("parameter")->is_null());
+  const JsonValue& config = *doc.find("config");
+  EXPECT_EQ(config.find("duration_h")->as_number(), 0.02);
+  EXPECT_EQ(config.find("duration_s")->as_number(), 72.0);
+  EXPECT_EQ(config.find("made_window_s")->as_number(), 36.0);
+  EXPECT_EQ(config.find("seeds")->as_number(), 2.0);
+  EXPECT_EQ(config.find("sensor_period_s")->as_number(), 1.0);  // the default preset's value
+  EXPECT_EQ(config.find("prior_error_deg")->as_number(), 120.0);
+  EXPECT_EQ(write_json(*config.find("estimators"), -1), "[\"spl4\"]");
+  EXPECT_EQ(write_json(*config.find("knot_spacing_s"), -1), "[2]");
+  const JsonValue::Array& results = doc.find("results")->as_array();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(keys(results[0]), (std::vector<std::string>{"value", "estimator", "made_deg", "mean_deg", "std_deg",
+                                                        "failed", "iterations", "solve_seconds"}));
+  EXPECT_EQ(results[0].find("estimator")->as_string(), "spl4");
+  ASSERT_EQ(results[0].find("made_deg")->as_array().size(), 2u);
+  for (const JsonValue& m : results[0].find("made_deg")->as_array()) {
+    ASSERT_TRUE(m.is_number());
+    EXPECT_LT(m.as_number(), 1.0);
+  }
+  EXPECT_TRUE(results[0].find("failed")->as_array().empty());
+  EXPECT_EQ(results[0].find("iterations")->as_array().size(), 2u);
+  EXPECT_EQ(results[0].find("solve_seconds")->as_array().size(), 2u);
+
+  // The dump: five kinds of CSV for seed 0, header rows, one row per truth time / reading.
+  spacecraft::ExperimentConfig config72;
+  config72.duration = 72.0;
+  const spacecraft::SimulatedData data = spacecraft::simulate(spacecraft::simulation_config(config72), 0);
+  EXPECT_EQ(data.truth.size(), 721u);  // 10 Hz over [0, 72] s
+  EXPECT_EQ(data.readings.gyro.size(), 73u);
+  const struct {
+    const char* file;
+    const char* header;
+    std::size_t rows;
+  } expected[] = {{"truth.csv", "t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz", data.truth.size()},
+                  {"gyro.csv", "t,x,y,z", data.readings.gyro.size()},
+                  {"sun.csv", "t,x,y,z,sx,sy,sz", data.readings.sun.size()},
+                  {"tam.csv", "t,x,y,z,bx,by,bz", data.readings.tam.size()},
+                  {"estimate_spl4.csv", "t,qx,qy,qz,qw", data.truth.size()}};
+  for (const auto& e : expected) {
+    const std::vector<std::string> lines = read_lines(dump / e.file);
+    ASSERT_FALSE(lines.empty()) << e.file;
+    EXPECT_EQ(lines[0], e.header) << e.file;
+    EXPECT_EQ(lines.size(), e.rows + 1) << e.file;
+  }
+  EXPECT_EQ(read_lines(dump / "truth.csv")[1].rfind("0,", 0), 0u);
+  EXPECT_EQ(read_lines(dump / "truth.csv").back().rfind("72,", 0), 0u);
+  std::filesystem::remove_all(dump);
+}
+
+TEST(AttitudeCommand, FlagsOverrideThePreset) {
+  const std::string json = temp_path("preset.json");
+  const Result r = attitude({"--preset", "gyro-tam", "--duration", "0.02", "--made-window", "30", "--seeds", "1",
+                             "--first-seed", "5", "--estimators", "spl3", "--noise-factor", "2", "--json", json});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const JsonValue doc = load_json_file(json);
+  EXPECT_EQ(doc.find("preset")->as_string(), "gyro-tam");
+  const JsonValue& config = *doc.find("config");
+  EXPECT_EQ(write_json(*config.find("sensors"), -1), "[\"gyro\",\"tam\"]");  // from the preset
+  EXPECT_EQ(config.find("duration_h")->as_number(), 0.02);                   // from the flags
+  EXPECT_EQ(config.find("seeds")->as_number(), 1.0);
+  EXPECT_EQ(config.find("first_seed")->as_number(), 5.0);
+  EXPECT_EQ(config.find("noise_factor")->as_number(), 2.0);
+  EXPECT_EQ(config.find("sensor_period_s")->as_number(), 1.0);
+  EXPECT_NE(r.out.find("over 1 seed (5); T = 0.02 h, sensors gyro,tam every 1 s, preset gyro-tam"), std::string::npos)
+      << r.out;
+}
+
+TEST(AttitudeCommand, VerbosePrintsEverySolverLogInSeedOrder) {
+  const Result v = attitude({"--duration", "0.02", "--made-window", "36", "--seeds", "3", "--threads", "3",
+                             "--estimators", "spl4,spl2", "--verbose"});
+  ASSERT_EQ(v.code, 0) << v.err;
+  std::size_t last = 0;
+  for (const char* label : {"-- solver log: seed 0, spl4 --", "-- solver log: seed 0, spl2 --",
+                            "-- solver log: seed 1, spl4 --", "-- solver log: seed 1, spl2 --",
+                            "-- solver log: seed 2, spl4 --", "-- solver log: seed 2, spl2 --"}) {
+    const std::size_t at = v.err.find(label);
+    ASSERT_NE(at, std::string::npos) << label << "\n" << v.err;
+    EXPECT_GE(at, last) << label;
+    last = at;
+  }
+  // Each block holds a log (more than the label line).
+  const std::size_t first = v.err.find("-- solver log: seed 0, spl4 --");
+  const std::size_t second = v.err.find("-- solver log: seed 0, spl2 --");
+  EXPECT_GT(second - first, std::string("-- solver log: seed 0, spl4 --\n").size() + 20) << v.err;
+}
+
+TEST(AttitudeCommand, UnwritableOutputsExitOneBeforeTheRun) {
+  const Result json = attitude(with(kShortRun, {"--json", "/nonexistent-ctopt-dir/r.json"}));
+  EXPECT_EQ(json.code, 1);
+  EXPECT_NE(json.err.find("ctopt attitude: error: cannot write --json '/nonexistent-ctopt-dir/r.json': directory "
+                          "'/nonexistent-ctopt-dir' does not exist"),
+            std::string::npos)
+      << json.err;
+  EXPECT_EQ(json.err.find("seeds 0/2"), std::string::npos);  // checked before the run
+  EXPECT_EQ(json.out, "");
+  const std::string file = temp_path("a-file");
+  std::ofstream(file) << "x";
+  const Result dump = attitude(with(kShortRun, {"--dump", file + "/sub"}));
+  EXPECT_EQ(dump.code, 1);
+  EXPECT_NE(dump.err.find("cannot create the --dump directory '" + file + "/sub'"), std::string::npos) << dump.err;
+}
+
+// Runs the built program; returns exit code and stdout (stderr into a file).
+Result run_program(const std::string& args) {
+  const std::string err_path = temp_path("stderr.txt");
+  const std::string cmd = std::string(CTOPT_CLI_PATH) + " " + args + " 2>" + err_path;
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_text_file(err_path);
+  return r;
+}
+
+TEST(AttitudeProgram, TheBuiltProgramRunsAndGivesTheSameResultsWithTwoThreads) {
+  const Result help = run_program("attitude --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--made-window S"), std::string::npos);
+  const Result top = run_program("--help");
+  EXPECT_NE(top.out.find("attitude"), std::string::npos);
+  const Result bad = run_program("attitude --threads 0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("ctopt attitude: --threads 0: out of range"), std::string::npos) << bad.err;
+
+  const std::string json1 = temp_path("threads1.json"), json2 = temp_path("threads2.json");
+  const Result direct = attitude(with(kShortRun, {"--json", json1}));
+  ASSERT_EQ(direct.code, 0) << direct.err;
+  std::string args = "attitude";
+  for (const std::string& a : kShortRun) args += " " + a;
+  const Result program = run_program(args + " --threads 2 --json '" + json2 + "'");
+  ASSERT_EQ(program.code, 0) << program.err;
+  EXPECT_EQ(lines_of(program.out).size(), 3u) << program.out;
+  EXPECT_EQ(lines_of(program.out)[0], lines_of(direct.out)[0]);
+  EXPECT_NE(program.err.find("seeds 2/2 done"), std::string::npos) << program.err;
+  const JsonValue a = load_json_file(json1), b = load_json_file(json2);
+  EXPECT_EQ(b.find("config")->find("threads")->as_number(), 2.0);
+  EXPECT_EQ(write_json(without_timing(a)), write_json(without_timing(b)));
+}
+
+}  // namespace
+}  // namespace ctopt
