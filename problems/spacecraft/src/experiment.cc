@@ -18,13 +18,11 @@
 #include "ctopt/core/format.hpp"
 #include "ctopt/spacecraft/metric.hpp"
 #include "ctopt/spacecraft/presets.hpp"
+#include "ctopt/spline/order_dispatch.hpp"
 
 namespace ctopt::spacecraft {
 
 namespace {
-
-constexpr int kMinOrder = 2;
-constexpr int kMaxOrder = 16;
 
 [[noreturn]] void reject(const std::string& what, const std::string& expected) {
   throw InvalidArgument(what + ": " + expected);
