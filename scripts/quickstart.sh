@@ -12,5 +12,9 @@ echo
 if (($#)); then
   ./build/release/app/ctopt attitude "$@"
 else
+  echo "Spacecraft attitude estimation (seed paper, Section IV): 5 simulated 0.2 h runs with gyro, sun"
+  echo "sensor and magnetometer; B-spline estimators of orders 2, 4, 6 start from a prior 120 deg off."
+  echo "MADE(100 s) = mean angle between estimated and true attitude over the last 100 s, in degrees."
+  echo
   ./build/release/app/ctopt attitude --preset default --seeds 5 --threads "$jobs"
 fi

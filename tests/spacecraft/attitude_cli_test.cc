@@ -101,6 +101,7 @@ TEST(AttitudeCommand, UsageErrorsExitTwoNamingTheFlagTheValueAndTheRange) {
       {{"--noise-factor", "0"}, "--noise-factor 0: out of range, expected a number > 0"},
       {{"--sensor-period", "-1"}, "--sensor-period -1: out of range, expected a number of seconds > 0"},
       {{"--sensor-period", "1000"}, "--sensor-period 1000 s: longer than the duration T = 720 s (--duration 0.2 h)"},
+      {{"--sensor-period", "1e-6"}, "--sensor-period 1e-06 s: gives 720000001 readings per sensor over the duration T = 720 s (--duration 0.2 h), expected at most 1e8"},
       {{"--duration", "nan"}, "--duration 'nan': not a finite number, expected a number of hours > 0"},
       {{"--duration", "0.02"}, "--made-window 100 s: longer than the duration T = 72 s (--duration 0.02 h), expected a window in ]0, 72 s]"},
       {{"--knot-spacing", "0"}, "--knot-spacing 0: out of range, expected a number of seconds > 0"},

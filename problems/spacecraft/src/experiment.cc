@@ -240,6 +240,10 @@ void validate_experiment(const ExperimentConfig& config, const EstimatorFactory&
     reject("--sensor-period " + seconds(config.sensor_period),
            "longer than " + duration_text(config.duration) + ", expected a period in ]0, " +
                seconds(config.duration) + "]");
+  if (config.duration / config.sensor_period > 1e8)
+    reject("--sensor-period " + seconds(config.sensor_period),
+           "gives " + format_double(std::floor(config.duration / config.sensor_period) + 1) +
+               " readings per sensor over " + duration_text(config.duration) + ", expected at most 1e8");
   check_estimators(config, factory);
   check_knot_spacing(config);
   check_positive("--noise-factor", config.noise_factor, "", "a finite number");
@@ -267,6 +271,8 @@ void validate_experiment(const ExperimentConfig& config, const EstimatorFactory&
                std::to_string(kMaxSeed - static_cast<std::uint64_t>(config.seeds - 1)) + "]");
   if (config.threads < 1)
     reject("--threads " + std::to_string(config.threads), "out of range, expected an integer >= 1");
+  // Whatever else the simulator would reject (e.g. its step limit), before any work.
+  validate_simulation_config(simulation_config(config));
 }
 
 SimulationConfig simulation_config(const ExperimentConfig& config) {

@@ -69,7 +69,7 @@ constexpr const char* kMaxSamplesText = "100000000";
 constexpr double kMaxSteps = 1e10;
 constexpr const char* kMaxStepsText = "10000000000";
 
-void validate(const SimulationConfig& c) {
+void check_config(const SimulationConfig& c) {
   require_positive("duration", c.duration);
   require_positive("sensor_period", c.sensor_period);
   require_positive("truth_period", c.truth_period);
@@ -150,8 +150,10 @@ State rk4_step(const Dynamics& f, const State& x, double h, const Eigen::Vector3
 
 }  // namespace
 
+void validate_simulation_config(const SimulationConfig& config) { check_config(config); }
+
 SimulatedData simulate(const SimulationConfig& config, std::uint64_t seed) {
-  validate(config);
+  validate_simulation_config(config);
 
   SimulatedData data;
   data.config = config;

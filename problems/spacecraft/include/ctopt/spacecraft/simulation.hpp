@@ -91,6 +91,9 @@ struct SimulatedData {
   S3 prior_attitude_mean;            ///< μ_A (see header)
 };
 
+/// Checks a configuration as simulate() does, without simulating (see header for the errors).
+void validate_simulation_config(const SimulationConfig& config);
+
 /// Simulates one run (see header). Throws ctopt::InvalidArgument for a bad configuration.
 SimulatedData simulate(const SimulationConfig& config, std::uint64_t seed);
 
