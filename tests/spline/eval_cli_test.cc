@@ -219,20 +219,9 @@ TEST(EvalCommand, HelpDescribesOptionsAndFormats) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
-// Runs the built program; returns exit code and stdout (stderr into a file).
+// Runs the built program.
 Result run_program(const std::string& args) {
-  const std::string err_path = temp_path("stderr.txt");
-  const std::string cmd = std::string(CTOPT_CLI_PATH) + " " + args + " 2>" + err_path;
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_text_file(err_path);
-  return r;
+  return test_support::run_program(CTOPT_CLI_PATH, args, temp_path("stderr.txt"));
 }
 
 TEST(EvalProgram, TheBuiltProgramGivesTheSameOutputAndExitCodes) {
