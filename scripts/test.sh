@@ -2,7 +2,8 @@
 # README command 2: install what is missing, build and run the whole test suite twice:
 # a Release build (tests and benchmarks compiled, tests run) and an AddressSanitizer +
 # UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
-# keep the template-heavy test build short; tests run).
+# keep the template-heavy test build short; tests run). Between the two, scripts/consumer-check.sh
+# builds and runs tests/consumer against the installed Release build and an installed Eigen-only build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -12,6 +13,9 @@ echo "== Release build =="
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON -DCTOPT_WERROR=ON >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+echo "== Installed package in a consumer project (CHOLMOD and Eigen-only) =="
+bash scripts/consumer-check.sh build/release
 
 echo "== Sanitizer build (address, undefined) =="
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_TEST_COMPILE_OPTIONS=-O0 -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF >/dev/null
