@@ -13,7 +13,10 @@ cd "$(dirname "$0")/.."
 build=${1:-build/release}
 jobs=$(nproc 2>/dev/null || echo 2)
 launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD"  # the Eigen-only libraries then reuse the Release build's objects
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 work=$(mktemp -d /tmp/ctopt-consumer.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 

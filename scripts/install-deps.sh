@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake make pkg-config
+  ccache               # compiler cache: the test command's builds share the library objects
   libeigen3-dev        # Eigen
   libsuitesparse-dev   # CHOLMOD
   libboost-dev         # Boost.Hana (header-only)

@@ -8,9 +8,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
+# ccache (installed above) lets the three builds below share identical compilations, e.g. the
+# libraries of the Eigen-only package check reuse the Release objects; paths relative to the checkout.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 
 echo "== Release build =="
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON -DCTOPT_WERROR=ON >/dev/null
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
@@ -18,7 +25,7 @@ echo "== Installed package in a consumer project (CHOLMOD and Eigen-only) =="
 bash scripts/consumer-check.sh build/release
 
 echo "== Sanitizer build (address, undefined) =="
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_TEST_COMPILE_OPTIONS=-O0 -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_TEST_COMPILE_OPTIONS=-O0 -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"
