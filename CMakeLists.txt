@@ -20,6 +20,7 @@ endif()
 
 option(CTOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CTOPT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CTOPT_BUILD_EXAMPLES "Build the example programs in examples/ (each also a CTest test)" ON)
 option(CTOPT_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (GPL supernodal module) as default linear solver" ON)
 option(CTOPT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CTOPT_WERROR "Treat warnings as errors" OFF)
@@ -65,6 +66,10 @@ if(CTOPT_BUILD_TESTS)
 endif()
 if(CTOPT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CTOPT_BUILD_EXAMPLES)
+  enable_testing()
+  add_subdirectory(examples)
 endif()
 
 # ---- install / package config --------------------------------------------------------------
