@@ -47,7 +47,7 @@ run_consumer "$work/prefix-cholmod" "CHOLMOD" cholmod
 
 echo "== Installed-package check: Eigen-only build (build/eigen-only) =="
 cmake -S . -B build/eigen-only -DCMAKE_BUILD_TYPE=Release -DCTOPT_WITH_CHOLMOD=OFF -DCTOPT_BUILD_PROBLEMS=OFF \
-      -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
+      -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
 cmake --build build/eigen-only -j "$jobs" >/dev/null
 cmake --install build/eigen-only --prefix "$work/prefix-eigen" >/dev/null
 run_consumer "$work/prefix-eigen" "Eigen-only" eigen
