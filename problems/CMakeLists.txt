@@ -1,2 +1,3 @@
 # Problem modules built on the libraries (seed paper Section IV); nothing in lib/ depends on them.
 add_subdirectory(spacecraft)
+add_subdirectory(imu_orientation)

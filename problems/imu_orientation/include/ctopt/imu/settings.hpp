@@ -37,11 +37,19 @@ struct ImuSettings {
   RobustLoss loss = RobustLoss::kCauchy;  ///< loss on the accelerometer and magnetometer residuals
   double accel_loss_scale = 0.0;       ///< robust scale of the accelerometer residual, in units of accel_noise
   double mag_loss_scale = 0.0;         ///< robust scale of the magnetometer residual, in units of mag_noise
+  /// Norm-based inflation of the accelerometer σ: σ_a = accel_noise · (1 + |‖a‖ − g| / (tol · g)), with
+  /// g the median ‖a‖ of the window; dimensionless (0 disables the inflation).
+  double accel_norm_tolerance = 0.0;
+  double bearing_rate = 0.0;           ///< rate at which accelerometer/magnetometer samples enter the problem, Hz
   // --- processing ---
   double window_length = 0.0;          ///< length of one batch window, s
   double window_overlap = 0.0;         ///< overlap of consecutive windows, s
   int max_iterations = 0;              ///< Levenberg–Marquardt iterations per window
   int threads = 1;                     ///< worker threads of the solver (results do not depend on it)
+
+  /// The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
+  static constexpr int kMinOrder = 3;
+  static constexpr int kMaxOrder = 6;
 
   /// The defaults for a consumer MEMS IMU (docs/IMU.md).
   static ImuSettings consumer_mems();

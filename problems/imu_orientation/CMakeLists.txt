@@ -1,0 +1,16 @@
+# ctopt::imu — orientation of a strapdown IMU (gyroscope, accelerometer, magnetometer) as a
+# continuous-time batch estimate (docs/IMU.md): recording and settings checks, the synthetic
+# recording generator, the residuals (expressions), the windowed spline problem (one translation
+# unit per supported order, 3 … 6) and estimate_orientation.
+ctopt_add_module(NAME imu
+  SOURCES
+    src/recording.cc
+    src/settings.cc
+    src/simulation.cc
+    src/initialization.cc
+    src/estimator.cc
+    src/problem_o3.cc
+    src/problem_o4.cc
+    src/problem_o5.cc
+    src/problem_o6.cc
+  DEPS ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
