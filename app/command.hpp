@@ -35,4 +35,11 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
 /// output) or 2 (usage error).
 int run_attitude_merge(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// `ctopt imu --input FILE --output FILE`: estimates a strapdown IMU's orientation from a CSV
+/// recording with the batch estimator or the Madgwick filter (see `ctopt imu --help`): q_SE at every
+/// sample to the output CSV, a summary table on `out`, progress on `err`. Returns 0, 1 (an input that
+/// cannot be read or has bad rows, a failed run, an unwritable output; no output file is then
+/// written) or 2 (usage error).
+int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 }  // namespace ctopt::app

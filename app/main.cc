@@ -15,6 +15,8 @@ const ctopt::app::Command kCommands[] = {
     {"eval", "evaluate a spline file at given times, CSV output", ctopt::app::run_eval},
     {"attitude", "run a spacecraft attitude experiment (Sec. V) over many seeds, MADE table",
      ctopt::app::run_attitude},
+    {"imu", "estimate a strapdown IMU's orientation from a CSV recording (batch or Madgwick)",
+     ctopt::app::run_imu},
 };
 
 void print_help(std::ostream& out) {

@@ -1,7 +1,8 @@
 # ctopt::imu — orientation of a strapdown IMU (gyroscope, accelerometer, magnetometer) as a
 # continuous-time batch estimate (docs/IMU.md): recording and settings checks, the synthetic
 # recording generator, the residuals (expressions), the windowed spline problem (one translation
-# unit per supported order, 3 … 6) and estimate_orientation.
+# unit per supported order, 3 … 6) and estimate_orientation; the CSV reader and writer, and the
+# Madgwick filter baseline.
 ctopt_add_module(NAME imu
   SOURCES
     src/recording.cc
@@ -13,4 +14,6 @@ ctopt_add_module(NAME imu
     src/problem_o4.cc
     src/problem_o5.cc
     src/problem_o6.cc
+    src/csv.cc
+    src/filter_baseline.cc
   DEPS ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
