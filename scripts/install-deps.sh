@@ -12,6 +12,7 @@ packages=(
   libgtest-dev googletest
   libbenchmark-dev
   python3-matplotlib   # ctopt attitude plot (scripts/plot_results.py)
+  doxygen              # API reference and its documentation check (scripts/api-docs.sh)
 )
 
 missing=()

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
-# README command 2: install what is missing, build and run the whole test suite twice:
+# README command 2: install what is missing, check that every public entity of the headers is
+# documented (scripts/api-docs.sh, a few seconds), then build and run the whole test suite twice:
 # a Release build (tests and benchmarks compiled, tests run) and an AddressSanitizer +
 # UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
 # keep the template-heavy test build short; tests run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+
+echo "== API reference (Doxygen; fails on an undocumented public entity) =="
+bash scripts/api-docs.sh
+
 jobs=$(nproc 2>/dev/null || echo 2)
 
 echo "== Release build =="

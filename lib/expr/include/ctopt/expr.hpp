@@ -1,7 +1,8 @@
-// ctopt/expr.hpp — umbrella header of the expression module (ctopt::expr).
-//
-// Expressions with compile-time dimensions whose Jacobians are computed by reverse chaining; see
-// ctopt/expr/node.hpp for the design, the tangent conventions and the node interface.
+/// \file
+/// ctopt/expr.hpp — umbrella header of the expression module (ctopt::expr).
+///
+/// Expressions with compile-time dimensions whose Jacobians are computed by reverse chaining; see
+/// ctopt/expr/node.hpp for the design, the tangent conventions and the node interface.
 #pragma once
 
 #include "ctopt/expr/arithmetic.hpp"

@@ -1,4 +1,5 @@
-// ctopt/core/format.hpp — formatting numbers and small vectors for error messages and output.
+/// \file
+/// ctopt/core/format.hpp — formatting numbers and small vectors for error messages and output.
 #pragma once
 
 #include <sstream>

@@ -1,29 +1,31 @@
-// ctopt/core/json.hpp — a small, strict JSON value type with a parser and a writer.
-//
-// ctopt stores splines (and later other results) as JSON files. This is our own minimal
-// implementation of RFC 8259, strict on input so that a malformed file is reported instead of
-// half-read:
-//
-//  * values: null, true, false, numbers, strings, arrays, objects;
-//  * numbers follow the JSON grammar exactly (no leading '+', no leading zeros, no "NaN"/"Infinity",
-//    no hexadecimal) and are converted to double with std::from_chars (correctly rounded); a number
-//    outside the range of double is an error, not infinity;
-//  * strings accept the JSON escapes \" \\ \/ \b \f \n \r \t and \uXXXX (surrogate pairs are
-//    combined and the result stored as UTF-8); raw control characters (< 0x20) are rejected;
-//  * objects keep their members in file order; a duplicate key is an error;
-//  * no comments, no trailing commas, nothing but whitespace after the top-level value;
-//  * nesting deeper than JsonValue::kMaxDepth is rejected (protects the recursive parser).
-//
-// Every parse error throws ctopt::ParseError with the message
-//     "<source>:<line>:<column>: <what was found>, expected <what was expected>"
-// where <source> is the name given by the caller (usually the file name), lines and columns count
-// from 1 and columns count bytes. Each parsed value remembers its line and column, so that code
-// validating the content (e.g. ctopt/spline/spline_file.hpp) can point at the offending value too.
-//
-// The writer prints numbers with full round-trip precision (ctopt::format_double), so
-// parse(write(v)) reproduces every double bit for bit; non-finite numbers cannot be written
-// (ctopt::InvalidArgument). With an indent > 0 the output is pretty-printed, and arrays whose
-// elements are all scalars stay on one line (vectors and knot lists read naturally).
+/// \file
+/// ctopt/core/json.hpp — a small, strict JSON value type with a parser and a writer.
+///
+/// ctopt stores splines (and later other results) as JSON files. This is our own minimal
+/// implementation of RFC 8259, strict on input so that a malformed file is reported instead of
+/// half-read:
+///
+///  * values: null, true, false, numbers, strings, arrays, objects;
+///  * numbers follow the JSON grammar exactly (no leading '+', no leading zeros, no "NaN"/"Infinity",
+///    no hexadecimal) and are converted to double with std::from_chars (correctly rounded); a number
+///    outside the range of double is an error, not infinity;
+///  * strings accept the JSON escapes: a backslash followed by a quotation mark, a backslash, a
+///    slash, one of `b f n r t`, or `u` and four hex digits (surrogate pairs are combined and the
+///    result stored as UTF-8); raw control characters (< 0x20) are rejected;
+///  * objects keep their members in file order; a duplicate key is an error;
+///  * no comments, no trailing commas, nothing but whitespace after the top-level value;
+///  * nesting deeper than JsonValue::kMaxDepth is rejected (protects the recursive parser).
+///
+/// Every parse error throws ctopt::ParseError with the message
+/// `"<source>:<line>:<column>: <what was found>, expected <what was expected>"`
+/// where `<source>` is the name given by the caller (usually the file name), lines and columns count
+/// from 1 and columns count bytes. Each parsed value remembers its line and column, so that code
+/// validating the content (e.g. ctopt/spline/spline_file.hpp) can point at the offending value too.
+///
+/// The writer prints numbers with full round-trip precision (ctopt::format_double), so
+/// parse(write(v)) reproduces every double bit for bit; non-finite numbers cannot be written
+/// (ctopt::InvalidArgument). With an indent > 0 the output is pretty-printed, and arrays whose
+/// elements are all scalars stay on one line (vectors and knot lists read naturally).
 #pragma once
 
 #include <cstddef>
@@ -40,6 +42,7 @@ class JsonValue {
  public:
   /// The kind of a JSON value.
   enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
+  /// The elements of an array, in order.
   using Array = std::vector<JsonValue>;
   /// Members in file order (keys are unique).
   using Object = std::vector<std::pair<std::string, JsonValue>>;
@@ -66,13 +69,14 @@ class JsonValue {
   /// An array of numbers.
   static JsonValue number_array(const std::vector<double>& xs);
 
+  /// The kind of value held.
   Type type() const { return static_cast<Type>(data_.index()); }
-  bool is_null() const { return type() == Type::kNull; }
-  bool is_bool() const { return type() == Type::kBool; }
-  bool is_number() const { return type() == Type::kNumber; }
-  bool is_string() const { return type() == Type::kString; }
-  bool is_array() const { return type() == Type::kArray; }
-  bool is_object() const { return type() == Type::kObject; }
+  bool is_null() const { return type() == Type::kNull; }      ///< true for null
+  bool is_bool() const { return type() == Type::kBool; }      ///< true for a boolean
+  bool is_number() const { return type() == Type::kNumber; }  ///< true for a number
+  bool is_string() const { return type() == Type::kString; }  ///< true for a string
+  bool is_array() const { return type() == Type::kArray; }    ///< true for an array
+  bool is_object() const { return type() == Type::kObject; }  ///< true for an object
 
   /// The boolean; throws ctopt::InvalidArgument naming the actual type otherwise (likewise below).
   bool as_bool() const;

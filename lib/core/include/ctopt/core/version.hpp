@@ -1,4 +1,5 @@
-// ctopt/core/version.hpp — the library version.
+/// \file
+/// ctopt/core/version.hpp — the library version.
 #pragma once
 
 namespace ctopt {

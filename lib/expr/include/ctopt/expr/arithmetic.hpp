@@ -1,13 +1,15 @@
-// ctopt/expr/arithmetic.hpp — sums, differences, negation and products of scalar, vector and matrix
-// expressions.
-//
-//   a + b, a - b, -a      same-shaped scalars, vectors or matrices (J = ±1);
-//   s * x, x * s          scalar times scalar/vector/matrix: d(s x) = ds x + s dx;
-//   M * x                 matrix times vector: d(M x) = dM x + M dx (dM by its column-major vec);
-//   A * B                 matrix times matrix: d(A B) = dA B + A dB;
-//   g * h                 group product, see ctopt/expr/group_ops.hpp.
-// Either operand may be a plain value (double, fixed-size Eigen object), which becomes a constant.
-// Shape mismatches fail to compile with a static_assert naming the operator and the rule.
+/// \file
+/// ctopt/expr/arithmetic.hpp — sums, differences, negation and products of scalar, vector and matrix
+/// expressions.
+///
+///     a + b, a - b, -a      same-shaped scalars, vectors or matrices (J = ±1);
+///     s * x, x * s          scalar times scalar/vector/matrix: d(s x) = ds x + s dx;
+///     M * x                 matrix times vector: d(M x) = dM x + M dx (dM by its column-major vec);
+///     A * B                 matrix times matrix: d(A B) = dA B + A dB;
+///     g * h                 group product, see ctopt/expr/group_ops.hpp.
+///
+/// Either operand may be a plain value (double, fixed-size Eigen object), which becomes a constant.
+/// Shape mismatches fail to compile with a static_assert naming the operator and the rule.
 #pragma once
 
 #include <ostream>
@@ -39,21 +41,27 @@ class Sum : public NodeBase<A, B> {
                 "ctopt::expr: operands of + must have the same dimensions");
 
  public:
-  using Value = value_t<A>;
+  using Value = value_t<A>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<A>;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   Sum(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     return Value(this->template child<0>().forward(ctx, c.a) + this->template child<1>().forward(ctx, c.b));
   }
+  /// Backward pass: hands adj to both children (J_a = J_b = 1).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     propagate<R>(this->template child<0>(), c.a, adj, sink);
     propagate<R>(this->template child<1>(), c.b, adj, sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "(";
     this->template child<0>().print(os);
@@ -72,21 +80,27 @@ class Difference : public NodeBase<A, B> {
                 "ctopt::expr: operands of - must have the same dimensions");
 
  public:
-  using Value = value_t<A>;
+  using Value = value_t<A>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<A>;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   Difference(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     return Value(this->template child<0>().forward(ctx, c.a) - this->template child<1>().forward(ctx, c.b));
   }
+  /// Backward pass: hands adj to a and −adj to b (J_a = 1, J_b = −1).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     propagate<R>(this->template child<0>(), c.a, adj, sink);
     propagate<R>(this->template child<1>(), c.b, -adj, sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "(";
     this->template child<0>().print(os);
@@ -102,19 +116,25 @@ class Negation : public NodeBase<A> {
   static_assert(!is_group_v<A>, "ctopt::expr: unary - is not defined for group elements (use inverse(g))");
 
  public:
-  using Value = value_t<A>;
+  using Value = value_t<A>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<A>;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
+    typename A::Cache a;  ///< cache of the child a
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   explicit Negation(A a) : NodeBase<A>(std::move(a)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     return Value(-this->template child<0>().forward(ctx, c.a));
   }
+  /// Backward pass: hands −adj to the child (J = −1).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     propagate<R>(this->template child<0>(), c.a, -adj, sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "-";
     this->template child<0>().print(os);
@@ -128,20 +148,25 @@ class Scaled : public NodeBase<S, X> {
   static_assert(!is_group_v<X>, "ctopt::expr: a group element cannot be scaled (use exp(s * log(g)))");
 
  public:
-  using Value = value_t<X>;
+  using Value = value_t<X>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<X>;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename S::Cache s;
-    typename X::Cache x;
-    double s_value;
-    Value x_value;
+    typename S::Cache s;  ///< cache of the child s
+    typename X::Cache x;  ///< cache of the child x
+    double s_value;       ///< value of s at the current point
+    Value x_value;        ///< value of x at the current point
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   Scaled(S s, X x) : NodeBase<S, X>(std::move(s), std::move(x)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.s_value = this->template child<0>().forward(ctx, c.s);
     c.x_value = this->template child<1>().forward(ctx, c.x);
     return Value(c.s_value * c.x_value);
   }
+  /// Backward pass: hands adj vec(x) to s and s adj to x (d(s x) = ds x + s dx).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     if constexpr (S::kDependsOnVariables) {
@@ -149,6 +174,7 @@ class Scaled : public NodeBase<S, X> {
     }
     propagate<R>(this->template child<1>(), c.x, c.s_value * adj, sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     this->template child<0>().print(os);
     os << " * ";
@@ -164,17 +190,23 @@ class MatrixVectorProduct : public NodeBase<M, X> {
   static_assert(kC == rows_v<X>, "ctopt::expr: matrix * vector needs matrix columns == vector rows");
 
  public:
-  using Value = Mat<kR, 1>;
-  static constexpr int kTangentDim = kR;
+  using Value = Mat<kR, 1>;               ///< the type of the value this node produces
+  static constexpr int kTangentDim = kR;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// True if M is a constant leaf: its value is then not cached (read from the leaf in backward()).
   static constexpr bool kConstantMatrix = requires { M::kIsConstantLeaf; };
-  struct Empty {};
+  struct Empty {};  ///< placeholder for a cache entry that is not needed
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename M::Cache m;
-    typename X::Cache x;
+    typename M::Cache m;  ///< cache of the child m
+    typename X::Cache x;  ///< cache of the child x
+    /// Value of m at the current point.
     [[no_unique_address]] std::conditional_t<kConstantMatrix, Empty, Mat<kR, kC>> m_value;
+    /// Value of x at the current point.
     [[no_unique_address]] std::conditional_t<M::kDependsOnVariables, Mat<kC, 1>, Empty> x_value;
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   MatrixVectorProduct(M m, X x) : NodeBase<M, X>(std::move(m), std::move(x)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     const Mat<kC, 1> x = this->template child<1>().forward(ctx, c.x);
     if constexpr (M::kDependsOnVariables) c.x_value = x;
@@ -185,6 +217,7 @@ class MatrixVectorProduct : public NodeBase<M, X> {
       return c.m_value * x;
     }
   }
+  /// Backward pass: hands adj (xᵀ ⊗ 1) to M and adj M to x (d(M x) = dM x + M dx).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     if constexpr (M::kDependsOnVariables) {
@@ -198,6 +231,7 @@ class MatrixVectorProduct : public NodeBase<M, X> {
       propagate<R>(this->template child<1>(), c.x, adj * c.m_value, sink);
     }
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     this->template child<0>().print(os);
     os << " * ";
@@ -212,20 +246,25 @@ class MatrixProduct : public NodeBase<A, B> {
   static_assert(kK == rows_v<B>, "ctopt::expr: matrix * matrix needs left columns == right rows");
 
  public:
-  using Value = Mat<kR, kC>;
+  using Value = Mat<kR, kC>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = kR * kC;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
-    Mat<kR, kK> a_value;
-    Mat<kK, kC> b_value;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
+    Mat<kR, kK> a_value;  ///< value of a at the current point
+    Mat<kK, kC> b_value;  ///< value of b at the current point
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   MatrixProduct(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     c.b_value = this->template child<1>().forward(ctx, c.b);
     return c.a_value * c.b_value;
   }
+  /// Backward pass: each adjoint row G (reshaped R × C) pulls back to G Bᵀ for A and Aᵀ G for B.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     // Row n of the adjoint, reshaped to G (R × C), pulls back to G Bᵀ for A and Aᵀ G for B.
@@ -250,6 +289,7 @@ class MatrixProduct : public NodeBase<A, B> {
       propagate<R>(this->template child<1>(), c.b, ab, sink);
     }
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     this->template child<0>().print(os);
     os << " * ";

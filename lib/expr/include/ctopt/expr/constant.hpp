@@ -1,9 +1,10 @@
-// ctopt/expr/constant.hpp — constant leaves and the wrapping of plain values into expressions.
-//
-// A constant holds a fixed value (a double, a fixed-size Eigen vector/matrix or a group element) and
-// depends on no design variable, so the backward pass skips it. Operators accept plain values next
-// to expressions and wrap them with as_expression(), e.g. `y - h(x)` with y an Eigen::Vector3d or
-// `I * omega` with I an Eigen::Matrix3d. A constant can carry a name used when printing.
+/// \file
+/// ctopt/expr/constant.hpp — constant leaves and the wrapping of plain values into expressions.
+///
+/// A constant holds a fixed value (a double, a fixed-size Eigen vector/matrix or a group element) and
+/// depends on no design variable, so the backward pass skips it. Operators accept plain values next
+/// to expressions and wrap them with as_expression(), e.g. `y - h(x)` with y an Eigen::Vector3d or
+/// `I * omega` with I an Eigen::Matrix3d. A constant can carry a name used when printing.
 #pragma once
 
 #include <ostream>
@@ -67,7 +68,8 @@ class Constant : public ConstantLeafBase {
                 "ctopt::expr::Constant: value must be double, a fixed-size Eigen matrix or a LieGroup");
 
  public:
-  using Value = V;
+  using Value = V;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = ValueTraits<V>::kTangentDim;
   static constexpr bool kIsConstantLeaf = true;  ///< parents may read value() instead of caching it
   struct Cache {};

@@ -1,20 +1,21 @@
-// ctopt/expr/integral.hpp — integral error terms (seed paper Section III.H) as residual blocks.
-//
-//   J(γ) = ∫_{t0}^{t1} f(γ(t))ᵀ W(t) f(γ(t)) dt  ≈  Σ_i w_i f(γ(ξ_i))ᵀ W(ξ_i) f(γ(ξ_i))
-//
-// with a non-adaptive quadrature (w_i, ξ_i): the composite trapezoid rule (n ≥ 2 equally spaced
-// points, weights h/2, h, …, h, h/2) or the composite Simpson rule (n odd ≥ 3, weights
-// h/3 · (1, 4, 2, 4, …, 2, 4, 1)), h = (t1 − t0)/(n − 1). Each quadrature node becomes one residual
-// block r_i = f(ξ_i) with square-root information sqrt(w_i) · S(ξ_i), where W(t) = S(t)ᵀ S(t), so
-// Σ_i |S_i r_i|² is the quadrature of J. (The solver minimizes ½ Σ |S r|², i.e. ½ J, which is the
-// normalization of Eq. 50/55.)
-//
-//   auto blocks = integral_residual_blocks([&](double t) { return dynamics_error(t); },
-//                                          0.0, T, 2 * num_knots + 1, QuadratureRule::kSimpson,
-//                                          [&](double) { return sqrt_Qd_inverse; });
-//
-// Errors (ctopt::InvalidArgument naming the value): non-finite or empty interval, a point count the
-// rule does not accept, an S(t) of the wrong size.
+/// \file
+/// ctopt/expr/integral.hpp — integral error terms (seed paper Section III.H) as residual blocks.
+///
+///     J(γ) = ∫_{t0}^{t1} f(γ(t))ᵀ W(t) f(γ(t)) dt  ≈  Σ_i w_i f(γ(ξ_i))ᵀ W(ξ_i) f(γ(ξ_i))
+///
+/// with a non-adaptive quadrature (w_i, ξ_i): the composite trapezoid rule (n ≥ 2 equally spaced
+/// points, weights h/2, h, …, h, h/2) or the composite Simpson rule (n odd ≥ 3, weights
+/// h/3 · (1, 4, 2, 4, …, 2, 4, 1)), h = (t1 − t0)/(n − 1). Each quadrature node becomes one residual
+/// block r_i = f(ξ_i) with square-root information sqrt(w_i) · S(ξ_i), where W(t) = S(t)ᵀ S(t), so
+/// Σ_i |S_i r_i|² is the quadrature of J. (The solver minimizes ½ Σ |S r|², i.e. ½ J, which is the
+/// normalization of Eq. 50/55.)
+///
+///     auto blocks = integral_residual_blocks([&](double t) { return dynamics_error(t); },
+///                                            0.0, T, 2 * num_knots + 1, QuadratureRule::kSimpson,
+///                                            [&](double) { return sqrt_Qd_inverse; });
+///
+/// Errors (ctopt::InvalidArgument naming the value): non-finite or empty interval, a point count the
+/// rule does not accept, an S(t) of the wrong size.
 #pragma once
 
 #include <cmath>
@@ -37,8 +38,8 @@ enum class QuadratureRule { kTrapezoid, kSimpson };
 
 /// One quadrature node: time ξ_i and weight w_i.
 struct QuadraturePoint {
-  double t = 0.0;
-  double weight = 0.0;
+  double t = 0.0;       ///< time ξ_i, s
+  double weight = 0.0;  ///< weight w_i, s
 };
 
 /// The n nodes and weights of `rule` on [t0, t1] (see header).

@@ -1,16 +1,21 @@
-// ctopt/expr/jacobian_checker.hpp — compare a residual block's analytic Jacobians with finite
-// differences in the local charts (like Ceres's GradientChecker).
-//
-//   JacobianCheckResult r = check_jacobians(function, parameters, manifolds, options);
-//   if (!r.ok) std::cerr << r.report();
-//
-// For block i and tangent direction k the numeric column is the central difference
-//     (r(x_i ⊞ h e_k) − r(x_i ⊞ −h e_k)) / (2h)
-// with ⊞ the block's Manifold::plus (nullptr = Euclidean), i.e. the same chart the solver uses
-// (left chart exp(δ) ḡ for LieGroupManifold blocks). An entry passes if
-//     |analytic − numeric| ≤ absolute_tolerance + relative_tolerance · max(|analytic|, |numeric|).
-// The result lists every Jacobian, the largest errors and the worst entries (block, row, column).
-// check_jacobians also accepts a plain callable with the ResidualFunction::evaluate signature.
+/// \file
+/// ctopt/expr/jacobian_checker.hpp — compare a residual block's analytic Jacobians with finite
+/// differences in the local charts (like Ceres's GradientChecker).
+///
+///     JacobianCheckResult r = check_jacobians(function, parameters, manifolds, options);
+///     if (!r.ok) std::cerr << r.report();
+///
+/// For block i and tangent direction k the numeric column is the central difference
+///
+///     (r(x_i ⊞ h e_k) − r(x_i ⊞ −h e_k)) / (2h)
+///
+/// with ⊞ the block's Manifold::plus (nullptr = Euclidean), i.e. the same chart the solver uses
+/// (left chart exp(δ) ḡ for LieGroupManifold blocks). An entry passes if
+///
+///     |analytic − numeric| ≤ absolute_tolerance + relative_tolerance · max(|analytic|, |numeric|).
+///
+/// The result lists every Jacobian, the largest errors and the worst entries (block, row, column).
+/// check_jacobians also accepts a plain callable with the ResidualFunction::evaluate signature.
 #pragma once
 
 #include <functional>
@@ -35,9 +40,15 @@ struct JacobianCheckOptions {
 
 /// One Jacobian entry that was compared.
 struct JacobianEntryError {
+  /// @{ Parameter block index, and row and column within its Jacobian block.
   int block = 0, row = 0, col = 0;
+  /// @}
+  /// @{ The analytic entry and its central-difference estimate.
   double analytic = 0.0, numeric = 0.0;
+  /// @}
+  /// @{ |analytic − numeric| and that error relative to the entry's magnitude.
   double abs_error = 0.0, rel_error = 0.0;
+  /// @}
   double excess = 0.0;  ///< abs_error − allowed error (> 0: failed)
 };
 

@@ -1,15 +1,16 @@
-// ctopt/expr/linearize.hpp — binding design variables and evaluating an expression with its Jacobians.
-//
-//   bind_variables(e)   assigns every design-variable use in e a slot: the index of its memory in the
-//                       list of distinct variables (first-use order) and returns that list; the same
-//                       memory used twice gets one slot, so its Jacobian contributions are summed.
-//                       Throws ctopt::InvalidArgument for a null pointer, the same memory used with two
-//                       different shapes, or two variables whose memory overlaps.
-//   evaluate(e)         the value (reads the variables' own memory).
-//   linearize(e)        the value and one Jacobian block per distinct variable (dynamic matrices,
-//                       rows = tangent dimension of the value in its chart, cols = the variable's
-//                       tangent size) — for tests and debugging; the solver path is residual.hpp.
-//   evaluate_root(...)  the allocation-free core used by the solver adapter.
+/// \file
+/// ctopt/expr/linearize.hpp — binding design variables and evaluating an expression with its Jacobians.
+///
+///     bind_variables(e)   assigns every design-variable use in e a slot: the index of its memory in the
+///                         list of distinct variables (first-use order) and returns that list; the same
+///                         memory used twice gets one slot, so its Jacobian contributions are summed.
+///                         Throws ctopt::InvalidArgument for a null pointer, the same memory used with two
+///                         different shapes, or two variables whose memory overlaps.
+///     evaluate(e)         the value (reads the variables' own memory).
+///     linearize(e)        the value and one Jacobian block per distinct variable (dynamic matrices,
+///                         rows = tangent dimension of the value in its chart, cols = the variable's
+///                         tangent size) — for tests and debugging; the solver path is residual.hpp.
+///     evaluate_root(...)  the allocation-free core used by the solver adapter.
 #pragma once
 
 #include <algorithm>
@@ -99,7 +100,7 @@ value_t<E> evaluate(const E& e) {
 /// Value and Jacobian blocks of an expression (see header).
 template <Expression E>
 struct Linearization {
-  value_t<E> value;
+  value_t<E> value;                        ///< the value of the expression
   std::vector<VariableSlot> variables;    ///< distinct variables, in first-use order
   std::vector<Eigen::MatrixXd> jacobians;  ///< jacobians[i]: D × variables[i].tangent_size
 };

@@ -1,8 +1,9 @@
-// ctopt/expr/print.hpp — expressions as readable infix text, for debugging residuals.
-//
-// to_string(e) prints e in infix form, e.g. "(y - normalize(C_SB * rotate(q(t=12.5), b_I)))":
-// variables and named constants by name, unnamed constants by value, shared subexpressions by name
-// (or in [brackets]). operator<< does the same.
+/// \file
+/// ctopt/expr/print.hpp — expressions as readable infix text, for debugging residuals.
+///
+/// to_string(e) prints e in infix form, e.g. "(y - normalize(C_SB * rotate(q(t=12.5), b_I)))":
+/// variables and named constants by name, unnamed constants by value, shared subexpressions by name
+/// (or in [brackets]). operator<< does the same.
 #pragma once
 
 #include <ostream>

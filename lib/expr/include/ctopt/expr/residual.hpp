@@ -1,22 +1,23 @@
-// ctopt/expr/residual.hpp — an expression as a solver residual block.
-//
-//   auto e = y - normalize(C_SB * rotate(q_at_t, b_I));          // Eq. (44)
-//   ResidualBlock block = make_residual_block(e, sqrt_information, loss);
-//   registry.add(problem, block);                                // adds the touched blocks once
-//
-// ExpressionResidual<E> implements ctopt::ResidualFunction for a scalar- or vector-valued expression
-// E: parameters[i] / jacobians[i] belong to the i-th DISTINCT design variable of E (first-use order,
-// see bind_variables), so a variable used several times gets one Jacobian block holding the sum of
-// all contributions. Jacobians are in each block's local chart (left chart exp(δ) ḡ for groups),
-// as the solver expects. Evaluation is allocation-free and thread-safe (the cache lives on the
-// stack). A ctopt::InvalidArgument or ctopt::DomainError during evaluation (e.g. log(−1),
-// normalize(0), a non-unit quaternion) makes evaluate() return false, which the solver treats like a
-// non-finite residual.
-//
-// make_residual_block(e, S, ρ) packages the function, the memory of the touched blocks, their
-// charts (ChartManifold: the same chart as the leaf) and S, ρ; make_residual_block(y, h, S, ρ) is
-// the same for the error y − h. ParameterBlockRegistry adds each distinct memory block to a Problem
-// once (or uses the id given by register_block) and then the residual block.
+/// \file
+/// ctopt/expr/residual.hpp — an expression as a solver residual block.
+///
+///     auto e = y - normalize(C_SB * rotate(q_at_t, b_I));          // Eq. (44)
+///     ResidualBlock block = make_residual_block(e, sqrt_information, loss);
+///     registry.add(problem, block);                                // adds the touched blocks once
+///
+/// ExpressionResidual<E> implements ctopt::ResidualFunction for a scalar- or vector-valued expression
+/// E: parameters[i] / jacobians[i] belong to the i-th DISTINCT design variable of E (first-use order,
+/// see bind_variables), so a variable used several times gets one Jacobian block holding the sum of
+/// all contributions. Jacobians are in each block's local chart (left chart exp(δ) ḡ for groups),
+/// as the solver expects. Evaluation is allocation-free and thread-safe (the cache lives on the
+/// stack). A ctopt::InvalidArgument or ctopt::DomainError during evaluation (e.g. log(−1),
+/// normalize(0), a non-unit quaternion) makes evaluate() return false, which the solver treats like a
+/// non-finite residual.
+///
+/// make_residual_block(e, S, ρ) packages the function, the memory of the touched blocks, their
+/// charts (ChartManifold: the same chart as the leaf) and S, ρ; make_residual_block(y, h, S, ρ) is
+/// the same for the error y − h. ParameterBlockRegistry adds each distinct memory block to a Problem
+/// once (or uses the id given by register_block) and then the residual block.
 #pragma once
 
 #include <memory>
@@ -44,6 +45,7 @@ namespace ctopt::expr {
 /// The chart of a design-variable leaf as a solver Manifold (same plus function as the leaf).
 class ChartManifold final : public Manifold {
  public:
+  /// The chart of the variable `v` (its sizes and plus function).
   explicit ChartManifold(const VariableSlot& v) : ambient_(v.ambient_size), tangent_(v.tangent_size), plus_(v.plus) {}
   int ambient_size() const override { return ambient_; }
   int tangent_size() const override { return tangent_; }
@@ -114,10 +116,10 @@ class ExpressionResidual final : public ResidualFunction {
 
 /// Everything needed to add an expression residual to a Problem.
 struct ResidualBlock {
-  std::shared_ptr<const ResidualFunction> function;
+  std::shared_ptr<const ResidualFunction> function;  ///< the residual r, evaluating the expression
   std::vector<VariableSlot> variables;  ///< touched design variables, in the function's parameter order
   Eigen::MatrixXd sqrt_information;     ///< S (empty = identity)
-  std::shared_ptr<const LossFunction> loss;
+  std::shared_ptr<const LossFunction> loss;          ///< robust loss ρ (nullptr = trivial)
   std::string description;              ///< the expression as text
 };
 

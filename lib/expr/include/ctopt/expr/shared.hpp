@@ -1,22 +1,23 @@
-// ctopt/expr/shared.hpp — share(e): a subexpression evaluated once and differentiated once.
-//
-// `auto w = share(omega, "w"); auto e = I * alpha + cross(w, I * w) - u;` evaluates ω once per
-// residual evaluation although it appears twice, and passes the SUM of the adjoints of both uses
-// to ω's subtree once.
-//
-// How. All copies of a share() handle refer to one immutable state (the subexpression and its name,
-// held by a std::shared_ptr created with the handle, never per evaluation); its address is the
-// identity of the shared subexpression. During a forward pass, the first use registers its own cache
-// in the evaluation context (EvalContext::shared) under that identity and evaluates the
-// subexpression into it; later uses find the entry and return the cached value. During the backward
-// pass every use adds its adjoint into the owner's buffer; the last one passes the sum on. All
-// per-evaluation data lives in the caches and the context of the evaluating thread, so evaluating
-// the same expression from several threads at once is safe (the solver does that).
-//
-// Limits (checked): the residual dimension is at most kMaxSharedAdjointRows (static_assert); at most
-// EvalContext::kMaxShared distinct share() nodes per expression (ctopt::InvalidArgument); binding one
-// share() handle into two expressions that give its variables different slots throws
-// ctopt::InvalidArgument (build one share() per residual expression in that case).
+/// \file
+/// ctopt/expr/shared.hpp — share(e): a subexpression evaluated once and differentiated once.
+///
+/// `auto w = share(omega, "w"); auto e = I * alpha + cross(w, I * w) - u;` evaluates ω once per
+/// residual evaluation although it appears twice, and passes the SUM of the adjoints of both uses
+/// to ω's subtree once.
+///
+/// How. All copies of a share() handle refer to one immutable state (the subexpression and its name,
+/// held by a std::shared_ptr created with the handle, never per evaluation); its address is the
+/// identity of the shared subexpression. During a forward pass, the first use registers its own cache
+/// in the evaluation context (EvalContext::shared) under that identity and evaluates the
+/// subexpression into it; later uses find the entry and return the cached value. During the backward
+/// pass every use adds its adjoint into the owner's buffer; the last one passes the sum on. All
+/// per-evaluation data lives in the caches and the context of the evaluating thread, so evaluating
+/// the same expression from several threads at once is safe (the solver does that).
+///
+/// Limits (checked): the residual dimension is at most kMaxSharedAdjointRows (static_assert); at most
+/// EvalContext::kMaxShared distinct share() nodes per expression (ctopt::InvalidArgument); binding one
+/// share() handle into two expressions that give its variables different slots throws
+/// ctopt::InvalidArgument (build one share() per residual expression in that case).
 #pragma once
 
 #include <memory>
@@ -38,17 +39,20 @@ inline constexpr int kMaxSharedAdjointRows = 32;
 template <Expression E>
 class Shared : public ExpressionTag {
  public:
-  using Value = value_t<E>;
+  using Value = value_t<E>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<E>;
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = E::kDependsOnVariables;
 
   /// Per-use cache; the first use of an evaluation owns the value and the adjoint accumulator.
   struct Cache {
-    Cache* owner = nullptr;
-    typename E::Cache inner{};
-    std::optional<Value> value;
-    int uses = 0;
-    int received = 0;
+    Cache* owner = nullptr;      ///< the cache of the evaluation's first use (this one if it is the first)
+    typename E::Cache inner{};   ///< cache of the subexpression (used in the owner)
+    std::optional<Value> value;  ///< the subexpression's value (set in the owner)
+    int uses = 0;                ///< uses in this evaluation (counted in the owner)
+    int received = 0;            ///< adjoints received so far in the backward pass (owner)
+    /// Sum of the adjoints received so far (owner; R × kTangentDim, R ≤ kMaxSharedAdjointRows).
     Eigen::Matrix<double, Eigen::Dynamic, kTangentDim, 0, kMaxSharedAdjointRows, kTangentDim> adjoint;
   };
 
@@ -108,10 +112,12 @@ class Shared : public ExpressionTag {
       }
     });
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     static_cast<const E&>(state_->expr).visit_variables(f);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     if (!state_->name.empty()) {
       os << state_->name;

@@ -1,27 +1,28 @@
-// ctopt/expr/spline.hpp — splines whose control vertices are design variables, as expression leaves.
-//
-//   GroupSplineVariables<S3, 4> q(knots, vertex_pointers, "q");
-//   q.value(t)                          g(t) ∈ G                                  (Eq. 12)
-//   q.derivative<K>(t), K = 1, 2, 3     ġ, g̈, g⃛ in ambient coordinates            (Eq. 15–17)
-//   q.body_rate(t)                      w with ġ g⁻¹ = hat(w) (tangent coordinates)
-//   q.body_rate_derivative<K>(t)        ẇ (K = 1), ẅ (K = 2)
-//   rotation splines (S3 with q = q_BI, or SO3 with R = C_BI = C(q_BI)):  q.angular_velocity_body(t) ω_b
-//   (Eq. 36), q.angular_velocity_inertial(t) ω_a (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37),
-//   q.angular_jerk_body(t) dα_b/dt. With w the body rate, ω_b = −2 w for S3 and ω_b = −w for SO3
-//   (Ṙ Rᵀ = −ω_b^×); ω_a = C(g)ᵀ ω_b.
-//   VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
-//   b.value(t), b.derivative<K>(t) for K = 0 … 3.
-//
-// Each control vertex is one design variable (its own memory block: kAmbientDim doubles for a
-// group vertex, N for a vector vertex); a leaf at time t knows its O active vertices s(i) … i when
-// it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
-// The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
-// reads the vertices from the solver's parameters and runs ctopt::SegmentKernel (ctopt/spline/segment_kernel.hpp:
-// O(O) forward, one O(O) reverse sweep per backward pass whatever the quantity) and allocates nothing.
-//
-// Errors: knots of another order, a wrong number of vertices or a null vertex pointer throw
-// ctopt::InvalidArgument; t outside [t_min, t_max] throws from KnotSequence (ctopt::InvalidArgument
-// naming t and the range).
+/// \file
+/// ctopt/expr/spline.hpp — splines whose control vertices are design variables, as expression leaves.
+///
+///     GroupSplineVariables<S3, 4> q(knots, vertex_pointers, "q");
+///     q.value(t)                          g(t) ∈ G                                  (Eq. 12)
+///     q.derivative<K>(t), K = 1, 2, 3     ġ, g̈, g⃛ in ambient coordinates            (Eq. 15–17)
+///     q.body_rate(t)                      w with ġ g⁻¹ = hat(w) (tangent coordinates)
+///     q.body_rate_derivative<K>(t)        ẇ (K = 1), ẅ (K = 2)
+///     rotation splines (S3 with q = q_BI, or SO3 with R = C_BI = C(q_BI)):  q.angular_velocity_body(t) ω_b
+///     (Eq. 36), q.angular_velocity_inertial(t) ω_a (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37),
+///     q.angular_jerk_body(t) dα_b/dt. With w the body rate, ω_b = −2 w for S3 and ω_b = −w for SO3
+///     (Ṙ Rᵀ = −ω_b^×); ω_a = C(g)ᵀ ω_b.
+///     VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
+///     b.value(t), b.derivative<K>(t) for K = 0 … 3.
+///
+/// Each control vertex is one design variable (its own memory block: kAmbientDim doubles for a
+/// group vertex, N for a vector vertex); a leaf at time t knows its O active vertices s(i) … i when
+/// it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
+/// The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
+/// reads the vertices from the solver's parameters and runs ctopt::SegmentKernel (ctopt/spline/segment_kernel.hpp:
+/// O(O) forward, one O(O) reverse sweep per backward pass whatever the quantity) and allocates nothing.
+///
+/// Errors: knots of another order, a wrong number of vertices or a null vertex pointer throw
+/// ctopt::InvalidArgument; t outside [t_min, t_max] throws from KnotSequence (ctopt::InvalidArgument
+/// naming t and the range).
 #pragma once
 
 #include <array>
@@ -126,18 +127,23 @@ class GroupSplineAt : public ExpressionTag {
   static constexpr int kAmbientOrder = detail::ambient_derivative_order(Q);
 
  public:
+  /// The type of the value this node produces: G, ambient coordinates or a tangent/3-vector.
   using Value = std::conditional_t<Q == SplineQuantity::kValue, G,
                                    std::conditional_t<(kAmbientOrder > 0), typename G::Ambient, typename G::Tangent>>;
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = ValueTraits<Value>::kTangentDim;
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = true;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    SegmentKernel<G, O> kernel;
+    SegmentKernel<G, O> kernel;  ///< the spline at t and its reverse sweep
   };
 
   /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t.
   GroupSplineAt(std::array<VariableSlot, O> slots, Mat<O, 4> beta, double t, int first_vertex, std::string name)
       : slots_(slots), beta_(beta), t_(t), first_vertex_(first_vertex), name_(std::move(name)) {}
 
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     std::array<G, O> g;
     for (int j = 0; j < O; ++j) g[j] = G::from_coeffs(Eigen::Map<const typename G::Ambient>(ctx.read(slots_[j])));
@@ -164,6 +170,7 @@ class GroupSplineAt : public ExpressionTag {
     }
   }
 
+  /// Backward pass: adds adj times the leaf's Jacobians into the blocks of its active vertices.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     const SegmentKernel<G, O>& k = c.kernel;
@@ -194,14 +201,17 @@ class GroupSplineAt : public ExpressionTag {
     for (int j = 0; j < O; ++j) sink.template add<R, D>(slots_[j], out[j]);
   }
 
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
     for (VariableSlot& s : slots_) f(s);
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     for (const VariableSlot& s : slots_) f(s);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     constexpr const char* kPrefix[] = {"",         "d1 ",         "d2 ",          "d3 ",
                                        "w ",       "d1 w ",       "d2 w ",        "omega_body ",
@@ -233,7 +243,9 @@ class GroupSplineVariables {
       : GroupSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), G::kAmbientDim),
                              std::move(name)) {}
 
+  /// The knot sequence.
   const KnotSequence& knots() const { return knots_; }
+  /// The ambient memory of each control vertex (not owned).
   const std::vector<double*>& vertices() const { return vertices_; }
 
   /// g(t) (Eq. 12).
@@ -293,31 +305,38 @@ class GroupSplineVariables {
 template <int N, int O, int K>
 class VectorSplineAt : public ExpressionTag {
  public:
-  using Value = Mat<N, 1>;
-  static constexpr int kTangentDim = N;
+  using Value = Mat<N, 1>;               ///< the type of the value this node produces
+  static constexpr int kTangentDim = N;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = true;
   struct Cache {};
 
+  /// The leaf for active vertices `slots` with basis weights b_j^(K)(t) `weights`, printed as `name`.
   VectorSplineAt(std::array<VariableSlot, O> slots, Mat<O, 1> weights, double t, std::string name)
       : slots_(slots), weights_(weights), t_(t), name_(std::move(name)) {}
 
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache&) const {
     Value v = Value::Zero();
     for (int j = 0; j < O; ++j) v += weights_(j) * Eigen::Map<const Value>(ctx.read(slots_[j]));
     return v;
   }
+  /// Backward pass: adds adj times the leaf's Jacobians into the blocks of its active vertices.
   template <int R>
   void backward(const Cache&, const Adjoint<R, N>& adj, const JacobianSink& sink) const {
     for (int j = 0; j < O; ++j) sink.template add<R, N>(slots_[j], weights_(j) * adj);
   }
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
     for (VariableSlot& s : slots_) f(s);
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     for (const VariableSlot& s : slots_) f(s);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     if (K > 0) os << "d" << K << " ";
     os << name_ << "(t=" << format_double(t_) << ")";
@@ -334,6 +353,8 @@ class VectorSplineAt : public ExpressionTag {
 template <int N, int O>
 class VectorSplineVariables {
  public:
+  /// The spline on `knots` with control vertices at `vertices` (N doubles each, not owned); throws
+  /// ctopt::InvalidArgument if their number is not K or one is null.
   VectorSplineVariables(KnotSequence knots, std::vector<double*> vertices, std::string name = "b")
       : knots_(std::move(knots)), vertices_(std::move(vertices)), name_(std::move(name)) {
     detail::check_vertices(knots_, O, vertices_, "VectorSplineVariables");
@@ -343,7 +364,9 @@ class VectorSplineVariables {
       : VectorSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), N),
                               std::move(name)) {}
 
+  /// The knot sequence.
   const KnotSequence& knots() const { return knots_; }
+  /// The memory of each control vertex (not owned).
   const std::vector<double*>& vertices() const { return vertices_; }
 
   /// b(t).

@@ -1,14 +1,15 @@
-// ctopt/expr/variable.hpp — design-variable leaves bound to raw ambient memory.
-//
-// A design variable is identified by the address of its ambient coordinates (like a Ceres parameter
-// block): the user owns the memory and registers the same pointer with the solver's Problem.
-//   * vector_variable<N>(double* x)  an N-vector, chart x + δ, Jacobian block R × N;
-//   * scalar_variable(double* s)     a scalar (value type double), chart s + δ;
-//   * group_variable<G>(double* g)   a group element stored as its G::kAmbientDim coordinates
-//                                    (S3: [ε; η]), left chart exp(δ) ḡ (Section III.D), block R × G::kDof.
-// When a residual block is built (ctopt/expr/residual.hpp, ctopt/expr/linearize.hpp) every use of a
-// variable is bound to a slot; all uses of the same memory share the slot and their Jacobian
-// contributions are summed. Unbound leaves read their own memory.
+/// \file
+/// ctopt/expr/variable.hpp — design-variable leaves bound to raw ambient memory.
+///
+/// A design variable is identified by the address of its ambient coordinates (like a Ceres parameter
+/// block): the user owns the memory and registers the same pointer with the solver's Problem.
+///   * vector_variable<N>(double* x)  an N-vector, chart x + δ, Jacobian block R × N;
+///   * scalar_variable(double* s)     a scalar (value type double), chart s + δ;
+///   * group_variable<G>(double* g)   a group element stored as its G::kAmbientDim coordinates
+///                                    (S3: [ε; η]), left chart exp(δ) ḡ (Section III.D), block R × G::kDof.
+/// When a residual block is built (ctopt/expr/residual.hpp, ctopt/expr/linearize.hpp) every use of a
+/// variable is bound to a slot; all uses of the same memory share the slot and their Jacobian
+/// contributions are summed. Unbound leaves read their own memory.
 #pragma once
 
 #include <ostream>
@@ -41,8 +42,9 @@ class VectorVariable : public ExpressionTag {
   static_assert(N >= 1, "ctopt::expr::VectorVariable: dimension must be at least 1");
 
  public:
-  using Value = Mat<N, 1>;
-  static constexpr int kTangentDim = N;
+  using Value = Mat<N, 1>;               ///< the type of the value this node produces
+  static constexpr int kTangentDim = N;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = true;
   struct Cache {};
 
@@ -57,14 +59,17 @@ class VectorVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, N>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, N>(slot_, adjoint);
   }
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     f(slot_);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const { os << name_; }
 
  private:
@@ -77,8 +82,10 @@ class VectorVariable : public ExpressionTag {
 template <LieGroup G>
 class GroupVariable : public ExpressionTag {
  public:
-  using Value = G;
+  using Value = G;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = G::kDof;
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = true;
   struct Cache {};
 
@@ -96,14 +103,17 @@ class GroupVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, kTangentDim>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, kTangentDim>(slot_, adjoint);
   }
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     f(slot_);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const { os << name_; }
 
  private:
@@ -114,8 +124,9 @@ class GroupVariable : public ExpressionTag {
 /// A design-variable scalar (one double at `data`, chart x + δ).
 class ScalarVariable : public ExpressionTag {
  public:
-  using Value = double;
-  static constexpr int kTangentDim = 1;
+  using Value = double;                  ///< the type of the value this node produces
+  static constexpr int kTangentDim = 1;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// True if the subtree uses a design variable (otherwise backward() is skipped).
   static constexpr bool kDependsOnVariables = true;
   struct Cache {};
 
@@ -129,14 +140,17 @@ class ScalarVariable : public ExpressionTag {
   void backward(const Cache&, const Adjoint<R, 1>& adjoint, const JacobianSink& sink) const {
     sink.template add<R, 1>(slot_, adjoint);
   }
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
   template <class F>
   void visit_variables(F&& f) {
     f(slot_);
   }
+  /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
     f(slot_);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const { os << name_; }
 
  private:

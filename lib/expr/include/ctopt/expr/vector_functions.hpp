@@ -1,14 +1,16 @@
-// ctopt/expr/vector_functions.hpp — cross and dot products, norms, normalization, element-wise functions.
-//
-//   cross(a, b)        3-vectors: d(a × b) = -b^× da + a^× db;
-//   dot(a, b)          scalar aᵀb: d = bᵀ da + aᵀ db;
-//   squared_norm(a)    scalar |a|²: d = 2 aᵀ da;   norm(a): d = aᵀ/|a| da (DomainError at a = 0);
-//   normalize(a)       a/|a|: d = (1 - u uᵀ)/|a| da (DomainError at a = 0) — the bearing model h of Eq. (43)
-//                      for a sun sensor;
-//   cwise_product(a, b) element-wise product: d = diag(b) da + diag(a) db;
-//   sin, cos, exp, sqrt, square, reciprocal (element-wise on scalars and vectors); a / s = a * reciprocal(s).
-// Errors are thrown as ctopt::DomainError naming the value; the solver adapter turns them into a
-// failed evaluation (ResidualFunction::evaluate returns false).
+/// \file
+/// ctopt/expr/vector_functions.hpp — cross and dot products, norms, normalization, element-wise functions.
+///
+///     cross(a, b)        3-vectors: d(a × b) = -b^× da + a^× db;
+///     dot(a, b)          scalar aᵀb: d = bᵀ da + aᵀ db;
+///     squared_norm(a)    scalar |a|²: d = 2 aᵀ da;   norm(a): d = aᵀ/|a| da (DomainError at a = 0);
+///     normalize(a)       a/|a|: d = (1 - u uᵀ)/|a| da (DomainError at a = 0) — the bearing model h of Eq. (43)
+///                        for a sun sensor;
+///     cwise_product(a, b) element-wise product: d = diag(b) da + diag(a) db;
+///     sin, cos, exp, sqrt, square, reciprocal (element-wise on scalars and vectors); a / s = a * reciprocal(s).
+///
+/// Errors are thrown as ctopt::DomainError naming the value; the solver adapter turns them into a
+/// failed evaluation (ResidualFunction::evaluate returns false).
 #pragma once
 
 #include <cmath>
@@ -31,24 +33,31 @@ class Cross : public NodeBase<A, B> {
                 "ctopt::expr: cross(a, b) needs two 3-vectors");
 
  public:
-  using Value = Mat<3, 1>;
-  static constexpr int kTangentDim = 3;
+  using Value = Mat<3, 1>;               ///< the type of the value this node produces
+  static constexpr int kTangentDim = 3;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
+    /// @{ The values of the two operands at the current point.
     Value a_value, b_value;
+    /// @}
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   Cross(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     c.b_value = this->template child<1>().forward(ctx, c.b);
     return c.a_value.cross(c.b_value);
   }
+  /// Backward pass: hands −adj b^× to a and adj a^× to b (d(a × b) = −b^× da + a^× db).
   template <int R>
   void backward(const Cache& c, const Adjoint<R, 3>& adj, const JacobianSink& sink) const {
     if constexpr (A::kDependsOnVariables) propagate<R>(this->template child<0>(), c.a, -adj * skew(c.b_value), sink);
     if constexpr (B::kDependsOnVariables) propagate<R>(this->template child<1>(), c.b, adj * skew(c.a_value), sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "cross(";
     this->template child<0>().print(os);
@@ -66,24 +75,31 @@ class Dot : public NodeBase<A, B> {
   static constexpr int kN = rows_v<A>;
 
  public:
-  using Value = double;
-  static constexpr int kTangentDim = 1;
+  using Value = double;                  ///< the type of the value this node produces
+  static constexpr int kTangentDim = 1;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
+    /// @{ The values of the two operands at the current point.
     Mat<kN, 1> a_value, b_value;
+    /// @}
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   Dot(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     c.b_value = this->template child<1>().forward(ctx, c.b);
     return c.a_value.dot(c.b_value);
   }
+  /// Backward pass: hands adj bᵀ to a and adj aᵀ to b.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, 1>& adj, const JacobianSink& sink) const {
     propagate<R>(this->template child<0>(), c.a, adj * c.b_value.transpose(), sink);
     propagate<R>(this->template child<1>(), c.b, adj * c.a_value.transpose(), sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "dot(";
     this->template child<0>().print(os);
@@ -103,14 +119,19 @@ class NormNode : public NodeBase<A> {
   static constexpr int kN = rows_v<A>;
 
  public:
+  /// The type of the value this node produces.
   using Value = std::conditional_t<K == NormKind::kNormalize, Mat<kN, 1>, double>;
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = K == NormKind::kNormalize ? kN : 1;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    Mat<kN, 1> a_value;
-    double norm;
+    typename A::Cache a;  ///< cache of the child a
+    Mat<kN, 1> a_value;   ///< value of a at the current point
+    double norm;          ///< |a| at the current point (0 for squared_norm)
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   explicit NormNode(A a) : NodeBase<A>(std::move(a)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     if constexpr (K == NormKind::kSquaredNorm) {
@@ -130,6 +151,7 @@ class NormNode : public NodeBase<A> {
       }
     }
   }
+  /// Backward pass: hands adj times 2aᵀ (|a|²), aᵀ/|a| (|a|) or (1 − u uᵀ)/|a| (a/|a|) to a.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     if constexpr (K == NormKind::kSquaredNorm) {
@@ -142,6 +164,7 @@ class NormNode : public NodeBase<A> {
       propagate<R>(this->template child<0>(), c.a, (adj - (adj * u) * u.transpose()) / c.norm, sink);
     }
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << (K == NormKind::kSquaredNorm ? "squared_norm(" : K == NormKind::kNorm ? "norm(" : "normalize(");
     this->template child<0>().print(os);
@@ -157,24 +180,31 @@ class CwiseProduct : public NodeBase<A, B> {
   static constexpr int kN = rows_v<A>;
 
  public:
-  using Value = Mat<kN, 1>;
-  static constexpr int kTangentDim = kN;
+  using Value = Mat<kN, 1>;               ///< the type of the value this node produces
+  static constexpr int kTangentDim = kN;  ///< dimension of the value's tangent space (columns of the adjoint)
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    typename B::Cache b;
+    typename A::Cache a;  ///< cache of the child a
+    typename B::Cache b;  ///< cache of the child b
+    /// @{ The values of the two operands at the current point.
     Value a_value, b_value;
+    /// @}
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   CwiseProduct(A a, B b) : NodeBase<A, B>(std::move(a), std::move(b)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     c.b_value = this->template child<1>().forward(ctx, c.b);
     return c.a_value.cwiseProduct(c.b_value);
   }
+  /// Backward pass: hands adj diag(b) to a and adj diag(a) to b.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kN>& adj, const JacobianSink& sink) const {
     propagate<R>(this->template child<0>(), c.a, adj * c.b_value.asDiagonal(), sink);
     propagate<R>(this->template child<1>(), c.b, adj * c.a_value.asDiagonal(), sink);
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << "cwise_product(";
     this->template child<0>().print(os);
@@ -186,28 +216,42 @@ class CwiseProduct : public NodeBase<A, B> {
 
 /// Element-wise scalar functions: f and its derivative df.
 namespace fn {
+/// f(x) = sin x and its derivative, for sin().
 struct Sin {
-  static constexpr const char* kName = "sin";
+  static constexpr const char* kName = "sin";  ///< name in printed expressions
+  /// f(x) = sin x.
   static double f(double x) { return std::sin(x); }
+  /// f′(x) = cos x.
   static double df(double x) { return std::cos(x); }
 };
+/// f(x) = cos x and its derivative, for cos().
 struct Cos {
-  static constexpr const char* kName = "cos";
+  static constexpr const char* kName = "cos";  ///< name in printed expressions
+  /// f(x) = cos x.
   static double f(double x) { return std::cos(x); }
+  /// f′(x) = −sin x.
   static double df(double x) { return -std::sin(x); }
 };
+/// f(x) = eˣ and its derivative, for cwise_exp().
 struct Exp {
-  static constexpr const char* kName = "exp";
+  static constexpr const char* kName = "exp";  ///< name in printed expressions
+  /// f(x) = eˣ.
   static double f(double x) { return std::exp(x); }
+  /// f′(x) = eˣ.
   static double df(double x) { return std::exp(x); }
 };
+/// f(x) = x² and its derivative, for square().
 struct Square {
-  static constexpr const char* kName = "square";
+  static constexpr const char* kName = "square";  ///< name in printed expressions
+  /// f(x) = x².
   static double f(double x) { return x * x; }
+  /// f′(x) = 2x.
   static double df(double x) { return 2.0 * x; }
 };
+/// f(x) = √x and its derivative, for sqrt().
 struct Sqrt {
-  static constexpr const char* kName = "sqrt";
+  static constexpr const char* kName = "sqrt";  ///< name in printed expressions
+  /// f(x) = √x (DomainError for x ≤ 0).
   static double f(double x) {
     if (!(x > 0.0)) {
       throw DomainError("ctopt::expr::sqrt: argument " + format_double(x) +
@@ -215,16 +259,20 @@ struct Sqrt {
     }
     return std::sqrt(x);
   }
+  /// f′(x) = 1 / (2√x).
   static double df(double x) { return 0.5 / std::sqrt(x); }
 };
+/// f(x) = 1/x and its derivative, for reciprocal().
 struct Reciprocal {
-  static constexpr const char* kName = "reciprocal";
+  static constexpr const char* kName = "reciprocal";  ///< name in printed expressions
+  /// f(x) = 1/x (DomainError at 0).
   static double f(double x) {
     if (!(x != 0.0)) {
       throw DomainError("ctopt::expr::reciprocal: argument " + format_double(x) + " is not a nonzero number");
     }
     return 1.0 / x;
   }
+  /// f′(x) = −1/x².
   static double df(double x) { return -1.0 / (x * x); }
 };
 }  // namespace fn
@@ -235,13 +283,17 @@ class Elementwise : public NodeBase<A> {
   static_assert(is_scalar_v<A> || is_vector_v<A>, "ctopt::expr: element-wise functions need a scalar or a vector");
 
  public:
-  using Value = value_t<A>;
+  using Value = value_t<A>;  ///< the type of the value this node produces
+  /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = tangent_dim_v<A>;
+  /// What backward() needs from forward(): the children's caches and the values it uses.
   struct Cache {
-    typename A::Cache a;
-    Value a_value;
+    typename A::Cache a;  ///< cache of the child a
+    Value a_value;        ///< value of a at the current point
   };
+  /// The node of its operands (stored by value); normally made by the factory function below.
   explicit Elementwise(A a) : NodeBase<A>(std::move(a)) {}
+  /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     c.a_value = this->template child<0>().forward(ctx, c.a);
     if constexpr (is_scalar_v<A>) {
@@ -252,6 +304,7 @@ class Elementwise : public NodeBase<A> {
       return r;
     }
   }
+  /// Backward pass: hands adj diag(F::df(a)) to the child.
   template <int R>
   void backward(const Cache& c, const Adjoint<R, kTangentDim>& adj, const JacobianSink& sink) const {
     if constexpr (is_scalar_v<A>) {
@@ -262,6 +315,7 @@ class Elementwise : public NodeBase<A> {
       propagate<R>(this->template child<0>(), c.a, adj * d.asDiagonal(), sink);
     }
   }
+  /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     os << F::kName << "(";
     this->template child<0>().print(os);

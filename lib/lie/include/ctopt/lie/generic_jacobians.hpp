@@ -1,27 +1,30 @@
-// ctopt/lie/generic_jacobians.hpp — Jacobians of any group from its exp, log, Lie bracket and
-// algebra product (seed paper Section III.C/III.F.2).
-//
-// A group that knows closed forms (S3, SO3, Rn) writes them by hand; a group that does not (SE3, S1)
-// can get everything else from four primitives:
-//   * G::algebra_product(a, b)  the product of A in coordinates,
-//   * G::ad(v)                  the matrix of w ↦ [v, w] = vw − wv,
-//   * G::exp(v), g.log()        the exponential and its inverse,
-//   * G::V(), G::W()            the tangent ↔ algebra maps of Eq. (30).
-// Free functions (usable for any group, also to cross-check hand-written closed forms in tests):
-//   algebra_left_matrix<G>(a), algebra_right_matrix<G>(a)   a^L, a^R of Eq. (28), column by column
-//   series_exp_jacobian<G>(v)     S(v) = Σ_k ad_v^k/(k+1)!  (Eq. 21 in the LEFT chart, see lie_group.hpp)
-//   series_log_jacobian<G>(g)     L(g) = S(log g)⁻¹          (Section III.F.2)
-//   ambient_adjoint<G>(g)         C(g) = W g^L (g⁻¹)^R V     (Eq. 23)
-//   conjugation_adjoint<G>(g)     the same C(g), column i = W coeffs(g (V e_i) g⁻¹), cheaper
-// and the CRTP mixin GenericJacobians<Derived, AmbientDim, Dof>, which a group derives from (instead of
-// LieGroupTypes) to receive left_matrix, right_matrix, exp_jacobian, log_jacobian, adjoint, compose and
-// between. A member that Derived declares itself hides the mixin's, so a group may still override any
-// of them with a closed form.
-//
-// The series of Eq. (21) is summed until a term is below 1e-17 of the partial sum (max-norm); it
-// converges for every v, and it is accurate in double precision while |ad_v| is moderate (a few times
-// 2π, the whole useful range since S is singular at rotation angle 2π). It throws ctopt::DomainError if
-// it has not converged after kMaxSeriesTerms terms or overflows.
+/// \file
+/// ctopt/lie/generic_jacobians.hpp — Jacobians of any group from its exp, log, Lie bracket and
+/// algebra product (seed paper Section III.C/III.F.2).
+///
+/// A group that knows closed forms (S3, SO3, Rn) writes them by hand; a group that does not (SE3, S1)
+/// can get everything else from four primitives:
+///   * G::algebra_product(a, b)  the product of A in coordinates,
+///   * G::ad(v)                  the matrix of w ↦ [v, w] = vw − wv,
+///   * G::exp(v), g.log()        the exponential and its inverse,
+///   * G::V(), G::W()            the tangent ↔ algebra maps of Eq. (30).
+/// Free functions (usable for any group, also to cross-check hand-written closed forms in tests):
+///
+///     algebra_left_matrix<G>(a), algebra_right_matrix<G>(a)   a^L, a^R of Eq. (28), column by column
+///     series_exp_jacobian<G>(v)     S(v) = Σ_k ad_v^k/(k+1)!  (Eq. 21 in the LEFT chart, see lie_group.hpp)
+///     series_log_jacobian<G>(g)     L(g) = S(log g)⁻¹          (Section III.F.2)
+///     ambient_adjoint<G>(g)         C(g) = W g^L (g⁻¹)^R V     (Eq. 23)
+///     conjugation_adjoint<G>(g)     the same C(g), column i = W coeffs(g (V e_i) g⁻¹), cheaper
+///
+/// and the CRTP mixin GenericJacobians<Derived, AmbientDim, Dof>, which a group derives from (instead of
+/// LieGroupTypes) to receive left_matrix, right_matrix, exp_jacobian, log_jacobian, adjoint, compose and
+/// between. A member that Derived declares itself hides the mixin's, so a group may still override any
+/// of them with a closed form.
+///
+/// The series of Eq. (21) is summed until a term is below 1e-17 of the partial sum (max-norm); it
+/// converges for every v, and it is accurate in double precision while |ad_v| is moderate (a few times
+/// 2π, the whole useful range since S is singular at rotation angle 2π). It throws ctopt::DomainError if
+/// it has not converged after kMaxSeriesTerms terms or overflows.
 #pragma once
 
 #include <string>
@@ -117,10 +120,11 @@ class GenericJacobians : public LieGroupTypes<AmbientDim, Dof> {
   using Types = LieGroupTypes<AmbientDim, Dof>;
 
  public:
-  using typename Types::Ambient;
+  using typename Types::Ambient;  ///< coordinates of an element in the ambient algebra A (kAmbientDim)
+  /// A linear map of A, e.g. left_matrix(a), right_matrix(a) (kAmbientDim²).
   using typename Types::AmbientMatrix;
-  using typename Types::Tangent;
-  using typename Types::TangentMatrix;
+  using typename Types::Tangent;        ///< tangent (Lie algebra) coordinates φ (kDof)
+  using typename Types::TangentMatrix;  ///< a linear map of the tangent space, e.g. ad(φ), S(φ) (kDof²)
 
   /// a^L (Eq. 28) from the algebra product.
   static AmbientMatrix left_matrix(const Ambient& a) { return algebra_left_matrix<Derived>(a); }
@@ -142,6 +146,7 @@ class GenericJacobians : public LieGroupTypes<AmbientDim, Dof> {
   Derived between(const Derived& other) const { return self().inverse() * other; }
 
  protected:
+  /// The derived group (CRTP).
   const Derived& self() const { return static_cast<const Derived&>(*this); }
 };
 

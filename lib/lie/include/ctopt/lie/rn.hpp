@@ -1,14 +1,15 @@
-// ctopt/lie/rn.hpp — the additive group Rⁿ embedded in the algebra A = R ⊕ Rⁿ.
-//
-// Seed paper Assumption 1 requires a multiplicative group inside an associative algebra; (Rⁿ, +)
-// becomes one in A = R ⊕ Rⁿ with the product (a, x)(b, y) = (ab, ay + bx) and unit (1, 0): the
-// elements (1, x) multiply as (1, x)(1, y) = (1, x + y). Coordinates of (a, x) ∈ A are [x; a]
-// (the n vector entries first, the scalar LAST, like S3's [ε; η]); the group is {[x; 1]}.
-//  * exp(v) = [v; 1], log([x; 1]) = x (defined everywhere, exp∘log = log∘exp = id);
-//  * the group is abelian: ad = 0, S = L = 1, adjoint C = 1;
-//  * V = [1; 0ᵀ], W = [1, 0] (Eq. 30); a^L = a^R = [a 1, x; 0ᵀ, a] for a = [x; a] (Eq. 28).
-// With this embedding a B-spline in Rⁿ built by the generic Lie-group construction (Eq. 12) is
-// exactly the classical cumulative B-spline, which makes Rn<N> a check of the spline code.
+/// \file
+/// ctopt/lie/rn.hpp — the additive group Rⁿ embedded in the algebra A = R ⊕ Rⁿ.
+///
+/// Seed paper Assumption 1 requires a multiplicative group inside an associative algebra; (Rⁿ, +)
+/// becomes one in A = R ⊕ Rⁿ with the product (a, x)(b, y) = (ab, ay + bx) and unit (1, 0): the
+/// elements (1, x) multiply as (1, x)(1, y) = (1, x + y). Coordinates of (a, x) ∈ A are [x; a]
+/// (the n vector entries first, the scalar LAST, like S3's [ε; η]); the group is {[x; 1]}.
+///  * exp(v) = [v; 1], log([x; 1]) = x (defined everywhere, exp∘log = log∘exp = id);
+///  * the group is abelian: ad = 0, S = L = 1, adjoint C = 1;
+///  * V = [1; 0ᵀ], W = [1, 0] (Eq. 30); a^L = a^R = [a 1, x; 0ᵀ, a] for a = [x; a] (Eq. 28).
+/// With this embedding a B-spline in Rⁿ built by the generic Lie-group construction (Eq. 12) is
+/// exactly the classical cumulative B-spline, which makes Rn<N> a check of the spline code.
 #pragma once
 
 #include <array>
@@ -56,7 +57,7 @@ class Rn : public LieGroupTypes<N + 1, N> {
   using typename Types::TangentMatrix;
   using typename Types::VMatrix;
   using typename Types::WMatrix;
-  using Vector = Eigen::Matrix<double, N, 1>;
+  using Vector = Eigen::Matrix<double, N, 1>;  ///< a plain n-vector (the element x of Rⁿ)
 
   /// "R1", "R2", "R3", ... (null-terminated).
   static constexpr std::string_view kName{detail::RnName<N>::value.data()};
@@ -180,8 +181,8 @@ class Rn : public LieGroupTypes<N + 1, N> {
 
 /// The additive groups used most.
 using R1 = Rn<1>;
-using R2 = Rn<2>;
-using R3 = Rn<3>;
+using R2 = Rn<2>;  ///< the plane
+using R3 = Rn<3>;  ///< 3-space (positions, gyro biases)
 
 /// Prints "R<N>[x1, ..., xn, 1]" (the coefficients), e.g. "R3[1, 2, 3, 1]".
 template <int N>

@@ -1,15 +1,16 @@
-// ctopt/lie/s1.hpp — the unit complex numbers S1 (planar rotations) embedded in C = R².
-//
-// Seed paper Assumption 1 with G = S1 = {z ∈ C : |z| = 1}, A = C. Coordinates of z = x + i y are
-// [y; x] (imaginary part first, real part LAST, in the manner of S3's [ε; η]); basis (i, 1) of C; the
-// Lie algebra iR has basis (i), so
-//  * exp(φ) = [sin φ; cos φ] (rotation by the angle φ), log z = atan2(y, x) ∈ (−π, π]; log is defined
-//    everywhere (log(−1) = π) and log∘exp = id for |φ| < π;
-//  * the group is abelian: ad = 0, S = L = 1, C = 1;
-//  * V = [1; 0], W = [1, 0] (Eq. 30).
-// S1 goes through the generic path (ctopt/lie/generic_jacobians.hpp) like SE3: it supplies exp, log,
-// ad and the complex product and inherits left_matrix, right_matrix, exp_jacobian, log_jacobian and
-// adjoint from GenericJacobians.
+/// \file
+/// ctopt/lie/s1.hpp — the unit complex numbers S1 (planar rotations) embedded in C = R².
+///
+/// Seed paper Assumption 1 with G = S1 = {z ∈ C : |z| = 1}, A = C. Coordinates of z = x + i y are
+/// [y; x] (imaginary part first, real part LAST, in the manner of S3's [ε; η]); basis (i, 1) of C; the
+/// Lie algebra iR has basis (i), so
+///  * exp(φ) = [sin φ; cos φ] (rotation by the angle φ), log z = atan2(y, x) ∈ (−π, π]; log is defined
+///    everywhere (log(−1) = π) and log∘exp = id for |φ| < π;
+///  * the group is abelian: ad = 0, S = L = 1, C = 1;
+///  * V = [1; 0], W = [1, 0] (Eq. 30).
+/// S1 goes through the generic path (ctopt/lie/generic_jacobians.hpp) like SE3: it supplies exp, log,
+/// ad and the complex product and inherits left_matrix, right_matrix, exp_jacobian, log_jacobian and
+/// adjoint from GenericJacobians.
 #pragma once
 
 #include <iosfwd>
@@ -24,7 +25,7 @@ namespace ctopt {
 /// A unit complex number z = [y; x] = [sin φ; cos φ] ∈ S1 ⊂ C.
 class S1 : public GenericJacobians<S1, 2, 1> {
  public:
-  static constexpr std::string_view kName = "S1";
+  static constexpr std::string_view kName = "S1";  ///< the group's name in messages and spline files
   /// Default largest accepted | |z| − 1 | in from_coeffs.
   static constexpr double kUnitTolerance = 1e-8;
 

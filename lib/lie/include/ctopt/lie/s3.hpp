@@ -1,16 +1,17 @@
-// ctopt/lie/s3.hpp — the unit quaternions S3 embedded in the quaternion algebra H.
-//
-// Seed paper Section III.I. Coordinates q = [ε; η] (vector part first, scalar last, Eq. 27),
-// Hamilton product (ij = k), basis (i, j, k, 1) of H, Lie-algebra basis (i, j, k).
-//
-//  * exp(φ) = [sin|φ| φ/|φ|; cos|φ|] (Eq. 33). The rotation angle of exp(φ) is 2|φ|, so the tangent
-//    coordinates of S3 are half the rotation vector (ad_φ = 2 φ^×, Appendix B).
-//  * log(q) is defined for q ≠ -1 and returns |φ| < π; it raises ctopt::DomainError at q = -1.
-//  * Rot_q(x) = W(q (V x) q⁻¹) (Eq. 31) with matrix C(q) = W q^L (q⁻¹)^R V (Eq. 32), which is also
-//    the adjoint of Eq. (23). q and -q give the same rotation.
-//  * Chart and Jacobian conventions: see ctopt/lie/lie_group.hpp (left chart exp(φ) ḡ).
-//  * Relation to SO3: S3::exp(φ).rotation_matrix() == SO3::exp(2φ).matrix(); the map q ↦ C(q) is
-//    the double cover S3 → SO(3). S3::from_rotation_matrix goes back (choosing η ≥ 0).
+/// \file
+/// ctopt/lie/s3.hpp — the unit quaternions S3 embedded in the quaternion algebra H.
+///
+/// Seed paper Section III.I. Coordinates q = [ε; η] (vector part first, scalar last, Eq. 27),
+/// Hamilton product (ij = k), basis (i, j, k, 1) of H, Lie-algebra basis (i, j, k).
+///
+///  * exp(φ) = [sin|φ| φ/|φ|; cos|φ|] (Eq. 33). The rotation angle of exp(φ) is 2|φ|, so the tangent
+///    coordinates of S3 are half the rotation vector (ad_φ = 2 φ^×, Appendix B).
+///  * log(q) is defined for q ≠ -1 and returns |φ| < π; it raises ctopt::DomainError at q = -1.
+///  * Rot_q(x) = W(q (V x) q⁻¹) (Eq. 31) with matrix C(q) = W q^L (q⁻¹)^R V (Eq. 32), which is also
+///    the adjoint of Eq. (23). q and -q give the same rotation.
+///  * Chart and Jacobian conventions: see ctopt/lie/lie_group.hpp (left chart exp(φ) ḡ).
+///  * Relation to SO3: S3::exp(φ).rotation_matrix() == SO3::exp(2φ).matrix(); the map q ↦ C(q) is
+///    the double cover S3 → SO(3). S3::from_rotation_matrix goes back (choosing η ≥ 0).
 #pragma once
 
 #include <cmath>
@@ -28,7 +29,7 @@ namespace ctopt {
 /// Unit-length quaternion q = [ε; η] ∈ S3 ⊂ H (seed paper Section III.I).
 class S3 : public LieGroupTypes<4, 3> {
  public:
-  static constexpr std::string_view kName = "S3";
+  static constexpr std::string_view kName = "S3";  ///< the group's name in messages and spline files
   /// Largest accepted | |q| - 1 | in from_coeffs.
   static constexpr double kUnitTolerance = 1e-8;
 

@@ -1,20 +1,21 @@
-// ctopt/lie/se3.hpp — rigid motions SE(3) as 4×4 matrices, embedded in A = R^{4×4}.
-//
-// Seed paper Assumption 1 with G = SE(3) = {[R t; 0ᵀ 1]}, A = R^{4×4} (matrix product). Coordinates
-// of an element of A are its 16 entries in column-major order. The tangent vector is ξ = [ρ; θ]
-// (translational part ρ FIRST, rotational part θ second, as in Sophus), hat(ξ) = [θ^× ρ; 0ᵀ 0].
-//
-// SE3 is the example of the GENERIC path (ctopt/lie/generic_jacobians.hpp): it supplies closed-form
-// exp and log, the bracket ad and the algebra product, and inherits from GenericJacobians
-//  * exp_jacobian S(ξ) = Σ_k ad_ξ^k/(k+1)! (Eq. 21, left chart),
-//  * log_jacobian L(g) = S(log g)⁻¹,
-//  * adjoint C(g) = W g^L (g⁻¹)^R V (Eq. 23), which equals [R, t^× R; 0, R],
-//  * left_matrix / right_matrix from the algebra product.
-// Closed forms: exp([ρ; θ]) = [exp_SO3(θ), J(θ) ρ; 0ᵀ 1] with J = SO3::exp_jacobian (the "V matrix"
-// of the SE(3) literature); log inverts it with J⁻¹ = SO3::exp_jacobian_inverse, which stays finite
-// at rotation angle π, so log is accurate up to and including angle π (where the rotation axis sign is
-// ambiguous). ad_ξ = [θ^×, ρ^×; 0, θ^×]. V (16×6) has the columns vec(hat(e_i)); W = (VᵀV)⁻¹Vᵀ, W V = 1.
-// act(p) = R p + t (points); rotate(v) = R v (directions).
+/// \file
+/// ctopt/lie/se3.hpp — rigid motions SE(3) as 4×4 matrices, embedded in A = R^{4×4}.
+///
+/// Seed paper Assumption 1 with G = SE(3) = {[R t; 0ᵀ 1]}, A = R^{4×4} (matrix product). Coordinates
+/// of an element of A are its 16 entries in column-major order. The tangent vector is ξ = [ρ; θ]
+/// (translational part ρ FIRST, rotational part θ second, as in Sophus), hat(ξ) = [θ^× ρ; 0ᵀ 0].
+///
+/// SE3 is the example of the GENERIC path (ctopt/lie/generic_jacobians.hpp): it supplies closed-form
+/// exp and log, the bracket ad and the algebra product, and inherits from GenericJacobians
+///  * exp_jacobian S(ξ) = Σ_k ad_ξ^k/(k+1)! (Eq. 21, left chart),
+///  * log_jacobian L(g) = S(log g)⁻¹,
+///  * adjoint C(g) = W g^L (g⁻¹)^R V (Eq. 23), which equals [R, t^× R; 0, R],
+///  * left_matrix / right_matrix from the algebra product.
+/// Closed forms: exp([ρ; θ]) = [exp_SO3(θ), J(θ) ρ; 0ᵀ 1] with J = SO3::exp_jacobian (the "V matrix"
+/// of the SE(3) literature); log inverts it with J⁻¹ = SO3::exp_jacobian_inverse, which stays finite
+/// at rotation angle π, so log is accurate up to and including angle π (where the rotation axis sign is
+/// ambiguous). ad_ξ = [θ^×, ρ^×; 0, θ^×]. V (16×6) has the columns vec(hat(e_i)); W = (VᵀV)⁻¹Vᵀ, W V = 1.
+/// act(p) = R p + t (points); rotate(v) = R v (directions).
 #pragma once
 
 #include <iosfwd>
@@ -30,7 +31,7 @@ namespace ctopt {
 /// A rigid motion [R t; 0ᵀ 1] ∈ SE(3) ⊂ R^{4×4}, stored as its 16 column-major entries.
 class SE3 : public GenericJacobians<SE3, 16, 6> {
  public:
-  static constexpr std::string_view kName = "SE3";
+  static constexpr std::string_view kName = "SE3";  ///< the group's name in messages and spline files
   /// Default tolerance of from_coeffs: max |RᵀR − 1| and max |bottom row − [0 0 0 1]|.
   static constexpr double kTolerance = 1e-8;
 

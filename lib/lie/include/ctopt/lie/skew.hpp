@@ -1,4 +1,5 @@
-// ctopt/lie/skew.hpp — the cross-product matrix a^× and its inverse.
+/// \file
+/// ctopt/lie/skew.hpp — the cross-product matrix a^× and its inverse.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,21 +1,22 @@
-// ctopt/lie/so3.hpp — the rotation group SO(3) as 3×3 matrices, embedded in A = R^{3×3}.
-//
-// Seed paper Assumption 1 with G = SO(3), A = R^{3×3} (matrix product). Coordinates of an element of A
-// are its 9 entries in column-major order (Eigen's storage order), so coeffs() of R is
-// [R00, R10, R20, R01, ..., R22]. The Lie algebra so(3) has the standard generators
-// E_i = e_i^× as basis B_g, so hat(φ) = φ^× and
-//  * exp(φ) is the Rodrigues rotation by the angle |φ| about φ/|φ|; log returns |φ| ≤ π, defined for
-//    every rotation (at angle π either of the two opposite axes), accurate at every angle;
-//  * ad_φ = φ^× (the bracket [φ^×, ψ^×] = (φ × ψ)^×);
-//  * V (9×3) has the columns vec(E_i); W = ½ Vᵀ (it returns the axial vector of the skew part),
-//    W V = 1 (Eq. 30);
-//  * a^L = 1 ⊗ A and a^R = Aᵀ ⊗ 1 (Kronecker products acting on column-major vec, Eq. 28);
-//  * S(φ) = 1 + (1 − cos θ)/θ² φ^× + (θ − sin θ)/θ³ φ^×² (θ = |φ|, the left Jacobian of SO(3),
-//    Eq. 21 in the left chart), L(R) = S(log R)⁻¹ = 1 − ½ φ^× + (1/θ² − cot(θ/2)/(2θ)) φ^×², finite
-//    up to and including θ = π;
-//  * C(R) = W R^L (R⁻¹)^R V = R (Eq. 23): R exp(φ) Rᵀ = exp(R φ).
-// Relation to S3: SO3::exp(2φ) = S3::exp(φ).rotation_matrix().
-// Chart and Jacobian conventions: ctopt/lie/lie_group.hpp (left chart exp(φ) R̄).
+/// \file
+/// ctopt/lie/so3.hpp — the rotation group SO(3) as 3×3 matrices, embedded in A = R^{3×3}.
+///
+/// Seed paper Assumption 1 with G = SO(3), A = R^{3×3} (matrix product). Coordinates of an element of A
+/// are its 9 entries in column-major order (Eigen's storage order), so coeffs() of R is
+/// [R00, R10, R20, R01, ..., R22]. The Lie algebra so(3) has the standard generators
+/// E_i = e_i^× as basis B_g, so hat(φ) = φ^× and
+///  * exp(φ) is the Rodrigues rotation by the angle |φ| about φ/|φ|; log returns |φ| ≤ π, defined for
+///    every rotation (at angle π either of the two opposite axes), accurate at every angle;
+///  * ad_φ = φ^× (the bracket [φ^×, ψ^×] = (φ × ψ)^×);
+///  * V (9×3) has the columns vec(E_i); W = ½ Vᵀ (it returns the axial vector of the skew part),
+///    W V = 1 (Eq. 30);
+///  * a^L = 1 ⊗ A and a^R = Aᵀ ⊗ 1 (Kronecker products acting on column-major vec, Eq. 28);
+///  * S(φ) = 1 + (1 − cos θ)/θ² φ^× + (θ − sin θ)/θ³ φ^×² (θ = |φ|, the left Jacobian of SO(3),
+///    Eq. 21 in the left chart), L(R) = S(log R)⁻¹ = 1 − ½ φ^× + (1/θ² − cot(θ/2)/(2θ)) φ^×², finite
+///    up to and including θ = π;
+///  * C(R) = W R^L (R⁻¹)^R V = R (Eq. 23): R exp(φ) Rᵀ = exp(R φ).
+/// Relation to S3: SO3::exp(2φ) = S3::exp(φ).rotation_matrix().
+/// Chart and Jacobian conventions: ctopt/lie/lie_group.hpp (left chart exp(φ) R̄).
 #pragma once
 
 #include <iosfwd>
@@ -31,7 +32,7 @@ namespace ctopt {
 /// A rotation matrix R ∈ SO(3) ⊂ R^{3×3}, stored as its 9 column-major entries.
 class SO3 : public LieGroupTypes<9, 3> {
  public:
-  static constexpr std::string_view kName = "SO3";
+  static constexpr std::string_view kName = "SO3";  ///< the group's name in messages and spline files
   /// Default largest accepted max |RᵀR − 1| in from_coeffs / from_matrix.
   static constexpr double kOrthogonalityTolerance = 1e-8;
 

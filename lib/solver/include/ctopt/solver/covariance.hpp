@@ -1,12 +1,13 @@
-// ctopt/solver/covariance.hpp — marginal covariances of selected parameter blocks.
-//
-// At the current parameter values (normally the solution), the Gauss–Newton Hessian
-// H = Σ J̃ᵀ J̃ (weighted, robustified exactly as in solve()) over the variable blocks is factorized
-// and the columns of H⁻¹ belonging to the selected blocks are obtained by solving H X = E (E the
-// matching unit columns). For a least-squares problem with Gaussian noise whose sqrt_information
-// matrices are the true ones, H⁻¹ is the (Laplace/Cramér–Rao) covariance of the estimate.
-// Covariances are in the blocks' TANGENT spaces (local chart; for a group-valued block the
-// covariance of φ in exp(φ) ḡ). Constant blocks have no tangent variables and are rejected.
+/// \file
+/// ctopt/solver/covariance.hpp — marginal covariances of selected parameter blocks.
+///
+/// At the current parameter values (normally the solution), the Gauss–Newton Hessian
+/// H = Σ J̃ᵀ J̃ (weighted, robustified exactly as in solve()) over the variable blocks is factorized
+/// and the columns of H⁻¹ belonging to the selected blocks are obtained by solving H X = E (E the
+/// matching unit columns). For a least-squares problem with Gaussian noise whose sqrt_information
+/// matrices are the true ones, H⁻¹ is the (Laplace/Cramér–Rao) covariance of the estimate.
+/// Covariances are in the blocks' TANGENT spaces (local chart; for a group-valued block the
+/// covariance of φ in exp(φ) ḡ). Constant blocks have no tangent variables and are rejected.
 #pragma once
 
 #include <vector>
@@ -20,13 +21,15 @@ namespace ctopt {
 
 /// Options of compute_covariance().
 struct CovarianceOptions {
+  /// Sparse Cholesky backend for the factorization.
   LinearSolverType linear_solver = default_linear_solver_type();
-  int num_threads = 1;
+  int num_threads = 1;  ///< threads for evaluating and assembling H
 };
 
 /// The joint covariance of the selected blocks.
 class Covariance {
  public:
+  /// The joint covariance `joint` of `blocks`; block i has rows and columns offsets[i] … offsets[i+1] − 1.
   Covariance(std::vector<ParameterBlockId> blocks, std::vector<int> offsets, Eigen::MatrixXd joint);
   /// Cov(x_a, x_b) (tangent_size(a) × tangent_size(b)); throws if a or b was not selected.
   Eigen::MatrixXd block(ParameterBlockId a, ParameterBlockId b) const;
@@ -34,6 +37,7 @@ class Covariance {
   Eigen::MatrixXd block(ParameterBlockId a) const { return block(a, a); }
   /// The joint covariance of the selected blocks, stacked in the order they were given.
   const Eigen::MatrixXd& joint() const { return joint_; }
+  /// The selected blocks, in the order they were given.
   const std::vector<ParameterBlockId>& blocks() const { return blocks_; }
 
  private:

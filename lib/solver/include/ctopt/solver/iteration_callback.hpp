@@ -1,13 +1,14 @@
-// ctopt/solver/iteration_callback.hpp — per-iteration information and user callbacks.
-//
-// After every iteration (accepted or rejected step) solve() fills an IterationSummary, writes
-// the log line if SolverOptions::log is set, and calls every callback in
-// SolverOptions::callbacks in order — also for an iteration that ends the solve (a tolerance
-// reached, a linear-solver failure), so there is one call per entry of Summary::iteration_log
-// (a kStop returned on such an iteration changes nothing). The parameter blocks hold the state after the iteration
-// (the new point if the step was accepted, the restored old point if it was rejected), so a
-// callback can record the state per iteration. Returning CallbackReturn::kStop ends the solve
-// with TerminationReason::kUserRequested. Iteration 0 is the initial point (no step).
+/// \file
+/// ctopt/solver/iteration_callback.hpp — per-iteration information and user callbacks.
+///
+/// After every iteration (accepted or rejected step) solve() fills an IterationSummary, writes
+/// the log line if SolverOptions::log is set, and calls every callback in
+/// SolverOptions::callbacks in order — also for an iteration that ends the solve (a tolerance
+/// reached, a linear-solver failure), so there is one call per entry of Summary::iteration_log
+/// (a kStop returned on such an iteration changes nothing). The parameter blocks hold the state after the iteration
+/// (the new point if the step was accepted, the restored old point if it was rejected), so a
+/// callback can record the state per iteration. Returning CallbackReturn::kStop ends the solve
+/// with TerminationReason::kUserRequested. Iteration 0 is the initial point (no step).
 #pragma once
 
 #include <functional>
@@ -26,8 +27,8 @@ struct IterationSummary {
   bool step_is_successful = false;  ///< the step was accepted
   bool linear_solver_failed = false;  ///< factorization not positive definite for this damping
   bool step_is_non_finite = false;    ///< the candidate could not be evaluated (non-finite / false)
-  double iteration_time_seconds = 0.0;
-  double cumulative_time_seconds = 0.0;
+  double iteration_time_seconds = 0.0;   ///< wall time of this iteration
+  double cumulative_time_seconds = 0.0;  ///< wall time since the start of solve()
 };
 
 /// What a callback returns.

@@ -1,12 +1,15 @@
-// ctopt/solver/lie_group_manifold.hpp — group-valued parameter blocks with the left chart.
-//
-// A block stores the ambient coordinates of an element ḡ of a Lie group G (e.g. the quaternion
-// [ε; η] of S3, 4 numbers) and is updated by a step φ ∈ R^kDof on the LEFT,
-//     ḡ ← exp(φ) ḡ        (seed paper Section III.D, Eq. 13, Algorithm 1 line 7),
-// the chart in which every Jacobian in ctopt is taken (see ctopt/lie/lie_group.hpp). After the
-// product the result is re-projected onto the group (G::project) so round-off does not let the
-// element drift off the group over many iterations. A ResidualFunction touching such a block must
-// report ∂r(exp(φ) ḡ)/∂φ at φ = 0 (residual_dim × kDof).
+/// \file
+/// ctopt/solver/lie_group_manifold.hpp — group-valued parameter blocks with the left chart.
+///
+/// A block stores the ambient coordinates of an element ḡ of a Lie group G (e.g. the quaternion
+/// [ε; η] of S3, 4 numbers) and is updated by a step φ ∈ R^kDof on the LEFT,
+///
+///     ḡ ← exp(φ) ḡ        (seed paper Section III.D, Eq. 13, Algorithm 1 line 7),
+///
+/// the chart in which every Jacobian in ctopt is taken (see ctopt/lie/lie_group.hpp). After the
+/// product the result is re-projected onto the group (G::project) so round-off does not let the
+/// element drift off the group over many iterations. A ResidualFunction touching such a block must
+/// report ∂r(exp(φ) ḡ)/∂φ at φ = 0 (residual_dim × kDof).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,24 +1,25 @@
-// ctopt/solver/linear_solver.hpp — sparse symmetric positive-definite solvers behind one interface.
-//
-// The normal-equation matrix H is stored as the UPPER triangle of a symmetric n × n matrix in
-// compressed sparse column form (CSC, row indices sorted within each column, the diagonal
-// present and last in every column). The pattern is fixed for a whole solve: analyze() runs once
-// (fill-reducing ordering and symbolic factorization, e.g. cholmod_analyze), factorize() once per
-// iteration on new values in the same pattern (numeric factorization, e.g. cholmod_factorize),
-// solve() any number of times after a successful factorize().
-//
-// Backends:
-// Ordering: both backends factorize the matrix in the order given (natural ordering). The solver
-// lays H out in a fill-reducing order of the variable BLOCKS (AMD on the block graph, computed
-// once per solve), so no backend needs a permuted copy of H per factorization.
-//
-// Backends:
-//  * kCholmod (default when built with CTOPT_WITH_CHOLMOD): SuiteSparse CHOLMOD, supernodal or
-//    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs). The simplicial
-//    factorization reads the upper triangle in place and allocates nothing after the first call;
-//    the supernodal one (chosen by CHOLMOD for dense fill) makes one transposed copy per call.
-//  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT (MPL2), always available; used as a cross-check
-//    and for builds without CHOLMOD. Eigen may allocate temporaries inside factorize().
+/// \file
+/// ctopt/solver/linear_solver.hpp — sparse symmetric positive-definite solvers behind one interface.
+///
+/// The normal-equation matrix H is stored as the UPPER triangle of a symmetric n × n matrix in
+/// compressed sparse column form (CSC, row indices sorted within each column, the diagonal
+/// present and last in every column). The pattern is fixed for a whole solve: analyze() runs once
+/// (fill-reducing ordering and symbolic factorization, e.g. cholmod_analyze), factorize() once per
+/// iteration on new values in the same pattern (numeric factorization, e.g. cholmod_factorize),
+/// solve() any number of times after a successful factorize().
+///
+/// Backends:
+/// Ordering: both backends factorize the matrix in the order given (natural ordering). The solver
+/// lays H out in a fill-reducing order of the variable BLOCKS (AMD on the block graph, computed
+/// once per solve), so no backend needs a permuted copy of H per factorization.
+///
+/// Backends:
+///  * kCholmod (default when built with CTOPT_WITH_CHOLMOD): SuiteSparse CHOLMOD, supernodal or
+///    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs). The simplicial
+///    factorization reads the upper triangle in place and allocates nothing after the first call;
+///    the supernodal one (chosen by CHOLMOD for dense fill) makes one transposed copy per call.
+///  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT (MPL2), always available; used as a cross-check
+///    and for builds without CHOLMOD. Eigen may allocate temporaries inside factorize().
 #pragma once
 
 #include <memory>
@@ -39,7 +40,7 @@ const char* to_string(LinearSolverType type);
 
 /// Upper triangle of a symmetric matrix in CSC form; see the header comment.
 struct SymmetricCscMatrix {
-  int n = 0;
+  int n = 0;                  ///< dimension of the square matrix
   std::vector<int> col_ptr;   ///< n + 1 entries
   std::vector<int> row_index; ///< col_ptr[n] entries, sorted per column, row ≤ column
   std::vector<double> values; ///< col_ptr[n] entries

@@ -1,19 +1,20 @@
-// ctopt/solver/loss_function.hpp — robust loss functions ρ(s) of the squared residual norm.
-//
-// A residual block with loss ρ contributes ½ ρ(s) to the cost, s = |S r|² (S the square-root
-// information). ρ must satisfy ρ(0) = 0, ρ'(0) = 1, ρ' > 0 (the same contract as Ceres).
-// `evaluate(s, rho)` writes rho[0] = ρ(s), rho[1] = ρ'(s), rho[2] = ρ''(s).
-//
-// The solver applies the loss the way Ceres does (Triggs et al., "Bundle Adjustment — A Modern
-// Synthesis", Section 4.3): the weighted residual and Jacobian are replaced by a corrected pair
-// (r̃, J̃) with J̃ᵀ r̃ = ρ' Jᵀ r (the exact gradient of ½ρ) and J̃ᵀ J̃ = Jᵀ (ρ' + 2ρ'' r rᵀ) J
-// (the Gauss–Newton Hessian including the curvature of ρ) whenever ρ' + 2ρ'' s > 0; otherwise the
-// curvature term is dropped (J̃ᵀ J̃ = ρ' Jᵀ J). See ctopt/solver/robust_correction.hpp.
-//
-//  * TrivialLoss:        ρ(s) = s.
-//  * HuberLoss(a):       ρ(s) = s for s ≤ a², 2a√s − a² otherwise (quadratic inside |r| ≤ a,
-//                        linear outside).
-//  * CauchyLoss(b):      ρ(s) = b² log(1 + s / b²) (b is the residual scale).
+/// \file
+/// ctopt/solver/loss_function.hpp — robust loss functions ρ(s) of the squared residual norm.
+///
+/// A residual block with loss ρ contributes ½ ρ(s) to the cost, s = |S r|² (S the square-root
+/// information). ρ must satisfy ρ(0) = 0, ρ'(0) = 1, ρ' > 0 (the same contract as Ceres).
+/// `evaluate(s, rho)` writes rho[0] = ρ(s), rho[1] = ρ'(s), rho[2] = ρ''(s).
+///
+/// The solver applies the loss the way Ceres does (Triggs et al., "Bundle Adjustment — A Modern
+/// Synthesis", Section 4.3): the weighted residual and Jacobian are replaced by a corrected pair
+/// (r̃, J̃) with J̃ᵀ r̃ = ρ' Jᵀ r (the exact gradient of ½ρ) and J̃ᵀ J̃ = Jᵀ (ρ' + 2ρ'' r rᵀ) J
+/// (the Gauss–Newton Hessian including the curvature of ρ) whenever ρ' + 2ρ'' s > 0; otherwise the
+/// curvature term is dropped (J̃ᵀ J̃ = ρ' Jᵀ J). See ctopt/solver/robust_correction.hpp.
+///
+///  * TrivialLoss:        ρ(s) = s.
+///  * HuberLoss(a):       ρ(s) = s for s ≤ a², 2a√s − a² otherwise (quadratic inside |r| ≤ a,
+///                        linear outside).
+///  * CauchyLoss(b):      ρ(s) = b² log(1 + s / b²) (b is the residual scale).
 #pragma once
 
 namespace ctopt {
@@ -38,6 +39,7 @@ class HuberLoss final : public LossFunction {
   /// a > 0 and finite; throws ctopt::InvalidArgument naming a otherwise.
   explicit HuberLoss(double a);
   void evaluate(double s, double rho[3]) const override;
+  /// The threshold a.
   double threshold() const { return a_; }
 
  private:
@@ -51,6 +53,7 @@ class CauchyLoss final : public LossFunction {
   /// b > 0 and finite; throws ctopt::InvalidArgument naming b otherwise.
   explicit CauchyLoss(double b);
   void evaluate(double s, double rho[3]) const override;
+  /// The scale b.
   double scale() const { return sqrt_b_; }
 
  private:

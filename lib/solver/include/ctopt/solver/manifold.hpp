@@ -1,19 +1,22 @@
-// ctopt/solver/manifold.hpp — how a parameter block is updated by a tangent-space step.
-//
-// Every parameter block of a ctopt::Problem is a vector of `ambient_size()` doubles owned by the
-// user. The solver never changes those numbers directly: it computes a step δ of `tangent_size()`
-// numbers in the block's local chart and calls `plus(x, δ, x_plus)`. All Jacobians a
-// ResidualFunction reports are taken in that same chart at δ = 0, i.e. they are
-//     ∂ r(plus(x, δ)) / ∂δ  at δ = 0       (residual_dim × tangent_size, row-major),
-// never the Jacobian with respect to the ambient coordinates.
-//
-//  * EuclideanManifold(n): x_plus = x + δ (ambient = tangent = n). A block added without a
-//    manifold behaves exactly like this.
-//  * LieGroupManifold<G> (ctopt/solver/lie_group_manifold.hpp): the left update
-//    ḡ ← exp(δ) ḡ of the seed paper (Section III.D, Algorithm 1 line 7).
-//
-// Implementations must be thread-safe for concurrent const calls and must be deterministic
-// (the same inputs give the same bits).
+/// \file
+/// ctopt/solver/manifold.hpp — how a parameter block is updated by a tangent-space step.
+///
+/// Every parameter block of a ctopt::Problem is a vector of `ambient_size()` doubles owned by the
+/// user. The solver never changes those numbers directly: it computes a step δ of `tangent_size()`
+/// numbers in the block's local chart and calls `plus(x, δ, x_plus)`. All Jacobians a
+/// ResidualFunction reports are taken in that same chart at δ = 0, i.e. they are
+///
+///     ∂ r(plus(x, δ)) / ∂δ  at δ = 0       (residual_dim × tangent_size, row-major),
+///
+/// never the Jacobian with respect to the ambient coordinates.
+///
+///  * EuclideanManifold(n): x_plus = x + δ (ambient = tangent = n). A block added without a
+///    manifold behaves exactly like this.
+///  * LieGroupManifold<G> (ctopt/solver/lie_group_manifold.hpp): the left update
+///    ḡ ← exp(δ) ḡ of the seed paper (Section III.D, Algorithm 1 line 7).
+///
+/// Implementations must be thread-safe for concurrent const calls and must be deterministic
+/// (the same inputs give the same bits).
 #pragma once
 
 namespace ctopt {

@@ -1,27 +1,30 @@
-// ctopt/solver/problem.hpp — a sparse nonlinear least-squares problem over parameter blocks.
-//
-// The problem is
-//     minimize  F(x) = ½ Σ_r ρ_r( |S_r r_r(x_{r,1}, …, x_{r,k})|² )
-// over the variable (non-constant) parameter blocks x_j, where each residual block r has a
-// ResidualFunction r_r, a square-root information matrix S_r (m × m; the residual's covariance is
-// (S_rᵀ S_r)⁻¹; empty = identity, i.e. plain least squares) and an optional robust loss ρ_r.
-//
-// Parameter blocks (design variables):
-//  * the user owns the memory (like Ceres): `values` must outlive the Problem and every solve;
-//    the solver reads and writes it in place;
-//  * each block has a dense index (ParameterBlockId::index = 0, 1, 2, … in order of addition)
-//    and a Manifold defining its update (nullptr = Euclidean). Group-valued blocks use
-//    LieGroupManifold<G> (left chart, ctopt/solver/lie_group_manifold.hpp);
-//  * any block can be held constant; a block no residual touches is left untouched by solve().
-// Residual blocks get dense indices too (ResidualBlockId::index).
-//
-// Everything is validated when it is added; errors throw ctopt::InvalidArgument with a message
-// naming the offending value (unknown block id, size mismatches, duplicated blocks in one
-// residual, non-square or non-finite sqrt_information, non-finite parameter values, …).
-// Adding blocks is O(1) amortized (plus O(k) for a residual touching k blocks), so problems
-// with hundreds of thousands of blocks are cheap to build.
-//
-// The Problem is not thread-safe for modification; solve() only reads its structure.
+/// \file
+/// ctopt/solver/problem.hpp — a sparse nonlinear least-squares problem over parameter blocks.
+///
+/// The problem is
+///
+///     minimize  F(x) = ½ Σ_r ρ_r( |S_r r_r(x_{r,1}, …, x_{r,k})|² )
+///
+/// over the variable (non-constant) parameter blocks x_j, where each residual block r has a
+/// ResidualFunction r_r, a square-root information matrix S_r (m × m; the residual's covariance is
+/// (S_rᵀ S_r)⁻¹; empty = identity, i.e. plain least squares) and an optional robust loss ρ_r.
+///
+/// Parameter blocks (design variables):
+///  * the user owns the memory (like Ceres): `values` must outlive the Problem and every solve;
+///    the solver reads and writes it in place;
+///  * each block has a dense index (ParameterBlockId::index = 0, 1, 2, … in order of addition)
+///    and a Manifold defining its update (nullptr = Euclidean). Group-valued blocks use
+///    LieGroupManifold<G> (left chart, ctopt/solver/lie_group_manifold.hpp);
+///  * any block can be held constant; a block no residual touches is left untouched by solve().
+/// Residual blocks get dense indices too (ResidualBlockId::index).
+///
+/// Everything is validated when it is added; errors throw ctopt::InvalidArgument with a message
+/// naming the offending value (unknown block id, size mismatches, duplicated blocks in one
+/// residual, non-square or non-finite sqrt_information, non-finite parameter values, …).
+/// Adding blocks is O(1) amortized (plus O(k) for a residual touching k blocks), so problems
+/// with hundreds of thousands of blocks are cheap to build.
+///
+/// The Problem is not thread-safe for modification; solve() only reads its structure.
 #pragma once
 
 #include <cstddef>
@@ -42,13 +45,15 @@ namespace ctopt {
 
 /// Dense index of a parameter block in its Problem (0, 1, 2, … in order of addition).
 struct ParameterBlockId {
-  int index = -1;
+  int index = -1;  ///< position in order of addition; -1 = invalid
+  /// Ordered by index.
   friend auto operator<=>(const ParameterBlockId&, const ParameterBlockId&) = default;
 };
 
 /// Dense index of a residual block in its Problem (0, 1, 2, … in order of addition).
 struct ResidualBlockId {
-  int index = -1;
+  int index = -1;  ///< position in order of addition; -1 = invalid
+  /// Ordered by index.
   friend auto operator<=>(const ResidualBlockId&, const ResidualBlockId&) = default;
 };
 
@@ -57,7 +62,9 @@ class Problem {
  public:
   Problem();
   ~Problem();
+  /// Moves the blocks; the user memory they point to is not touched.
   Problem(Problem&&) noexcept;
+  /// Move assignment, as the move constructor.
   Problem& operator=(Problem&&) noexcept;
   Problem(const Problem&) = delete;
   Problem& operator=(const Problem&) = delete;
@@ -87,14 +94,18 @@ class Problem {
                                      std::shared_ptr<const LossFunction> loss = nullptr);
 
   // ---- read access (used by the solver and by adapters) -----------------------------------
+  /// Number of parameter blocks added.
   int num_parameter_blocks() const { return static_cast<int>(parameters_.size()); }
+  /// Number of residual blocks added.
   int num_residual_blocks() const { return static_cast<int>(residuals_.size()); }
   /// Σ residual_dim over all residual blocks.
   std::int64_t num_residuals() const { return num_residuals_; }
 
   /// The user memory of the block (ambient coordinates).
   double* parameter_block_values(ParameterBlockId id) const { return parameter(id).values; }
+  /// Doubles of the block's ambient coordinates.
   int parameter_block_ambient_size(ParameterBlockId id) const { return parameter(id).ambient_size; }
+  /// Dimension of the block's tangent space (columns of its Jacobian blocks).
   int parameter_block_tangent_size(ParameterBlockId id) const { return parameter(id).tangent_size; }
   /// The block's manifold, or nullptr for a Euclidean block.
   const Manifold* parameter_block_manifold(ParameterBlockId id) const {
@@ -103,9 +114,11 @@ class Problem {
   /// Number of residual blocks touching the block.
   int parameter_block_num_residuals(ParameterBlockId id) const { return parameter(id).num_residuals; }
 
+  /// The residual function r of a residual block.
   const ResidualFunction& residual_block_function(ResidualBlockId id) const {
     return *residual(id).function;
   }
+  /// Dimension m of a residual block's residual.
   int residual_block_dim(ResidualBlockId id) const { return residual(id).dim; }
   /// The parameter blocks of a residual block, in evaluation order.
   std::span<const ParameterBlockId> residual_block_parameters(ResidualBlockId id) const {

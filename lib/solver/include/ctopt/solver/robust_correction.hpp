@@ -1,16 +1,21 @@
-// ctopt/solver/robust_correction.hpp — applying a loss ρ to a residual and its Jacobian.
-//
-// Given a weighted residual r (m values, s = |r|²), its Jacobian J (m × n, row-major) and
-// rho = [ρ(s), ρ'(s), ρ''(s)], the correction replaces them by
-//     r̃ = √ρ' / (1 − α) r,       J̃ = √ρ' (1 − α r rᵀ / s) J,
-// where α solves ½α² − α − (ρ''/ρ') s = 0 (the smaller root, α = 1 − √(1 + 2sρ''/ρ')). Then
-//     J̃ᵀ r̃ = ρ' Jᵀ r                      (gradient of ½ρ(|r|²)),
-//     J̃ᵀ J̃ = Jᵀ (ρ' 1 + 2ρ'' r rᵀ) J        (Triggs et al. 2000, Eq. 10 / Ceres' Corrector).
-// The curvature term is used only while it keeps the model convex and well scaled,
-// i.e. when D = 1 + 2sρ''/ρ' > kMinCurvatureFactor (at D → 0, e.g. Huber beyond its threshold
-// where D = 0 exactly, r̃ would blow up); otherwise α = 0 (r̃ = √ρ' r, J̃ = √ρ' J). For s = 0,
-// α = 0 as well. Ceres applies the term only for ρ'' > 0; ctopt also applies it for ρ'' < 0 when
-// D is safely positive (e.g. Cauchy inside its scale), which is the exact Triggs Hessian there.
+/// \file
+/// ctopt/solver/robust_correction.hpp — applying a loss ρ to a residual and its Jacobian.
+///
+/// Given a weighted residual r (m values, s = |r|²), its Jacobian J (m × n, row-major) and
+/// rho = [ρ(s), ρ'(s), ρ''(s)], the correction replaces them by
+///
+///     r̃ = √ρ' / (1 − α) r,       J̃ = √ρ' (1 − α r rᵀ / s) J,
+///
+/// where α solves ½α² − α − (ρ''/ρ') s = 0 (the smaller root, α = 1 − √(1 + 2sρ''/ρ')). Then
+///
+///     J̃ᵀ r̃ = ρ' Jᵀ r                      (gradient of ½ρ(|r|²)),
+///     J̃ᵀ J̃ = Jᵀ (ρ' 1 + 2ρ'' r rᵀ) J        (Triggs et al. 2000, Eq. 10 / Ceres' Corrector).
+///
+/// The curvature term is used only while it keeps the model convex and well scaled,
+/// i.e. when D = 1 + 2sρ''/ρ' > kMinCurvatureFactor (at D → 0, e.g. Huber beyond its threshold
+/// where D = 0 exactly, r̃ would blow up); otherwise α = 0 (r̃ = √ρ' r, J̃ = √ρ' J). For s = 0,
+/// α = 0 as well. Ceres applies the term only for ρ'' > 0; ctopt also applies it for ρ'' < 0 when
+/// D is safely positive (e.g. Cauchy inside its scale), which is the exact Triggs Hessian there.
 #pragma once
 
 namespace ctopt {

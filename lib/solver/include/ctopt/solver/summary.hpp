@@ -1,4 +1,5 @@
-// ctopt/solver/summary.hpp — what solve() reports.
+/// \file
+/// ctopt/solver/summary.hpp — what solve() reports.
 #pragma once
 
 #include <string>
@@ -31,27 +32,27 @@ bool is_converged(TerminationReason reason);
 
 /// The result of a solve.
 struct Summary {
-  TerminationReason termination_reason = TerminationReason::kMaxIterations;
+  TerminationReason termination_reason = TerminationReason::kMaxIterations;  ///< why the solve stopped
   /// Human-readable reason naming the criterion and its threshold, or the failing residual block.
   std::string message;
-  double initial_cost = 0.0;
-  double final_cost = 0.0;
+  double initial_cost = 0.0;       ///< F(x) = ½ Σ ρ(|S r|²) at the initial point
+  double final_cost = 0.0;         ///< F(x) at the returned point
   int iterations = 0;             ///< iterations performed (accepted + rejected), not counting 0
   int successful_iterations = 0;  ///< accepted steps
-  int num_parameter_blocks = 0;
-  int num_variable_blocks = 0;
-  int num_residual_blocks = 0;
-  long long num_residuals = 0;
-  int num_tangent_variables = 0;
+  int num_parameter_blocks = 0;    ///< parameter blocks of the problem
+  int num_variable_blocks = 0;     ///< of them not held constant
+  int num_residual_blocks = 0;     ///< residual blocks of the problem
+  long long num_residuals = 0;     ///< Σ residual_dim over all residual blocks
+  int num_tangent_variables = 0;   ///< Σ tangent_size over the variable blocks (unknowns)
   long long hessian_nonzeros = 0;  ///< stored (upper-triangle) entries of H
   std::string linear_solver;      ///< backend name
-  int num_threads = 1;
+  int num_threads = 1;             ///< threads used for evaluation and assembly
 
   double evaluation_time_seconds = 0.0;     ///< residual + Jacobian evaluation
   double assembly_time_seconds = 0.0;       ///< forming H and g
   double linear_solver_time_seconds = 0.0;  ///< analysis + factorization + solve
   double symbolic_analysis_time_seconds = 0.0;  ///< the one-time analysis (part of the above)
-  double total_time_seconds = 0.0;
+  double total_time_seconds = 0.0;              ///< wall time of the whole solve
 
   std::vector<IterationSummary> iteration_log;  ///< one entry per iteration, including 0
 

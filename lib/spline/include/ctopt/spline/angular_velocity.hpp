@@ -1,17 +1,22 @@
-// ctopt/spline/angular_velocity.hpp — angular velocity and acceleration of an S3 spline (Section III.J).
-//
-// The quaternion q = q_BI maps inertial coordinates to body coordinates (Eq. 34, NOTES.md). From the
-// value q and its time derivatives q̇, q̈ (ambient quaternions):
-//   ω_b = −2 W(q̇ q⁻¹)   body angular velocity (Eq. 36)
-//   ω_a = −2 W(q⁻¹ q̇)   inertial angular velocity (Eq. 35), ω_a = C(q)ᵀ ω_b
-//   α_b = −2 W(q̈ q⁻¹)   body angular acceleration dω_b/dt (Eq. 37/38)
-// and their Jacobians w.r.t. the control vertices (Eq. 41/42, written with the multiplication
-// matrices of Eq. 28): with ∂(q⁻¹) = diag(−1, −1, −1, 1) ∂q for unit q,
-//   ∂ω_b = −2 W ((q⁻¹)^R ∂q̇ + q̇^L ∂(q⁻¹)),  ∂ω_a = −2 W ((q⁻¹)^L ∂q̇ + q̇^R ∂(q⁻¹)),
-//   ∂α_b = −2 W ((q⁻¹)^R ∂q̈ + q̈^L ∂(q⁻¹)).
-// The functions taking a LieSplineEvaluation<S3, O> need it evaluated with enough derivatives /
-// Jacobians (SplineRequest{1, -1} for ω, {2, -1} for α, {1, 1} for J_omega_*, {2, 2} for
-// J_alpha_body) and throw ctopt::InvalidArgument otherwise.
+/// \file
+/// ctopt/spline/angular_velocity.hpp — angular velocity and acceleration of an S3 spline (Section III.J).
+///
+/// The quaternion q = q_BI maps inertial coordinates to body coordinates (Eq. 34, NOTES.md). From the
+/// value q and its time derivatives q̇, q̈ (ambient quaternions):
+///
+///     ω_b = −2 W(q̇ q⁻¹)   body angular velocity (Eq. 36)
+///     ω_a = −2 W(q⁻¹ q̇)   inertial angular velocity (Eq. 35), ω_a = C(q)ᵀ ω_b
+///     α_b = −2 W(q̈ q⁻¹)   body angular acceleration dω_b/dt (Eq. 37/38)
+///
+/// and their Jacobians w.r.t. the control vertices (Eq. 41/42, written with the multiplication
+/// matrices of Eq. 28): with ∂(q⁻¹) = diag(−1, −1, −1, 1) ∂q for unit q,
+///
+///     ∂ω_b = −2 W ((q⁻¹)^R ∂q̇ + q̇^L ∂(q⁻¹)),  ∂ω_a = −2 W ((q⁻¹)^L ∂q̇ + q̇^R ∂(q⁻¹)),
+///     ∂α_b = −2 W ((q⁻¹)^R ∂q̈ + q̈^L ∂(q⁻¹)).
+///
+/// The functions taking a LieSplineEvaluation<S3, O> need it evaluated with enough derivatives /
+/// Jacobians (SplineRequest{1, -1} for ω, {2, -1} for α, {1, 1} for J_omega_*, {2, 2} for
+/// J_alpha_body) and throw ctopt::InvalidArgument otherwise.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,12 +1,13 @@
-// ctopt/spline/any_spline.hpp — a Lie-group spline whose order is chosen at run time.
-//
-// AnySpline<G> holds one LieSpline<G, O> for O in kMinOrder … kMaxOrder (2 … 16) in a std::variant
-// and forwards value / derivative / angular rates to it. It is what file loading and `ctopt eval`
-// use; code that needs speed or Jacobians should get the typed spline with visit() or get<O>().
-//
-//   AnySpline<S3> s(knots, vertices);              // order = knots.order(), checked to be 2 … 16
-//   s.value(t); s.derivative(t, 2); s.angular_velocity_body(t);
-//   s.visit([](const auto& typed) { ... typed is LieSpline<S3, O> ... });
+/// \file
+/// ctopt/spline/any_spline.hpp — a Lie-group spline whose order is chosen at run time.
+///
+/// AnySpline<G> holds one LieSpline<G, O> for O in kMinOrder … kMaxOrder (2 … 16) in a std::variant
+/// and forwards value / derivative / angular rates to it. It is what file loading and `ctopt eval`
+/// use; code that needs speed or Jacobians should get the typed spline with visit() or get<O>().
+///
+///     AnySpline<S3> s(knots, vertices);              // order = knots.order(), checked to be 2 … 16
+///     s.value(t); s.derivative(t, 2); s.angular_velocity_body(t);
+///     s.visit([](const auto& typed) { ... typed is LieSpline<S3, O> ... });
 #pragma once
 
 #include <concepts>
@@ -37,7 +38,7 @@ struct SplineVariantImpl<G, std::integer_sequence<int, I...>> {
 template <LieGroup G>
 class AnySpline {
  public:
-  using Ambient = typename G::Ambient;
+  using Ambient = typename G::Ambient;  ///< coordinates of an element in the ambient algebra A (kAmbientDim)
   /// std::variant over LieSpline<G, 2> … LieSpline<G, 16>.
   using Variant = typename detail::SplineVariantImpl<
       G, std::make_integer_sequence<int, kMaxOrder - kMinOrder + 1>>::type;

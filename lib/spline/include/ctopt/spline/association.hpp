@@ -1,19 +1,20 @@
-// ctopt/spline/association.hpp — choosing the signs of a unit-quaternion time series (Section III.K).
-//
-// A rotation corresponds to two antipodal unit quaternions q and −q (Eq. 31 maps both to the same
-// rotation matrix). Before the additive initialization fit of Section III.G (ctopt/spline/fit.hpp)
-// a time series of rotations must become a quaternion series without sign jumps, or the fitted
-// curve passes through (near) zero. The paper's "association step": walk through the series from
-// the first element and, for each element, keep the sign among ±q_k that minimizes the total
-// Euclidean distance in R⁴ to its (up to) `window` = 3 already chosen predecessors,
-//
-//     choose s_k ∈ {+1, −1} minimizing Σ_{m = max(0, k − window)}^{k − 1} |s_k q_k − q̂_m|,
-//
-// with q̂_0 = q_0 (the first element keeps its sign). Using several predecessors makes the choice
-// robust against single outliers (a noisy sample does not flip the rest of the series). On a tie
-// (e.g. q_k orthogonal in R⁴ to every predecessor, i.e. a 180° rotation between them) the given
-// sign is kept. Only the sign changes, so every output element represents the same rotation as the
-// input element.
+/// \file
+/// ctopt/spline/association.hpp — choosing the signs of a unit-quaternion time series (Section III.K).
+///
+/// A rotation corresponds to two antipodal unit quaternions q and −q (Eq. 31 maps both to the same
+/// rotation matrix). Before the additive initialization fit of Section III.G (ctopt/spline/fit.hpp)
+/// a time series of rotations must become a quaternion series without sign jumps, or the fitted
+/// curve passes through (near) zero. The paper's "association step": walk through the series from
+/// the first element and, for each element, keep the sign among ±q_k that minimizes the total
+/// Euclidean distance in R⁴ to its (up to) `window` = 3 already chosen predecessors,
+///
+///     choose s_k ∈ {+1, −1} minimizing Σ_{m = max(0, k − window)}^{k − 1} |s_k q_k − q̂_m|,
+///
+/// with q̂_0 = q_0 (the first element keeps its sign). Using several predecessors makes the choice
+/// robust against single outliers (a noisy sample does not flip the rest of the series). On a tie
+/// (e.g. q_k orthogonal in R⁴ to every predecessor, i.e. a 180° rotation between them) the given
+/// sign is kept. Only the sign changes, so every output element represents the same rotation as the
+/// input element.
 #pragma once
 
 #include <span>

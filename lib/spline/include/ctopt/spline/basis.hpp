@@ -1,23 +1,25 @@
-// ctopt/spline/basis.hpp — B-spline basis functions and the cumulative basis (Eq. 10, 11).
-//
-// For a knot sequence of order O (see knot_sequence.hpp for the index mapping) and a time t in the
-// valid range, exactly O basis functions b_j = B_{j,O} are non-zero: those of the control vertices
-// first_vertex … first_vertex + O − 1, where first_vertex = KnotSequence::segment(t) = s(i) (0-based).
-// The basis is the de Boor / Cox–de Boor one for arbitrary nondecreasing knots (repeated knots
-// included); time derivatives 0 … 3 are computed analytically (derivatives above the degree are 0).
-//
-//   basis_values<O>(knots, t)      b(j, k) = d^k/dt^k b_{first_vertex + j}(t), j = 0 … O−1, k = 0 … 3.
-//   cumulative_basis<O>(knots, t)  beta(j, k) = d^k/dt^k β_{i,j}(t) with (Eq. 11)
-//                                   β_{i,j}(t) = Σ_{m = j}^{O−1} b_{first_vertex + m}(t),
-//                                  so β_{i,0} ≡ 1 (column 0 is [1, 0, 0, 0] exactly) and
-//                                  β_{i,j} for j = 1 … O−1 are the paper's β_{i,j}.
-// With these, a vector-space spline is f(t) = Σ_j b(j,0) c_{first_vertex+j} (Eq. 10)
-// = c_{first_vertex} + Σ_{j≥1} beta(j,0) (c_{first_vertex+j} − c_{first_vertex+j−1}) (Eq. 11).
-//
-// The template versions return fixed-size Eigen matrices and do not allocate for O ≤ 16; the
-// runtime-order overloads (no template argument) return Eigen::MatrixXd of size O × 4.
-// Every function throws ctopt::InvalidArgument if t is outside [t_min, t_max] or NaN, and the
-// template versions also if knots.order() != O.
+/// \file
+/// ctopt/spline/basis.hpp — B-spline basis functions and the cumulative basis (Eq. 10, 11).
+///
+/// For a knot sequence of order O (see knot_sequence.hpp for the index mapping) and a time t in the
+/// valid range, exactly O basis functions b_j = B_{j,O} are non-zero: those of the control vertices
+/// first_vertex … first_vertex + O − 1, where first_vertex = KnotSequence::segment(t) = s(i) (0-based).
+/// The basis is the de Boor / Cox–de Boor one for arbitrary nondecreasing knots (repeated knots
+/// included); time derivatives 0 … 3 are computed analytically (derivatives above the degree are 0).
+///
+///     basis_values<O>(knots, t)      b(j, k) = d^k/dt^k b_{first_vertex + j}(t), j = 0 … O−1, k = 0 … 3.
+///     cumulative_basis<O>(knots, t)  beta(j, k) = d^k/dt^k β_{i,j}(t) with (Eq. 11)
+///                                     β_{i,j}(t) = Σ_{m = j}^{O−1} b_{first_vertex + m}(t),
+///                                    so β_{i,0} ≡ 1 (column 0 is [1, 0, 0, 0] exactly) and
+///                                    β_{i,j} for j = 1 … O−1 are the paper's β_{i,j}.
+///
+/// With these, a vector-space spline is f(t) = Σ_j b(j,0) c_{first_vertex+j} (Eq. 10)
+/// = c_{first_vertex} + Σ_{j≥1} beta(j,0) (c_{first_vertex+j} − c_{first_vertex+j−1}) (Eq. 11).
+///
+/// The template versions return fixed-size Eigen matrices and do not allocate for O ≤ 16; the
+/// runtime-order overloads (no template argument) return Eigen::MatrixXd of size O × 4.
+/// Every function throws ctopt::InvalidArgument if t is outside [t_min, t_max] or NaN, and the
+/// template versions also if knots.order() != O.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,14 +44,14 @@ struct CumulativeBasisValues {
 
 /// Runtime-order version of BasisValues (b is O × 4).
 struct DynamicBasisValues {
-  int first_vertex = 0;
-  Eigen::MatrixXd b;
+  int first_vertex = 0;  ///< s(i), 0-based index of the first active vertex
+  Eigen::MatrixXd b;     ///< b(j, k) = d^k/dt^k b_{first_vertex + j}(t) (O × 4)
 };
 
 /// Runtime-order version of CumulativeBasisValues (beta is O × 4).
 struct DynamicCumulativeBasisValues {
-  int first_vertex = 0;
-  Eigen::MatrixXd beta;
+  int first_vertex = 0;  ///< s(i), 0-based index of the first active vertex
+  Eigen::MatrixXd beta;  ///< beta(j, k) = d^k/dt^k β_{i,j}(t) (O × 4); row 0 = [1, 0, 0, 0]
 };
 
 namespace detail {

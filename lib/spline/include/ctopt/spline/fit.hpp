@@ -1,39 +1,40 @@
-// ctopt/spline/fit.hpp — the rough initialization fit of a Lie-group B-spline (Section III.G).
-//
-// Given a time series (τ_k, g_k) ∈ T × G, k = 0 … N−1, and a knot sequence of order O, the paper
-// initializes the control vertices of the Lie-group spline in three steps:
-//
-//  1. Fit the ADDITIVE spline in the ambient algebra A, g_add(t) = Σ_j b_j(t) c_j (the classic
-//     vector-valued B-spline of Eq. 10 with the same knots and control points c_j ∈ R^kAmbientDim),
-//     by linear least squares with an acceleration penalty:
-//
-//         minimize   Σ_k ‖g_add(τ_k) − coeffs(g_k)‖²  +  λ ∫_{t_min}^{t_max} ‖d²/dt² g_add(t)‖² dt
-//
-//     (λ = FitOptions::acceleration_penalty, 1e4 by default as in the paper; t in the units of the
-//     knots). The integral is computed exactly with Gauss–Legendre quadrature, max(1, O − 2) points
-//     per non-empty knot interval (the integrand is a polynomial of degree 2(O − 3)). For O = 2 the
-//     second derivative vanishes inside every interval, so the penalty has no effect. The normal
-//     equations (BᵀB + λ P) C = Bᵀ Y are banded with half-bandwidth O − 1 and the same for every
-//     ambient coordinate; they are assembled in O(N O² + K O²) and solved by a banded Cholesky
-//     factorization in O(K O²), so 10⁵ samples take milliseconds.
-//  2. Project every c_j into G (G::project; for S3 this normalizes the quaternion).
-//  3. Use the projected c_j as the control vertices of the multiplicative spline (Eq. 12).
-//
-// Unit quaternions: q and −q are the same rotation but not the same point of A, so for G = S3 the
-// samples first go through the sign association of Section III.K (association.hpp), unless
-// FitOptions::associate_quaternion_signs is false.
-//
-// Well-posedness: the penalty does not constrain constant and linear motion, so with λ > 0 (and
-// O ≥ 3) the samples must determine a straight line (at least 2 distinct times); with λ = 0 (or
-// O = 2) every control vertex needs enough samples in its support (Schoenberg–Whitney). A singular
-// or numerically singular system (a Cholesky pivot below 1e-12 of its diagonal entry, which also
-// happens when λ is so large that the data term is lost in round-off) throws
-// ctopt::InvalidArgument naming the control vertex, the counts and what to change.
-//
-// Errors (ctopt::InvalidArgument, naming the index and value): different numbers of times and
-// samples, a non-finite time or sample coefficient, times not nondecreasing, a time outside
-// [t_min, t_max], a negative or non-finite penalty, a singular system (above), a fitted control
-// point that cannot be projected into G (e.g. a zero quaternion).
+/// \file
+/// ctopt/spline/fit.hpp — the rough initialization fit of a Lie-group B-spline (Section III.G).
+///
+/// Given a time series (τ_k, g_k) ∈ T × G, k = 0 … N−1, and a knot sequence of order O, the paper
+/// initializes the control vertices of the Lie-group spline in three steps:
+///
+///  1. Fit the ADDITIVE spline in the ambient algebra A, g_add(t) = Σ_j b_j(t) c_j (the classic
+///     vector-valued B-spline of Eq. 10 with the same knots and control points c_j ∈ R^kAmbientDim),
+///     by linear least squares with an acceleration penalty:
+///
+///         minimize   Σ_k ‖g_add(τ_k) − coeffs(g_k)‖²  +  λ ∫_{t_min}^{t_max} ‖d²/dt² g_add(t)‖² dt
+///
+///     (λ = FitOptions::acceleration_penalty, 1e4 by default as in the paper; t in the units of the
+///     knots). The integral is computed exactly with Gauss–Legendre quadrature, max(1, O − 2) points
+///     per non-empty knot interval (the integrand is a polynomial of degree 2(O − 3)). For O = 2 the
+///     second derivative vanishes inside every interval, so the penalty has no effect. The normal
+///     equations (BᵀB + λ P) C = Bᵀ Y are banded with half-bandwidth O − 1 and the same for every
+///     ambient coordinate; they are assembled in O(N O² + K O²) and solved by a banded Cholesky
+///     factorization in O(K O²), so 10⁵ samples take milliseconds.
+///  2. Project every c_j into G (G::project; for S3 this normalizes the quaternion).
+///  3. Use the projected c_j as the control vertices of the multiplicative spline (Eq. 12).
+///
+/// Unit quaternions: q and −q are the same rotation but not the same point of A, so for G = S3 the
+/// samples first go through the sign association of Section III.K (association.hpp), unless
+/// FitOptions::associate_quaternion_signs is false.
+///
+/// Well-posedness: the penalty does not constrain constant and linear motion, so with λ > 0 (and
+/// O ≥ 3) the samples must determine a straight line (at least 2 distinct times); with λ = 0 (or
+/// O = 2) every control vertex needs enough samples in its support (Schoenberg–Whitney). A singular
+/// or numerically singular system (a Cholesky pivot below 1e-12 of its diagonal entry, which also
+/// happens when λ is so large that the data term is lost in round-off) throws
+/// ctopt::InvalidArgument naming the control vertex, the counts and what to change.
+///
+/// Errors (ctopt::InvalidArgument, naming the index and value): different numbers of times and
+/// samples, a non-finite time or sample coefficient, times not nondecreasing, a time outside
+/// [t_min, t_max], a negative or non-finite penalty, a singular system (above), a fitted control
+/// point that cannot be projected into G (e.g. a zero quaternion).
 #pragma once
 
 #include <span>

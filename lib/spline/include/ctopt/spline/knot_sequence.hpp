@@ -1,23 +1,25 @@
-// ctopt/spline/knot_sequence.hpp — the knot sequence of a B-spline and its valid time range.
-//
-// Seed paper Section III.B. A B-spline of order O (polynomial degree O − 1) on I nondecreasing knots
-// t_1 ≤ … ≤ t_I (I ≥ 2O) has K = I − O control vertices and is defined on the valid range
-// [t_O, t_{I−O+1}), where exactly O basis functions are active. For t ∈ [t_i, t_{i+1}) the active
-// control vertices are g_{s(i)} … g_i with s(i) = i − (O − 1).
-//
-// Index mapping (ctopt is 0-based, the paper 1-based):
-//   knots()[k]            = paper t_{k+1}           (paper t_1 = knots()[0])
-//   control vertex k      = paper g_{k+1}
-//   t_min()               = paper t_O              = knots()[O − 1]
-//   t_max()               = paper t_{I−O+1}        = knots()[I − O]
-//   knot_interval(t) = i0 = paper i − 1, with knots()[i0] ≤ t < knots()[i0 + 1]
-//   segment(t)            = paper s(i) − 1 = i0 − (O − 1), the 0-based index of the first of the O
-//                           active control vertices (the same formula holds in both indexings).
-//
-// Closed end: the paper's valid range is half-open; ctopt also accepts t == t_max and evaluates there
-// with the last non-empty knot interval (the left limit, which equals the value by continuity for
-// simple end knots). Repeated knots (multiplicity > 1) inside the valid range are allowed: empty knot
-// intervals are never returned by knot_interval.
+/// \file
+/// ctopt/spline/knot_sequence.hpp — the knot sequence of a B-spline and its valid time range.
+///
+/// Seed paper Section III.B. A B-spline of order O (polynomial degree O − 1) on I nondecreasing knots
+/// t_1 ≤ … ≤ t_I (I ≥ 2O) has K = I − O control vertices and is defined on the valid range
+/// [t_O, t_{I−O+1}), where exactly O basis functions are active. For t ∈ [t_i, t_{i+1}) the active
+/// control vertices are g_{s(i)} … g_i with s(i) = i − (O − 1).
+///
+/// Index mapping (ctopt is 0-based, the paper 1-based):
+///
+///     knots()[k]            = paper t_{k+1}           (paper t_1 = knots()[0])
+///     control vertex k      = paper g_{k+1}
+///     t_min()               = paper t_O              = knots()[O − 1]
+///     t_max()               = paper t_{I−O+1}        = knots()[I − O]
+///     knot_interval(t) = i0 = paper i − 1, with knots()[i0] ≤ t < knots()[i0 + 1]
+///     segment(t)            = paper s(i) − 1 = i0 − (O − 1), the 0-based index of the first of the O
+///                             active control vertices (the same formula holds in both indexings).
+///
+/// Closed end: the paper's valid range is half-open; ctopt also accepts t == t_max and evaluates there
+/// with the last non-empty knot interval (the left limit, which equals the value by continuity for
+/// simple end knots). Repeated knots (multiplicity > 1) inside the valid range are allowed: empty knot
+/// intervals are never returned by knot_interval.
 #pragma once
 
 #include <vector>

@@ -1,40 +1,44 @@
-// ctopt/spline/lie_spline.hpp — cumulative B-splines on a Lie group (seed paper Eq. 12).
-//
-//   g(t) = g_{s(i)} Π_{j=1}^{O−1} r_{i,j}(t),  r_{i,j}(t) = exp(β_{i,j}(t) φ_{s(i)+j}),
-//   φ_k = log(g_{k−1}⁻¹ g_k),
-// with the cumulative basis β of basis.hpp and the knot/index conventions of knot_sequence.hpp
-// (0-based: control vertex k is the paper's g_{k+1}). For the additive group Rⁿ this is the classic
-// vector-space B-spline (Eq. 10/11); for every group it is left- and right-equivariant (Section III.E).
-//
-// Names (every quantity at a time t in [t_min, t_max]):
-//   value(t)                    g(t) ∈ G
-//   derivative(t, k)            d^k g/dt^k in the ambient algebra A, k = 0 … 3 (Eq. 15–17)
-//   J_value_phi(t)              tangent-chart Jacobian: g(t; φ) = exp(J φ) g(t) + O(φ²), blocks Dof × Dof
-//   J_value_ambient_phi(t)      ∂ coeffs(g(t)) / ∂φ, blocks kAmbientDim × Dof (Eq. 18–24)
-//   J_derivative_phi(t, k)      ∂ (d^k g/dt^k) / ∂φ, k = 0 … 3, ambient blocks (Eq. 25–26; k = 3
-//                               differentiates Eq. 17 the same way)
-//   S3 only (Section III.J; q = q_BI, inertial → body):
-//   angular_velocity_body(t)    ω_b = −2 W(q̇ q⁻¹) (Eq. 36)     J_omega_body_phi(t)     (Eq. 41)
-//   angular_velocity_inertial(t) ω_a = −2 W(q⁻¹ q̇) (Eq. 35)    J_omega_inertial_phi(t) (Eq. 41)
-//   angular_acceleration_body(t) α_b = −2 W(q̈ q⁻¹) (Eq. 37/38) J_alpha_body_phi(t)     (Eq. 42)
-//   evaluate(t, request)        all of the above that `request` asks for, sharing the work
-//                               (see spline_evaluation.hpp; the S3 functions of
-//                               angular_velocity.hpp take such an evaluation).
-// All Jacobians are with respect to the O active control vertices in the left chart
-// g_k = exp(φ_k) ḡ_k (Section III.D) and returned as ControlVertexJacobian (first_vertex + O fixed-
-// size blocks, no heap allocation). Jacobians use S = G::exp_jacobian (left-chart Eq. 21),
-// L = log_jacobian and C = adjoint (Eq. 22–24); with prefix products the cost is O(O) small matrix
-// products for the value and O(O²) for the time derivatives.
-//
-// Errors: times outside [t_min, t_max] or NaN → ctopt::InvalidArgument (from KnotSequence);
-// construction with the wrong number of control vertices, a knot sequence of another order,
-// non-finite vertex coefficients, or a consecutive pair whose g_{k−1}⁻¹ g_k has no logarithm
-// (S3: g_{k−1}⁻¹ g_k = −1) → ctopt::InvalidArgument naming the index.
-//
-// Instantiation: the member functions are defined in lie_spline_impl.hpp. ctopt instantiates
-// LieSpline<G, O> for O = 2 … 16 and G = S3, SO3, SE3, R3 (= Rn<3>) in its own translation units
-// (extern template declarations at the bottom of this header); for another group or order include
-// lie_spline_impl.hpp.
+/// \file
+/// ctopt/spline/lie_spline.hpp — cumulative B-splines on a Lie group (seed paper Eq. 12).
+///
+///     g(t) = g_{s(i)} Π_{j=1}^{O−1} r_{i,j}(t),  r_{i,j}(t) = exp(β_{i,j}(t) φ_{s(i)+j}),
+///     φ_k = log(g_{k−1}⁻¹ g_k),
+///
+/// with the cumulative basis β of basis.hpp and the knot/index conventions of knot_sequence.hpp
+/// (0-based: control vertex k is the paper's g_{k+1}). For the additive group Rⁿ this is the classic
+/// vector-space B-spline (Eq. 10/11); for every group it is left- and right-equivariant (Section III.E).
+///
+/// Names (every quantity at a time t in [t_min, t_max]):
+///
+///     value(t)                    g(t) ∈ G
+///     derivative(t, k)            d^k g/dt^k in the ambient algebra A, k = 0 … 3 (Eq. 15–17)
+///     J_value_phi(t)              tangent-chart Jacobian: g(t; φ) = exp(J φ) g(t) + O(φ²), blocks Dof × Dof
+///     J_value_ambient_phi(t)      ∂ coeffs(g(t)) / ∂φ, blocks kAmbientDim × Dof (Eq. 18–24)
+///     J_derivative_phi(t, k)      ∂ (d^k g/dt^k) / ∂φ, k = 0 … 3, ambient blocks (Eq. 25–26; k = 3
+///                                 differentiates Eq. 17 the same way)
+///     S3 only (Section III.J; q = q_BI, inertial → body):
+///     angular_velocity_body(t)    ω_b = −2 W(q̇ q⁻¹) (Eq. 36)     J_omega_body_phi(t)     (Eq. 41)
+///     angular_velocity_inertial(t) ω_a = −2 W(q⁻¹ q̇) (Eq. 35)    J_omega_inertial_phi(t) (Eq. 41)
+///     angular_acceleration_body(t) α_b = −2 W(q̈ q⁻¹) (Eq. 37/38) J_alpha_body_phi(t)     (Eq. 42)
+///     evaluate(t, request)        all of the above that `request` asks for, sharing the work
+///                                 (see spline_evaluation.hpp; the S3 functions of
+///                                 angular_velocity.hpp take such an evaluation).
+///
+/// All Jacobians are with respect to the O active control vertices in the left chart
+/// g_k = exp(φ_k) ḡ_k (Section III.D) and returned as ControlVertexJacobian (first_vertex + O fixed-
+/// size blocks, no heap allocation). Jacobians use S = G::exp_jacobian (left-chart Eq. 21),
+/// L = log_jacobian and C = adjoint (Eq. 22–24); with prefix products the cost is O(O) small matrix
+/// products for the value and O(O²) for the time derivatives.
+///
+/// Errors: times outside [t_min, t_max] or NaN → ctopt::InvalidArgument (from KnotSequence);
+/// construction with the wrong number of control vertices, a knot sequence of another order,
+/// non-finite vertex coefficients, or a consecutive pair whose g_{k−1}⁻¹ g_k has no logarithm
+/// (S3: g_{k−1}⁻¹ g_k = −1) → ctopt::InvalidArgument naming the index.
+///
+/// Instantiation: the member functions are defined in lie_spline_impl.hpp. ctopt instantiates
+/// LieSpline<G, O> for O = 2 … 16 and G = S3, SO3, SE3, R3 (= Rn<3>) in its own translation units
+/// (extern template declarations at the bottom of this header); for another group or order include
+/// lie_spline_impl.hpp.
 #pragma once
 
 #include <concepts>
@@ -58,14 +62,18 @@ class LieSpline {
   static_assert(Order >= 2, "LieSpline order must be >= 2");
 
  public:
-  using Group = G;
-  static constexpr int kOrder = Order;
-  using Ambient = typename G::Ambient;
-  using Tangent = typename G::Tangent;
+  using Group = G;                      ///< the Lie group G of the values
+  static constexpr int kOrder = Order;  ///< the order O (degree O − 1)
+  using Ambient = typename G::Ambient;  ///< coordinates of an element in the ambient algebra A (kAmbientDim)
+  using Tangent = typename G::Tangent;  ///< tangent (Lie algebra) coordinates φ (kDof)
+  /// A linear map of the tangent space, e.g. ad(φ), S(φ) (kDof²).
   using TangentMatrix = typename G::TangentMatrix;
-  using Evaluation = LieSplineEvaluation<G, Order>;
+  using Evaluation = LieSplineEvaluation<G, Order>;  ///< what evaluate() returns
+  /// Jacobian of a tangent-space quantity (the value in the left chart).
   using TangentJacobian = ControlVertexJacobian<G::kDof, G::kDof, Order>;
+  /// Jacobian of an ambient-coordinate quantity (value, time derivatives).
   using AmbientJacobian = ControlVertexJacobian<G::kAmbientDim, G::kDof, Order>;
+  /// Jacobian of a 3-vector (angular velocity, acceleration).
   using Vector3Jacobian = ControlVertexJacobian<3, G::kDof, Order>;
 
   /// Builds the spline from K = knots.num_control_vertices() control vertices (0-based: vertex k is
@@ -135,11 +143,13 @@ class LieSpline {
   std::vector<TangentMatrix> dphi_;  // dphi_[k] = ∂φ_k/∂φ_{vertex k} = L(d_k) C(g_{k−1}⁻¹) (Eq. 24b)
 };
 
-// Explicit instantiations live in src/lie_spline_*.cc.
+/// Expands MACRO(G, O) for every supported order O = 2 … 16 (the explicit instantiations in
+/// src/lie_spline_*.cc and the extern declarations below).
 #define CTOPT_SPLINE_FOR_EACH_ORDER(MACRO, G) \
   MACRO(G, 2) MACRO(G, 3) MACRO(G, 4) MACRO(G, 5) MACRO(G, 6) MACRO(G, 7) MACRO(G, 8) \
   MACRO(G, 9) MACRO(G, 10) MACRO(G, 11) MACRO(G, 12) MACRO(G, 13) MACRO(G, 14) MACRO(G, 15) \
   MACRO(G, 16)
+/// Declares LieSpline<G, O> explicitly instantiated in src/lie_spline_*.cc (undefined again below).
 #define CTOPT_SPLINE_EXTERN_TEMPLATE(G, O) extern template class LieSpline<G, O>;
 CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, S3)
 CTOPT_SPLINE_FOR_EACH_ORDER(CTOPT_SPLINE_EXTERN_TEMPLATE, SO3)

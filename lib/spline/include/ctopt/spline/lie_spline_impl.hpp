@@ -1,22 +1,23 @@
-// ctopt/spline/lie_spline_impl.hpp — member definitions of LieSpline (include only to instantiate).
-//
-// ctopt's own translation units (src/lie_spline_*.cc) explicitly instantiate LieSpline for its
-// groups and orders 2 … 16. Include this header only to instantiate LieSpline for another group.
-//
-// Algorithm (one time t, s = first_vertex, factors r_j = exp(β_j φ_{s+j}), j = 1 … O−1):
-//  * Value: the group product g_s r_1 ⋯ r_{O−1} (Eq. 12).
-//  * Time derivatives (Eq. 15–17): with Φ_j = V φ_{s+j} ∈ A (commutes with r_j),
-//      ṙ_j = β̇ Φ r,  r̈_j = (β̇² Φ² + β̈ Φ) r,  r⃛_j = (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ) r,
-//    and the prefix products P_j = g_s r_1 ⋯ r_j are differentiated with the Leibniz rule
-//    P_j^(k) = Σ_m C(k, m) P_{j−1}^(m) r_j^(k−m) (this is Eq. 15 evaluated left to right).
-//  * Tangent Jacobian of the value: perturbing r_j to exp(ε) r_j moves the value to
-//    exp(C(P_{j−1}) ε) g(t); ε = S(β_j φ) β_j δφ_{s+j} (Eq. 24a in the tangent chart) and
-//    δφ_k = L(d_k) C(g_{k−1}⁻¹)(δ_k − δ_{k−1}) (Eq. 22/24b). The ambient Jacobian is g^R V J (Eq. 19).
-//  * Ambient Jacobians of the derivatives (Eq. 25/26): the same Leibniz recursion applied to the
-//    Jacobians, with ∂r_j = r_j^R V S β ∂φ, ∂ṙ_j = β̇ (r_j^R V ∂φ + Φ^L ∂r_j),
-//    ∂r̈_j = r_j^R (β̇² (Φ^L + Φ^R) + β̈) V ∂φ + (β̇² Φ² + β̈ Φ)^L ∂r_j,
-//    ∂r⃛_j = r_j^R (β̇³ ((Φ²)^L + Φ^L Φ^R + (Φ²)^R) + 3 β̇ β̈ (Φ^L + Φ^R) + β⃛) V ∂φ
-//           + (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ)^L ∂r_j.
+/// \file
+/// ctopt/spline/lie_spline_impl.hpp — member definitions of LieSpline (include only to instantiate).
+///
+/// ctopt's own translation units (src/lie_spline_*.cc) explicitly instantiate LieSpline for its
+/// groups and orders 2 … 16. Include this header only to instantiate LieSpline for another group.
+///
+/// Algorithm (one time t, s = first_vertex, factors r_j = exp(β_j φ_{s+j}), j = 1 … O−1):
+///  * Value: the group product g_s r_1 ⋯ r_{O−1} (Eq. 12).
+///  * Time derivatives (Eq. 15–17): with Φ_j = V φ_{s+j} ∈ A (commutes with r_j),
+///      ṙ_j = β̇ Φ r,  r̈_j = (β̇² Φ² + β̈ Φ) r,  r⃛_j = (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ) r,
+///    and the prefix products P_j = g_s r_1 ⋯ r_j are differentiated with the Leibniz rule
+///    P_j^(k) = Σ_m C(k, m) P_{j−1}^(m) r_j^(k−m) (this is Eq. 15 evaluated left to right).
+///  * Tangent Jacobian of the value: perturbing r_j to exp(ε) r_j moves the value to
+///    exp(C(P_{j−1}) ε) g(t); ε = S(β_j φ) β_j δφ_{s+j} (Eq. 24a in the tangent chart) and
+///    δφ_k = L(d_k) C(g_{k−1}⁻¹)(δ_k − δ_{k−1}) (Eq. 22/24b). The ambient Jacobian is g^R V J (Eq. 19).
+///  * Ambient Jacobians of the derivatives (Eq. 25/26): the same Leibniz recursion applied to the
+///    Jacobians, with ∂r_j = r_j^R V S β ∂φ, ∂ṙ_j = β̇ (r_j^R V ∂φ + Φ^L ∂r_j),
+///    ∂r̈_j = r_j^R (β̇² (Φ^L + Φ^R) + β̈) V ∂φ + (β̇² Φ² + β̈ Φ)^L ∂r_j,
+///    ∂r⃛_j = r_j^R (β̇³ ((Φ²)^L + Φ^L Φ^R + (Φ²)^R) + 3 β̇ β̈ (Φ^L + Φ^R) + β⃛) V ∂φ
+///           + (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ)^L ∂r_j.
 #pragma once
 
 #include <cmath>

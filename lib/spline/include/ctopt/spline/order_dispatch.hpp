@@ -1,16 +1,17 @@
-// ctopt/spline/order_dispatch.hpp — from a runtime spline order to a compile-time one.
-//
-// LieSpline<G, Order> takes the order as a template parameter (fixed-size Eigen types in the hot
-// path). Code that learns the order at run time (files, command line) calls
-//
-//     dispatch_order(order, [&](auto order_constant) {
-//       constexpr int O = decltype(order_constant)::value;   // 2 … 16
-//       ... LieSpline<S3, O> ...
-//     });
-//
-// which calls the functor with std::integral_constant<int, O>{} for the matching O in
-// kMinOrder … kMaxOrder (Boost.Hana range) and returns its result; every instantiation of the
-// functor must return the same type. Orders outside 2 … 16 throw ctopt::InvalidArgument.
+/// \file
+/// ctopt/spline/order_dispatch.hpp — from a runtime spline order to a compile-time one.
+///
+/// LieSpline<G, Order> takes the order as a template parameter (fixed-size Eigen types in the hot
+/// path). Code that learns the order at run time (files, command line) calls
+///
+///     dispatch_order(order, [&](auto order_constant) {
+///       constexpr int O = decltype(order_constant)::value;   // 2 … 16
+///       ... LieSpline<S3, O> ...
+///     });
+///
+/// which calls the functor with std::integral_constant<int, O>{} for the matching O in
+/// kMinOrder … kMaxOrder (Boost.Hana range) and returns its result; every instantiation of the
+/// functor must return the same type. Orders outside 2 … 16 throw ctopt::InvalidArgument.
 #pragma once
 
 #include <optional>

@@ -1,42 +1,45 @@
-// ctopt/spline/segment_kernel.hpp — a Lie-group spline at one time t, evaluated from the O control
-// vertices active at t, with reverse-mode Jacobians in O(O) small matrix products.
-//
-// LieSpline evaluates from its own stored vertices. A residual in an optimisation must evaluate at
-// the vertex values the solver passes in, without heap allocation, and pass adjoints (rows of the
-// residual's Jacobian) back to those vertices. SegmentKernel does that for one time t: it takes the
-// O active vertices g_0 … g_{O−1} (= g_{s(i)} … g_i, 0-based as in knot_sequence.hpp) and the
-// cumulative basis β = cumulative_basis<O>(knots, t).beta, and is used by the spline leaves of
-// ctopt::expr and by anyone writing a hand-fused residual.
-//
-// Forward (Eq. 12 and its time derivatives, left chart exp(δ) g everywhere):
-//   d_j = g_{j−1}⁻¹ g_j,  φ_j = log d_j,  r_j = exp(β_j φ_j),  P_0 = g_0,  P_j = P_{j−1} r_j,  g = P_{O−1};
-//   the body rate w (ġ g⁻¹ = hat(w)) and its derivatives are sums over a_j = Ad(P_{j−1}) φ_j, whose
-//   own time derivative is ȧ_j = ad(w_{j−1}) a_j with the prefix rate w_{j−1} = Σ_{i<j} β̇_i a_i:
-//     w  = Σ_j β̇_j a_j,
-//     ẇ  = Σ_j β̈_j a_j + β̇_j ad(w_{j−1}) a_j,
-//     ẅ  = Σ_j β⃛_j a_j + 2 β̈_j ad(w_{j−1}) a_j + β̇_j ad(ẇ_{j−1}) a_j + β̇_j ad(w_{j−1})² a_j
-//   (ẇ_{j−1} is the prefix sum of ẇ). For S3 (q = q_BI) ω_b = −2 w (Eq. 36), α_b = −2 ẇ (Eq. 37).
-//   With ξ = hat(w), ξ̇ = hat(ẇ), ξ̈ = hat(ẅ) (products in the ambient algebra A):
-//     ġ = ξ g,  g̈ = (ξ̇ + ξ²) g,  g⃛ = (ξ̈ + 2 ξ̇ ξ + ξ ξ̇ + ξ³) g        (Eq. 15–17).
-//
-// Backward: the linearization of the forward recursion in the generalized inputs (δ_0, dφ_1 … dφ_{O−1}),
-// with ε_j the tangent perturbation of P_j, is
-//   da_j = Ad(P_{j−1}) dφ_j − ad(a_j) ε_{j−1},   ε_j = ε_{j−1} + T_j dφ_j,  T_j = Ad(P_{j−1}) S(β_j φ_j) β_j
-//   (left-chart S, Eq. 21/39, see lie_group.hpp), dw_j = dw_{j−1} + β̇_j da_j, and the same for ẇ, ẅ
-//   with the products above differentiated. backward() runs this recursion in reverse from seeds
-//   (adjoints of the value, w, ẇ, ẅ: R × Dof matrices each) and maps the generalized adjoints to the
-//   vertices with dφ_j = M_j (δ_j − δ_{j−1}), M_j = L(d_j) Ad(g_{j−1}⁻¹) (Eq. 22/24b). One sweep serves
-//   any combination of seeds, so a residual asking for g⃛ pays one sweep, not four. seed_derivative()
-//   turns an adjoint on the ambient coefficients of d^k g/dt^k into the four seeds.
-//
-// Cost: forward O(O) group products (plus O(O) exp/log Jacobians when Jacobians are requested),
-// backward O(O) products of R × Dof by Dof × Dof matrices. No heap allocation.
-//
-// Errors: compute() throws ctopt::DomainError if some g_{j−1}⁻¹ g_j has no logarithm (S3: −1) and
-// ctopt::InvalidArgument for a level outside 0 … 3; every accessor throws ctopt::InvalidArgument
-// before a successful compute() (a compute() that threw leaves the kernel in that state);
-// derivative(k) and the rate accessors throw it if the last compute() did not reach that level,
-// and backward() if compute() ran without Jacobians or a seed lies above the computed level.
+/// \file
+/// ctopt/spline/segment_kernel.hpp — a Lie-group spline at one time t, evaluated from the O control
+/// vertices active at t, with reverse-mode Jacobians in O(O) small matrix products.
+///
+/// LieSpline evaluates from its own stored vertices. A residual in an optimisation must evaluate at
+/// the vertex values the solver passes in, without heap allocation, and pass adjoints (rows of the
+/// residual's Jacobian) back to those vertices. SegmentKernel does that for one time t: it takes the
+/// O active vertices g_0 … g_{O−1} (= g_{s(i)} … g_i, 0-based as in knot_sequence.hpp) and the
+/// cumulative basis β = cumulative_basis<O>(knots, t).beta, and is used by the spline leaves of
+/// ctopt::expr and by anyone writing a hand-fused residual.
+///
+/// Forward (Eq. 12 and its time derivatives, left chart exp(δ) g everywhere):
+///
+///     d_j = g_{j−1}⁻¹ g_j,  φ_j = log d_j,  r_j = exp(β_j φ_j),  P_0 = g_0,  P_j = P_{j−1} r_j,  g = P_{O−1};
+///     the body rate w (ġ g⁻¹ = hat(w)) and its derivatives are sums over a_j = Ad(P_{j−1}) φ_j, whose
+///     own time derivative is ȧ_j = ad(w_{j−1}) a_j with the prefix rate w_{j−1} = Σ_{i<j} β̇_i a_i:
+///       w  = Σ_j β̇_j a_j,
+///       ẇ  = Σ_j β̈_j a_j + β̇_j ad(w_{j−1}) a_j,
+///       ẅ  = Σ_j β⃛_j a_j + 2 β̈_j ad(w_{j−1}) a_j + β̇_j ad(ẇ_{j−1}) a_j + β̇_j ad(w_{j−1})² a_j
+///     (ẇ_{j−1} is the prefix sum of ẇ). For S3 (q = q_BI) ω_b = −2 w (Eq. 36), α_b = −2 ẇ (Eq. 37).
+///     With ξ = hat(w), ξ̇ = hat(ẇ), ξ̈ = hat(ẅ) (products in the ambient algebra A):
+///       ġ = ξ g,  g̈ = (ξ̇ + ξ²) g,  g⃛ = (ξ̈ + 2 ξ̇ ξ + ξ ξ̇ + ξ³) g        (Eq. 15–17).
+///
+/// Backward: the linearization of the forward recursion in the generalized inputs (δ_0, dφ_1 … dφ_{O−1}),
+/// with ε_j the tangent perturbation of P_j, is
+///
+///     da_j = Ad(P_{j−1}) dφ_j − ad(a_j) ε_{j−1},   ε_j = ε_{j−1} + T_j dφ_j,  T_j = Ad(P_{j−1}) S(β_j φ_j) β_j
+///     (left-chart S, Eq. 21/39, see lie_group.hpp), dw_j = dw_{j−1} + β̇_j da_j, and the same for ẇ, ẅ
+///     with the products above differentiated. backward() runs this recursion in reverse from seeds
+///     (adjoints of the value, w, ẇ, ẅ: R × Dof matrices each) and maps the generalized adjoints to the
+///     vertices with dφ_j = M_j (δ_j − δ_{j−1}), M_j = L(d_j) Ad(g_{j−1}⁻¹) (Eq. 22/24b). One sweep serves
+///     any combination of seeds, so a residual asking for g⃛ pays one sweep, not four. seed_derivative()
+///     turns an adjoint on the ambient coefficients of d^k g/dt^k into the four seeds.
+///
+/// Cost: forward O(O) group products (plus O(O) exp/log Jacobians when Jacobians are requested),
+/// backward O(O) products of R × Dof by Dof × Dof matrices. No heap allocation.
+///
+/// Errors: compute() throws ctopt::DomainError if some g_{j−1}⁻¹ g_j has no logarithm (S3: −1) and
+/// ctopt::InvalidArgument for a level outside 0 … 3; every accessor throws ctopt::InvalidArgument
+/// before a successful compute() (a compute() that threw leaves the kernel in that state);
+/// derivative(k) and the rate accessors throw it if the last compute() did not reach that level,
+/// and backward() if compute() ran without Jacobians or a seed lies above the computed level.
 #pragma once
 
 #include <array>
@@ -55,7 +58,7 @@ enum class SegmentLevel { kValue = 0, kRate = 1, kRateDerivative = 2, kRateSecon
 /// Adjoints (R × Dof rows) on the value (left chart), w, ẇ and ẅ of a SegmentKernel.
 template <int R, int Dof>
 struct SegmentSeeds {
-  using Row = Eigen::Matrix<double, R, Dof>;
+  using Row = Eigen::Matrix<double, R, Dof>;  ///< one adjoint block (R × Dof)
   Row value = Row::Zero();                   ///< adjoint on the value's tangent perturbation ε_g
   Row rate = Row::Zero();                    ///< adjoint on w
   Row rate_derivative = Row::Zero();         ///< adjoint on ẇ
@@ -68,14 +71,15 @@ class SegmentKernel {
   static_assert(O >= 2, "ctopt::SegmentKernel: spline order must be >= 2");
 
  public:
-  static constexpr int kDof = G::kDof;
-  static constexpr int kOrder = O;
-  using Tangent = typename G::Tangent;
+  static constexpr int kDof = G::kDof;  ///< dim G
+  static constexpr int kOrder = O;      ///< the spline order O
+  using Tangent = typename G::Tangent;  ///< tangent (Lie algebra) coordinates φ (kDof)
+  /// A linear map of the tangent space, e.g. ad(φ), S(φ) (kDof²).
   using TangentMatrix = typename G::TangentMatrix;
-  using Ambient = typename G::Ambient;
-  using Basis = Eigen::Matrix<double, O, 4>;
+  using Ambient = typename G::Ambient;  ///< coordinates of an element in the ambient algebra A (kAmbientDim)
+  using Basis = Eigen::Matrix<double, O, 4>;  ///< the cumulative basis beta(j, k) = d^k β_j/dt^k (O × 4)
   template <int R>
-  using Row = Eigen::Matrix<double, R, G::kDof>;
+  using Row = Eigen::Matrix<double, R, G::kDof>;  ///< an adjoint row block (R × dim G)
 
   /// Evaluates from the active vertices g[0 … O−1] and the cumulative basis (beta(j, k) = d^k β_j/dt^k,
   /// row 0 unused) up to `level`, storing what backward() needs if `jacobians`.

@@ -1,15 +1,16 @@
-// ctopt/spline/spline_evaluation.hpp — result types of a Lie-group spline evaluation at one time.
-//
-//   ControlVertexJacobian<Rows, Dof, Order>
-//       Jacobian of some quantity (Rows numbers) with respect to the O active control vertices in
-//       the left chart g_k = exp(φ_k) ḡ_k (Section III.D, Eq. 13): blocks[j] = ∂out/∂φ_{first_vertex + j}
-//       (Rows × Dof), every other control vertex has a zero block. Fixed size: no heap allocation.
-//   SplineRequest
-//       what LieSpline::evaluate computes: time derivatives 1 … derivatives and Jacobians of the
-//       value (jacobians ≥ 0) and of the time derivatives 1 … jacobians.
-//   LieSplineEvaluation<G, Order>
-//       everything at one t, so callers that need several quantities compute the basis, the
-//       factors r_{i,j} = exp(β_{i,j} φ_{s(i)+j}) (Eq. 12) and their products once.
+/// \file
+/// ctopt/spline/spline_evaluation.hpp — result types of a Lie-group spline evaluation at one time.
+///
+///     ControlVertexJacobian<Rows, Dof, Order>
+///         Jacobian of some quantity (Rows numbers) with respect to the O active control vertices in
+///         the left chart g_k = exp(φ_k) ḡ_k (Section III.D, Eq. 13): blocks[j] = ∂out/∂φ_{first_vertex + j}
+///         (Rows × Dof), every other control vertex has a zero block. Fixed size: no heap allocation.
+///     SplineRequest
+///         what LieSpline::evaluate computes: time derivatives 1 … derivatives and Jacobians of the
+///         value (jacobians ≥ 0) and of the time derivatives 1 … jacobians.
+///     LieSplineEvaluation<G, Order>
+///         everything at one t, so callers that need several quantities compute the basis, the
+///         factors r_{i,j} = exp(β_{i,j} φ_{s(i)+j}) (Eq. 12) and their products once.
 #pragma once
 
 #include <array>
@@ -24,7 +25,7 @@ namespace ctopt {
 /// blocks[j] = ∂out/∂φ_{first_vertex + j}.
 template <int Rows, int Dof, int Order>
 struct ControlVertexJacobian {
-  using Block = Eigen::Matrix<double, Rows, Dof>;
+  using Block = Eigen::Matrix<double, Rows, Dof>;  ///< one block ∂out/∂φ (Rows × Dof)
   int first_vertex = 0;             ///< 0-based index of the control vertex of blocks[0]
   std::array<Block, Order> blocks;  ///< blocks[j]: Jacobian w.r.t. control vertex first_vertex + j
 
@@ -47,8 +48,10 @@ struct SplineRequest {
 /// The value, time derivatives and requested Jacobians of a LieSpline<G, Order> at one time t.
 template <LieGroup G, int Order>
 struct LieSplineEvaluation {
-  using Ambient = typename G::Ambient;
+  using Ambient = typename G::Ambient;  ///< coordinates of an element in the ambient algebra A (kAmbientDim)
+  /// Jacobian of the value in the left chart.
   using TangentJacobian = ControlVertexJacobian<G::kDof, G::kDof, Order>;
+  /// Jacobian of the value and the time derivatives in ambient coordinates.
   using AmbientJacobian = ControlVertexJacobian<G::kAmbientDim, G::kDof, Order>;
 
   double t = 0.0;              ///< evaluation time

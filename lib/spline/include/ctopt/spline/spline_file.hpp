@@ -1,46 +1,47 @@
-// ctopt/spline/spline_file.hpp — the JSON spline file format (read by `ctopt eval`).
-//
-// A spline file is one JSON object with exactly these four members (any order, no others):
-//
-//   {
-//     "group": "S3",
-//     "order": 4,
-//     "knots": [t_1, t_2, ..., t_I],
-//     "control_vertices": [[x, y, z, w], ...]
-//   }
-//
-//  * "group": the Lie group of the control vertices and of the curve:
-//      "S3"   unit quaternions q = [ε; η] = [x, y, z, w] (vector part first, Hamilton product);
-//             4 numbers with | |q| − 1 | ≤ kSplineFileUnitTolerance (1e-8): write them with at least
-//             9 significant digits (ctopt writes 17, the round-trip precision);
-//      "SO3"  rotation matrices, 9 numbers in column-major order [C11, C21, C31, C12, ...],
-//             orthonormal within kSplineFileUnitTolerance (max |CᵀC − 1|) with det C > 0;
-//      "SE3"  homogeneous 4×4 transforms [[C, r]; [0, 0, 0, 1]], 16 numbers column-major, the
-//             rotation block as for SO3 and the last row exactly 0, 0, 0, 1;
-//      "R1" … "R16"  the additive group Rⁿ: n numbers per vertex, the point x itself (not the
-//             ambient coordinates [x; 1] that ctopt::Rn uses internally).
-//  * "order": the B-spline order O = degree + 1, an integer in 2 … 16.
-//  * "knots": all I knots t_1 … t_I (nondecreasing, finite, I ≥ 2 O; see knot_sequence.hpp). The
-//    spline is valid for t ∈ [t_O, t_{I−O+1}] (closed, see KnotSequence).
-//  * "control_vertices": exactly K = I − O vertices, each an array of the group's length above.
-//    The curve is the cumulative Lie-group B-spline of Eq. (12) through these vertices.
-//
-// Numbers are plain JSON numbers (no NaN/inf). ctopt writes every double with full round-trip
-// precision, so save → load reproduces the control vertices and knots bit for bit.
-//
-// Errors: parse_spline_json / load_spline_file throw ctopt::ParseError whose message starts with
-// "<source>:<line>:<column>: " (the position of the offending JSON value) and names the field and
-// array index and the problem: a missing or unknown field, a value of the wrong JSON type, an
-// unknown group, an order outside 2 … 16 or not an integer, invalid knots, K ≠ I − O, a vertex
-// of the wrong length for the group, a non-finite coefficient, a non-unit quaternion (the index
-// and its norm) or a non-orthonormal rotation. save_spline_file and the conversions below throw
-// ctopt::InvalidArgument for a SplineFile that would not pass the same checks.
-//
-// Conversions (templates below, for G = S3, SO3, SE3 and Rn<N>; the file's group name is
-// G::kName): spline_from_file<G>(file) builds the AnySpline<G> (checking the group name; the
-// LieSpline constructor's checks apply, e.g. consecutive S3 vertices q_{k−1}⁻¹ q_k = −1 are
-// rejected), spline_file_from(spline) stores one. Coefficients are copied unchanged both ways,
-// so file → spline → file is the identity.
+/// \file
+/// ctopt/spline/spline_file.hpp — the JSON spline file format (read by `ctopt eval`).
+///
+/// A spline file is one JSON object with exactly these four members (any order, no others):
+///
+///     {
+///       "group": "S3",
+///       "order": 4,
+///       "knots": [t_1, t_2, ..., t_I],
+///       "control_vertices": [[x, y, z, w], ...]
+///     }
+///
+///  * "group": the Lie group of the control vertices and of the curve:
+///      "S3"   unit quaternions q = [ε; η] = [x, y, z, w] (vector part first, Hamilton product);
+///             4 numbers with | |q| − 1 | ≤ kSplineFileUnitTolerance (1e-8): write them with at least
+///             9 significant digits (ctopt writes 17, the round-trip precision);
+///      "SO3"  rotation matrices, 9 numbers in column-major order [C11, C21, C31, C12, ...],
+///             orthonormal within kSplineFileUnitTolerance (max |CᵀC − 1|) with det C > 0;
+///      "SE3"  homogeneous 4×4 transforms [[C, r]; [0, 0, 0, 1]], 16 numbers column-major, the
+///             rotation block as for SO3 and the last row exactly 0, 0, 0, 1;
+///      "R1" … "R16"  the additive group Rⁿ: n numbers per vertex, the point x itself (not the
+///             ambient coordinates [x; 1] that ctopt::Rn uses internally).
+///  * "order": the B-spline order O = degree + 1, an integer in 2 … 16.
+///  * "knots": all I knots t_1 … t_I (nondecreasing, finite, I ≥ 2 O; see knot_sequence.hpp). The
+///    spline is valid for t ∈ [t_O, t_{I−O+1}] (closed, see KnotSequence).
+///  * "control_vertices": exactly K = I − O vertices, each an array of the group's length above.
+///    The curve is the cumulative Lie-group B-spline of Eq. (12) through these vertices.
+///
+/// Numbers are plain JSON numbers (no NaN/inf). ctopt writes every double with full round-trip
+/// precision, so save → load reproduces the control vertices and knots bit for bit.
+///
+/// Errors: parse_spline_json / load_spline_file throw ctopt::ParseError whose message starts with
+/// "<source>:<line>:<column>: " (the position of the offending JSON value) and names the field and
+/// array index and the problem: a missing or unknown field, a value of the wrong JSON type, an
+/// unknown group, an order outside 2 … 16 or not an integer, invalid knots, K ≠ I − O, a vertex
+/// of the wrong length for the group, a non-finite coefficient, a non-unit quaternion (the index
+/// and its norm) or a non-orthonormal rotation. save_spline_file and the conversions below throw
+/// ctopt::InvalidArgument for a SplineFile that would not pass the same checks.
+///
+/// Conversions (templates below, for G = S3, SO3, SE3 and Rn<N>; the file's group name is
+/// G::kName): spline_from_file<G>(file) builds the AnySpline<G> (checking the group name; the
+/// LieSpline constructor's checks apply, e.g. consecutive S3 vertices q_{k−1}⁻¹ q_k = −1 are
+/// rejected), spline_file_from(spline) stores one. Coefficients are copied unchanged both ways,
+/// so file → spline → file is the identity.
 #pragma once
 
 #include <string>
@@ -63,11 +64,12 @@ inline constexpr double kSplineFileUnitTolerance = 1e-8;
 /// The contents of a spline file, unconverted (see the header comment for the meaning of each
 /// field). control_vertices[k] holds the group's file coordinates of vertex k.
 struct SplineFile {
-  std::string group;
-  int order = 0;
-  std::vector<double> knots;
-  std::vector<std::vector<double>> control_vertices;
+  std::string group;                                  ///< group name: "S3", "SO3", "SE3" or "R1" … "R16"
+  int order = 0;                                      ///< spline order O
+  std::vector<double> knots;                          ///< the knot sequence
+  std::vector<std::vector<double>> control_vertices;  ///< file coordinates of each control vertex
 
+  /// Field-by-field equality.
   friend bool operator==(const SplineFile&, const SplineFile&) = default;
 };
 

@@ -1,22 +1,23 @@
-// ctopt/spacecraft/estimator.hpp — the one small interface behind which every attitude estimator
-// sits (spline estimators of any order, Vandersteen's linear spline "splVan", the MEKF).
-//
-//   const std::unique_ptr<Estimator> e = make_estimator("spl6");
-//   const EstimateResult r = e->estimate(data.readings, settings);
-//   if (r.converged) made(truth, *r.trajectory, T, 100.0);
-//
-// The estimator configuration of Section IV.E is EstimatorSettings: the prior N(μ_A, P_A) on the
-// attitude at t = 0 (on SO(3), in the left chart: the error is the rotation vector of
-// q(0) μ_A⁻¹), the prior N(μ_b, P_b) on the gyro bias at t = 0, the knot spacing, the sensors used,
-// the noise model the estimator assumes and the spacecraft model (inertia and known torque, used by
-// the dynamics-based form). The system dynamics model is used if and only if the gyroscope is not.
-//
-// An estimator never throws for data it cannot fit: a solve that fails or does not converge comes
-// back with converged = false and a message (the experiment counts it in "failed" and goes on).
-// Configuration errors (an unknown estimator name, no bearing sensor, too few knots, a sensor set
-// or knot spacing the estimator cannot use) throw ctopt::InvalidArgument naming the value, before
-// any work; those that need no data are also available without data, as check_configuration (which
-// validate_experiment calls for every estimator of an experiment).
+/// \file
+/// ctopt/spacecraft/estimator.hpp — the one small interface behind which every attitude estimator
+/// sits (spline estimators of any order, Vandersteen's linear spline "splVan", the MEKF).
+///
+///     const std::unique_ptr<Estimator> e = make_estimator("spl6");
+///     const EstimateResult r = e->estimate(data.readings, settings);
+///     if (r.converged) made(truth, *r.trajectory, T, 100.0);
+///
+/// The estimator configuration of Section IV.E is EstimatorSettings: the prior N(μ_A, P_A) on the
+/// attitude at t = 0 (on SO(3), in the left chart: the error is the rotation vector of
+/// q(0) μ_A⁻¹), the prior N(μ_b, P_b) on the gyro bias at t = 0, the knot spacing, the sensors used,
+/// the noise model the estimator assumes and the spacecraft model (inertia and known torque, used by
+/// the dynamics-based form). The system dynamics model is used if and only if the gyroscope is not.
+///
+/// An estimator never throws for data it cannot fit: a solve that fails or does not converge comes
+/// back with converged = false and a message (the experiment counts it in "failed" and goes on).
+/// Configuration errors (an unknown estimator name, no bearing sensor, too few knots, a sensor set
+/// or knot spacing the estimator cannot use) throw ctopt::InvalidArgument naming the value, before
+/// any work; those that need no data are also available without data, as check_configuration (which
+/// validate_experiment calls for every estimator of an experiment).
 #pragma once
 
 #include <memory>

@@ -1,48 +1,54 @@
-// ctopt/spacecraft/experiment.hpp — one experiment of Section V: a simulator configuration and an
-// estimator configuration, run over an ensemble of seeds, scored with MADE(ΔT) (Eq. 64), either
-// once or at every value of one open parameter (a sweep, ctopt/spacecraft/sweep.hpp).
-//
-//   ExperimentConfig config = preset_config("default");     // ctopt/spacecraft/presets.hpp
-//   config.seeds = 5;
-//   config.threads = 4;
-//   const ExperimentResults r = run_experiment(config);
-//   std::cout << format_results_table(r);                   // ctopt/spacecraft/results.hpp
-//
-// Points. Without a sweep an experiment has one point, the configuration itself; with one, a point
-// per sweep value v (in the order of the values, which increase). point_config(config, p) is the
-// plain configuration of point p: v applied to the swept setting, then the derived settings
-// resolved in this order:
-//     T  = readings_per_sensor × sensor_period         if readings_per_sensor is set (Fig. 7, 11)
-//     T  = min(T, test_max_duration)                   if set (tests only)
-//     ΔT = made_window_fraction × T                    if made_window_fraction is set (T/8, T)
-//     ΔT = min(max(ΔT, sensor period), T / 2)          if test_max_duration is set
-//
-// Seeds. The experiment's seeds are first_seed + i, i = 0 … seeds − 1; a shard K/N runs only those
-// with i ≡ K (mod N) (shard_seeds), so that N machines together run the ensemble once
-// (ctopt/spacecraft/merge.hpp joins their results). Every point uses the same seed numbers, and
-// because every simulated quantity has its own random stream (simulation.hpp), a value that does
-// not change the simulation (knot spacing, prior error for the readings) leaves the data of a seed
-// unchanged: the points of a sweep differ only in what the value changes.
-//
-// Runs. For every point p and every seed k of the shard, a run simulates the data once,
-//     data = simulate(simulation_config(point_config(config, p)), k)      (simulation.hpp)
-// and for every estimator E of config.estimators
-//     r = factory(E)->estimate(data.readings, estimator_settings(point, data, E))
-//     MADE_E(p, k) = made(data.truth, *r.trajectory, T, ΔT)               (metric.hpp, Eq. 64)
-// A seed on which E does not converge (r.converged false), or whose MADE cannot be computed
-// (ctopt::DomainError, e.g. a non-finite estimate), counts as failed for E at that point: it has no
-// MADE, it is excluded from the mean and standard deviation, and the run goes on with the other
-// seeds and estimators. Any other exception (a configuration the estimator rejects, a bug) stops
-// the experiment and is rethrown by run_experiment.
-//
-// The runs (point, seed) execute in parallel on config.threads std::threads; each run's work is
-// independent and its results are stored by (point, seed) index, so the results are identical for
-// any thread count (only the wall-clock solve times differ). The solver of each estimate runs
-// single-threaded.
-//
-// Units: ExperimentConfig keeps the units of the command line (ctopt attitude) except that the
-// durations are in seconds here (the command line and the JSON file use hours): periods, spacings
-// and windows in s, angles in deg, the bias in deg/h.
+/// \file
+/// ctopt/spacecraft/experiment.hpp — one experiment of Section V: a simulator configuration and an
+/// estimator configuration, run over an ensemble of seeds, scored with MADE(ΔT) (Eq. 64), either
+/// once or at every value of one open parameter (a sweep, ctopt/spacecraft/sweep.hpp).
+///
+///     ExperimentConfig config = preset_config("default");     // ctopt/spacecraft/presets.hpp
+///     config.seeds = 5;
+///     config.threads = 4;
+///     const ExperimentResults r = run_experiment(config);
+///     std::cout << format_results_table(r);                   // ctopt/spacecraft/results.hpp
+///
+/// Points. Without a sweep an experiment has one point, the configuration itself; with one, a point
+/// per sweep value v (in the order of the values, which increase). point_config(config, p) is the
+/// plain configuration of point p: v applied to the swept setting, then the derived settings
+/// resolved in this order:
+///
+///     T  = readings_per_sensor × sensor_period         if readings_per_sensor is set (Fig. 7, 11)
+///     T  = min(T, test_max_duration)                   if set (tests only)
+///     ΔT = made_window_fraction × T                    if made_window_fraction is set (T/8, T)
+///     ΔT = min(max(ΔT, sensor period), T / 2)          if test_max_duration is set
+///
+/// Seeds. The experiment's seeds are first_seed + i, i = 0 … seeds − 1; a shard K/N runs only those
+/// with i ≡ K (mod N) (shard_seeds), so that N machines together run the ensemble once
+/// (ctopt/spacecraft/merge.hpp joins their results). Every point uses the same seed numbers, and
+/// because every simulated quantity has its own random stream (simulation.hpp), a value that does
+/// not change the simulation (knot spacing, prior error for the readings) leaves the data of a seed
+/// unchanged: the points of a sweep differ only in what the value changes.
+///
+/// Runs. For every point p and every seed k of the shard, a run simulates the data once,
+///
+///     data = simulate(simulation_config(point_config(config, p)), k)      (simulation.hpp)
+///
+/// and for every estimator E of config.estimators
+///
+///     r = factory(E)->estimate(data.readings, estimator_settings(point, data, E))
+///     MADE_E(p, k) = made(data.truth, *r.trajectory, T, ΔT)               (metric.hpp, Eq. 64)
+///
+/// A seed on which E does not converge (r.converged false), or whose MADE cannot be computed
+/// (ctopt::DomainError, e.g. a non-finite estimate), counts as failed for E at that point: it has no
+/// MADE, it is excluded from the mean and standard deviation, and the run goes on with the other
+/// seeds and estimators. Any other exception (a configuration the estimator rejects, a bug) stops
+/// the experiment and is rethrown by run_experiment.
+///
+/// The runs (point, seed) execute in parallel on config.threads std::threads; each run's work is
+/// independent and its results are stored by (point, seed) index, so the results are identical for
+/// any thread count (only the wall-clock solve times differ). The solver of each estimate runs
+/// single-threaded.
+///
+/// Units: ExperimentConfig keeps the units of the command line (ctopt attitude) except that the
+/// durations are in seconds here (the command line and the JSON file use hours): periods, spacings
+/// and windows in s, angles in deg, the bias in deg/h.
 #pragma once
 
 #include <cstddef>
@@ -63,10 +69,11 @@
 
 namespace ctopt::spacecraft {
 
-/// Part K of N of an experiment's seeds (--shard K/N): first_seed + i for i ≡ index (mod count).
+/// Part K of N of an experiment's seeds (`--shard` K/N): first_seed + i for i ≡ index (mod count).
 struct Shard {
   int index = 0;  ///< K, 0 … count − 1
   int count = 1;  ///< N >= 1
+  /// Same index and count.
   friend bool operator==(const Shard&, const Shard&) = default;
 };
 
@@ -79,7 +86,7 @@ struct ExperimentConfig {
   double sensor_period = 1.0;           ///< s, all sensors (--sensor-period)
   double duration = 720.0;              ///< T, s (0.2 h) (--duration, in hours)
   /// Estimator names for make_estimator ("spl2" … "spl16", "splVan", "MEKF"), in output order
-  /// (--estimators).
+  /// (`--estimators`).
   std::vector<std::string> estimators{"spl2", "spl4", "spl6", "splVan", "MEKF"};
   /// Knot spacing, s; 0 = the default of Section IV.E per estimator (default_knot_spacing).
   double knot_spacing = 0.0;
@@ -89,7 +96,7 @@ struct ExperimentConfig {
   double initial_bias_deg_per_h = 0.0;  ///< simulated initial gyro bias on each axis (--initial-bias)
   double made_window = 100.0;           ///< ΔT of MADE(ΔT), s (--made-window)
   double accel_penalty = 1e4;           ///< λ of the rough initialization fit (--accel-penalty)
-  /// σ of the estimators' gyro-bias prior P_b = σ² 1, deg/h (--prior-bias-sigma; the paper: 0.2).
+  /// σ of the estimators' gyro-bias prior P_b = σ² 1, deg/h (`--prior-bias-sigma`; the paper: 0.2).
   double prior_bias_sigma_deg_per_h = 0.2;
   /// Where the batch estimators start (Fig. 14: the prior mean, constant).
   InitialGuess initial_guess = InitialGuess::kSectionIVE;
@@ -110,9 +117,9 @@ struct ExperimentConfig {
   /// Fig. 12, 15: 1).
   std::optional<double> made_window_fraction;
   /// For tests only: caps T of every run at this many seconds and ΔT at T / 2
-  /// (--test-max-duration, in hours).
+  /// (`--test-max-duration`, in hours).
   std::optional<double> test_max_duration;
-  /// Run only this part of the seeds (--shard K/N); nullopt = every seed.
+  /// Run only this part of the seeds (`--shard` K/N); nullopt = every seed.
   std::optional<Shard> shard;
 };
 
@@ -132,7 +139,7 @@ std::optional<double> point_value(const ExperimentConfig& config, std::size_t po
 /// those with i ≡ K (mod N) for a shard K/N.
 std::vector<std::uint64_t> shard_seeds(const ExperimentConfig& config);
 
-/// Parses "K/N" (decimal integers, 0 <= K < N). Throws ctopt::InvalidArgument naming --shard, the
+/// Parses "K/N" (decimal integers, 0 <= K < N). Throws ctopt::InvalidArgument naming `--shard`, the
 /// text and the expected form. (Whether N fits the number of seeds is checked by
 /// validate_experiment.)
 Shard parse_shard(std::string_view text);
@@ -156,7 +163,7 @@ double default_knot_spacing(std::string_view estimator, double sensor_period);
 double effective_knot_spacing(const ExperimentConfig& config, std::string_view estimator);
 
 /// Parses a comma-separated sensor list of "gyro", "sun", "tam" (any order, each at most once,
-/// not empty). Throws ctopt::InvalidArgument naming --sensors, the list, the offending item and the
+/// not empty). Throws ctopt::InvalidArgument naming `--sensors`, the list, the offending item and the
 /// valid names. (No-bearing-sensor sets are accepted here; validate_experiment rejects them.)
 SensorSet parse_sensor_list(std::string_view list);
 
@@ -164,15 +171,15 @@ SensorSet parse_sensor_list(std::string_view list);
 std::string format_sensor_list(const SensorSet& sensors);
 
 /// Splits a comma-separated estimator list into names (not empty, no empty item, no name twice).
-/// Throws ctopt::InvalidArgument naming --estimators and the list; the names themselves are
+/// Throws ctopt::InvalidArgument naming `--estimators` and the list; the names themselves are
 /// checked by validate_experiment.
 std::vector<std::string> parse_estimator_list(std::string_view list);
 
 /// Checks every setting before any work. Throws ctopt::InvalidArgument whose message starts with
 /// the command-line flag of the offending setting, then its value and the valid range, for:
 /// an unknown preset name; seeds < 1 or a last seed beyond kMaxSeed; threads < 1; a shard with
-/// K or N out of range or more shards than seeds (--shard); a test_max_duration that is not finite
-/// and > 0 (--test-max-duration); readings_per_sensor < 1; a made_window_fraction outside ]0, 1];
+/// K or N out of range or more shards than seeds (`--shard`); a test_max_duration that is not finite
+/// and > 0 (`--test-max-duration`); readings_per_sensor < 1; a made_window_fraction outside ]0, 1];
 /// a sweep without values or with values that are not finite and strictly increasing; no
 /// estimators. Then at every point (point_config; with a sweep the message starts with
 /// "sweep value <name> = <v>: "): a duration, sensor period, MADE window or noise factor that is
@@ -184,7 +191,7 @@ std::vector<std::string> parse_estimator_list(std::string_view list);
 /// the sensor times) is among them; a name twice, an order outside 2 … 16 ("splO"), a name the factory rejects (the
 /// factory is called once per estimator name) or an estimator whose Estimator::check_configuration
 /// rejects the sensors or the effective knot spacing (splVan without the gyro, or with a knot
-/// spacing other than the sensor period; the message then starts with "--estimators 'NAME'" and
+/// spacing other than the sensor period; the message then starts with "`--estimators` 'NAME'" and
 /// continues with the estimator's own). The knot spacing is not checked for the "MEKF", which has
 /// no knots.
 void validate_experiment(const ExperimentConfig& config,
@@ -233,14 +240,14 @@ struct SeedOutcome {
   std::optional<double> value;        ///< the sweep value of the point; nullopt without a sweep
   std::size_t index = 0;              ///< position in the whole ensemble, 0 … seeds − 1
   std::uint64_t seed = 0;             ///< first_seed + index
-  std::vector<SeedEstimate> estimates;
+  std::vector<SeedEstimate> estimates;  ///< one per estimator, in config order
 };
 
 /// Progress of a running experiment, counted in runs: (point, seed) pairs, i.e. the seeds of the
 /// shard without a sweep and points × seeds with one.
 struct ExperimentProgress {
-  int runs_done = 0;
-  int runs_total = 0;
+  int runs_done = 0;             ///< runs finished
+  int runs_total = 0;            ///< runs in the shard
   double elapsed_seconds = 0.0;  ///< wall time since the experiment started
   /// elapsed × (total − done) / done, the remaining wall time at the average rate so far
   /// (nullopt before the first run has finished).
@@ -268,7 +275,7 @@ struct RunHooks {
 /// One estimator's results over the seeds at one point; the per-seed vectors are in seed order.
 struct EstimatorResults {
   std::optional<double> value;               ///< the sweep value of the point; nullopt without a sweep
-  std::string estimator;
+  std::string estimator;                        ///< estimator name, e.g. "spl6", "splVan", "MEKF"
   double knot_spacing = 0.0;                 ///< effective knot spacing, s
   std::vector<std::optional<double>> made_deg;  ///< MADE per seed, deg; nullopt for failed seeds
   std::vector<std::string> failures;         ///< per seed: why it failed, "" if it did not
@@ -291,7 +298,7 @@ struct EstimatorResults {
 
 /// The first run's data and estimates (RunHooks::keep_first_seed).
 struct FirstSeedRecord {
-  SimulatedData data;
+  SimulatedData data;  ///< the simulated truth and readings of the first seed
   /// Per estimator (config order): the estimate, null if it failed on this seed.
   std::vector<std::shared_ptr<const AttitudeTrajectory>> trajectories;
 };

@@ -1,18 +1,21 @@
-// ctopt/spacecraft/initialization.hpp — the attitude sequences that initialize the spline
-// estimators (Section IV.E), before the rough fit of Section III.G.
-//
-//   1. both bearing sensors used:  Davenport's q-method at every time with a sun and a TAM reading
-//                                  (weights 1/σ² of each direction: σ_s, and σ_B/|B_I| for the TAM);
-//   2. otherwise, gyro used:       integrate the gyro from the prior mean (integrate_gyro), in
-//                                  sub-batches of about 10 min, each followed by a full estimate over
-//                                  the data so far (done by the estimator, ctopt/spacecraft/spline_estimator.hpp);
-//   3. otherwise:                  the prior mean at every bearing-reading time.
-//
-// Gyro integration: between consecutive readings at t_k and t_{k+1} the body rate is taken as the
-// mean ω̄ = ½(ϖ_k + ϖ_{k+1}) − b, constant over the step, so that (q̇ = −½ (V ω) q, Eq. 36)
-//     q(t_{k+1}) = exp(−½ ω̄ (t_{k+1} − t_k)) q(t_k)     (S3 exp, half-angle convention),
-// exact for a constant rate. The bias b is the prior mean for the first sub-batch and the estimate
-// at the start of later ones.
+/// \file
+/// ctopt/spacecraft/initialization.hpp — the attitude sequences that initialize the spline
+/// estimators (Section IV.E), before the rough fit of Section III.G.
+///
+///   1. both bearing sensors used:  Davenport's q-method at every time with a sun and a TAM reading
+///                                  (weights 1/σ² of each direction: σ_s, and σ_B/|B_I| for the TAM);
+///   2. otherwise, gyro used:       integrate the gyro from the prior mean (integrate_gyro), in
+///                                  sub-batches of about 10 min, each followed by a full estimate over
+///                                  the data so far (done by the estimator, ctopt/spacecraft/spline_estimator.hpp);
+///   3. otherwise:                  the prior mean at every bearing-reading time.
+///
+/// Gyro integration: between consecutive readings at t_k and t_{k+1} the body rate is taken as the
+/// mean ω̄ = ½(ϖ_k + ϖ_{k+1}) − b, constant over the step, so that (q̇ = −½ (V ω) q, Eq. 36)
+///
+///     q(t_{k+1}) = exp(−½ ω̄ (t_{k+1} − t_k)) q(t_k)     (S3 exp, half-angle convention),
+///
+/// exact for a constant rate. The bias b is the prior mean for the first sub-batch and the estimate
+/// at the start of later ones.
 #pragma once
 
 #include <vector>
@@ -36,8 +39,8 @@ const char* to_string(InitializationStrategy strategy);
 
 /// A time-stamped attitude sequence (sorted times).
 struct AttitudeSequence {
-  std::vector<double> times;
-  std::vector<S3> attitudes;
+  std::vector<double> times;  ///< t_k, s, ascending
+  std::vector<S3> attitudes;  ///< q_BI(t_k)
 };
 
 /// Strategy 1: the q-method attitude at every time in [0, t_end] with both a sun and a TAM reading

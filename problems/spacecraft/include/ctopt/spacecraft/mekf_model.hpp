@@ -1,49 +1,67 @@
-// ctopt/spacecraft/mekf_model.hpp — the error-state models of the MEKF (ctopt/spacecraft/mekf.hpp):
-// the attitude chart, the measurement Jacobian, and one propagation step of the gyro form and of
-// the dynamics form with its transition matrix Φ and process covariance Q.
-//
-// Chart. The filter keeps a reference attitude q̂ = q̂_BI and a 6-dimensional error state x whose
-// first three components δθ are the rotation vector of the attitude error in the left chart,
-//     q_BI = Exp(δθ) q̂,     Exp(δθ) = S3::exp(δθ / 2)
-// (the rotation by the angle |δθ| about δθ; S3::exp(φ) rotates by 2|φ|, Eq. 33), so that
-// C(q) = C(Exp(δθ)) C(q̂) ≈ (1 + δθ^×) C(q̂): δθ is a small rotation of the body axes, in body
-// coordinates. The last three components are additive:
-//     gyro form      x = [δθ; Δb],  b = b̂ + Δb     (gyro bias, rad/s)
-//     dynamics form  x = [δθ; δω],  ω = ω̂ + δω     (body angular velocity ω_b, rad/s)
-//
-// Measurement (Eq. 43): a bearing y = C(q) r + n (sun: unit vector; TAM: field in nT) has
-//     y ≈ C(q̂) r + H_θ δθ,   H_θ = −[C(q̂) r]^×,   H = [H_θ, 0]  (3 × 6)
-// (the opposite sign of Crassidis & Markley's H = [A(q̂) r ×], whose error quaternion multiplies
-// with the reversed product and whose A(δq) ≈ 1 − [δα×]; here δθ = −δα).
-//
-// Kinematics (Eq. 36): q̇ = −½ (V ω) q, i.e. Ċ = −ω^× C, so the error obeys
-//     δθ̇ = −ω̂^× δθ − δω          (δω = ω − ω̂).
-// Gyro form: ω = ϖ − b − n_v, ω̂ = ϖ − b̂, so δω = −Δb − n_v and, with Δḃ = n_u,
-//     δθ̇ = −ω̂^× δθ + Δb + n_v,   F = [[−ω̂^×, 1], [0, 0]],   G = 1,
-//     E[n_v n_vᵀ] = σ_v² δ(t) 1,   E[n_u n_uᵀ] = σ_u² δ(t) 1.
-// With ω̂ held constant over a step of length Δt (the standard discrete MEKF, Crassidis & Markley,
-// "Optimal Estimation of Dynamic Systems", Table 7.1) the mean and Φ are exact:
-//     q̂' = Exp(−ω̂ Δt) q̂,   Φ = [[C(Exp(−ω̂ Δt)), Γ], [0, 1]],   Γ = ∫₀^Δt exp(−s ω̂^×) ds
-//        = Δt 1 − (1 − cos θ)/|ω̂|² ω̂^× + (Δt − sin θ/|ω̂|)/|ω̂|² ω̂^×ω̂^×,   θ = |ω̂| Δt,
-// (series in θ below 1e-3), and Q is the standard one (exact for ω̂ = 0, the rotation of the noise
-// within one step neglected as in Table 7.1):
-//     Q = [[(σ_v² Δt + σ_u² Δt³/3) 1, (σ_u² Δt²/2) 1], [(σ_u² Δt²/2) 1, σ_u² Δt 1]].
-// The off-diagonal block is +σ_u² Δt²/2 here (Crassidis & Markley's −σ_u² Δt²/2 with their chart:
-// the sign follows that of Φ's bias block).
-//
-// Dynamics form (Euler's equation, Eq. 52): I ω̇ + ω × I ω = u(t) + w, E[w wᵀ] = Q_d δ(t),
-//     F(ω̂) = [[−ω̂^×, −1], [0, J(ω̂)]],   J(ω) = I⁻¹ ((I ω)^× − ω^× I),   G = [0; I⁻¹].
-// The mean (q̂, ω̂) is integrated with the classical RK4 on the joint ODE with w = 0 and the known
-// torque u at the stage times (q̂ renormalized after each substep), in n = ⌈Δt / 0.1 s⌉ equal
-// substeps (10 at the default sensor period of 1 s). Over each substep of length h, F is taken at
-// the mean of the substep's start and end rates (second order), Φ_h is the Taylor series of
-// exp(F h) to the fourth power (|F h| ≈ 1e-3 here, so the truncation is ~1e-14) and Q_h the
-// Taylor series of ∫₀^h e^{Fs} M e^{Fᵀs} ds to third order, M = G Q_d Gᵀ:
-//     Q_h = M h + (F M + M Fᵀ) h²/2 + (F² M + 2 F M Fᵀ + M F²ᵀ) h³/6
-// (exact in its leading terms: Q_θθ = N h³/3, Q_θω = −N h²/2, Q_ωω = N h with N = I⁻¹ Q_d I⁻ᵀ).
-// The step's Φ and Q are the products and sums over the substeps (P' = Φ P Φᵀ + Q).
-//
-// Everything is fixed-size Eigen; nothing here allocates.
+/// \file
+/// ctopt/spacecraft/mekf_model.hpp — the error-state models of the MEKF (ctopt/spacecraft/mekf.hpp):
+/// the attitude chart, the measurement Jacobian, and one propagation step of the gyro form and of
+/// the dynamics form with its transition matrix Φ and process covariance Q.
+///
+/// Chart. The filter keeps a reference attitude q̂ = q̂_BI and a 6-dimensional error state x whose
+/// first three components δθ are the rotation vector of the attitude error in the left chart,
+///
+///     q_BI = Exp(δθ) q̂,     Exp(δθ) = S3::exp(δθ / 2)
+///
+/// (the rotation by the angle |δθ| about δθ; S3::exp(φ) rotates by 2|φ|, Eq. 33), so that
+/// C(q) = C(Exp(δθ)) C(q̂) ≈ (1 + δθ^×) C(q̂): δθ is a small rotation of the body axes, in body
+/// coordinates. The last three components are additive:
+///
+///     gyro form      x = [δθ; Δb],  b = b̂ + Δb     (gyro bias, rad/s)
+///     dynamics form  x = [δθ; δω],  ω = ω̂ + δω     (body angular velocity ω_b, rad/s)
+///
+/// Measurement (Eq. 43): a bearing y = C(q) r + n (sun: unit vector; TAM: field in nT) has
+///
+///     y ≈ C(q̂) r + H_θ δθ,   H_θ = −[C(q̂) r]^×,   H = [H_θ, 0]  (3 × 6)
+///
+/// (the opposite sign of Crassidis & Markley's H = [A(q̂) r ×], whose error quaternion multiplies
+/// with the reversed product and whose A(δq) ≈ 1 − [δα×]; here δθ = −δα).
+///
+/// Kinematics (Eq. 36): q̇ = −½ (V ω) q, i.e. Ċ = −ω^× C, so the error obeys
+///
+///     δθ̇ = −ω̂^× δθ − δω          (δω = ω − ω̂).
+///
+/// Gyro form: ω = ϖ − b − n_v, ω̂ = ϖ − b̂, so δω = −Δb − n_v and, with Δḃ = n_u,
+///
+///     δθ̇ = −ω̂^× δθ + Δb + n_v,   F = [[−ω̂^×, 1], [0, 0]],   G = 1,
+///     E[n_v n_vᵀ] = σ_v² δ(t) 1,   E[n_u n_uᵀ] = σ_u² δ(t) 1.
+///
+/// With ω̂ held constant over a step of length Δt (the standard discrete MEKF, Crassidis & Markley,
+/// "Optimal Estimation of Dynamic Systems", Table 7.1) the mean and Φ are exact:
+///
+///     q̂' = Exp(−ω̂ Δt) q̂,   Φ = [[C(Exp(−ω̂ Δt)), Γ], [0, 1]],   Γ = ∫₀^Δt exp(−s ω̂^×) ds
+///        = Δt 1 − (1 − cos θ)/|ω̂|² ω̂^× + (Δt − sin θ/|ω̂|)/|ω̂|² ω̂^×ω̂^×,   θ = |ω̂| Δt,
+///
+/// (series in θ below 1e-3), and Q is the standard one (exact for ω̂ = 0, the rotation of the noise
+/// within one step neglected as in Table 7.1):
+///
+///     Q = [[(σ_v² Δt + σ_u² Δt³/3) 1, (σ_u² Δt²/2) 1], [(σ_u² Δt²/2) 1, σ_u² Δt 1]].
+///
+/// The off-diagonal block is +σ_u² Δt²/2 here (Crassidis & Markley's −σ_u² Δt²/2 with their chart:
+/// the sign follows that of Φ's bias block).
+///
+/// Dynamics form (Euler's equation, Eq. 52): I ω̇ + ω × I ω = u(t) + w, E[w wᵀ] = Q_d δ(t),
+///
+///     F(ω̂) = [[−ω̂^×, −1], [0, J(ω̂)]],   J(ω) = I⁻¹ ((I ω)^× − ω^× I),   G = [0; I⁻¹].
+///
+/// The mean (q̂, ω̂) is integrated with the classical RK4 on the joint ODE with w = 0 and the known
+/// torque u at the stage times (q̂ renormalized after each substep), in n = ⌈Δt / 0.1 s⌉ equal
+/// substeps (10 at the default sensor period of 1 s). Over each substep of length h, F is taken at
+/// the mean of the substep's start and end rates (second order), Φ_h is the Taylor series of
+/// exp(F h) to the fourth power (|F h| ≈ 1e-3 here, so the truncation is ~1e-14) and Q_h the
+/// Taylor series of ∫₀^h e^{Fs} M e^{Fᵀs} ds to third order, M = G Q_d Gᵀ:
+///
+///     Q_h = M h + (F M + M Fᵀ) h²/2 + (F² M + 2 F M Fᵀ + M F²ᵀ) h³/6
+///
+/// (exact in its leading terms: Q_θθ = N h³/3, Q_θω = −N h²/2, Q_ωω = N h with N = I⁻¹ Q_d I⁻ᵀ).
+/// The step's Φ and Q are the products and sums over the substeps (P' = Φ P Φᵀ + Q).
+///
+/// Everything is fixed-size Eigen; nothing here allocates.
 #pragma once
 
 #include <Eigen/Core>

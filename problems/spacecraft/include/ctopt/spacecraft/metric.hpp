@@ -1,11 +1,12 @@
-// ctopt/spacecraft/metric.hpp — the error metric of Section V: MADE(ΔT), Eq. (64).
-//
-//   MADE(ΔT) = (1/|U|) Σ_{t ∈ U} d_angle(q̂(t), q(t)),
-//
-// d_angle the Riemannian distance of the two rotations in degrees (the rotation angle of
-// q̂ q⁻¹, 2 atan2(|ε|, |η|) for its quaternion, invariant under q → −q), U the ground-truth times
-// (10 Hz) in ]T − ΔT, T]; for a discrete estimator U is restricted to its sample_times() (matched
-// within 1e-6 s).
+/// \file
+/// ctopt/spacecraft/metric.hpp — the error metric of Section V: MADE(ΔT), Eq. (64).
+///
+///     MADE(ΔT) = (1/|U|) Σ_{t ∈ U} d_angle(q̂(t), q(t)),
+///
+/// d_angle the Riemannian distance of the two rotations in degrees (the rotation angle of
+/// q̂ q⁻¹, 2 atan2(|ε|, |η|) for its quaternion, invariant under q → −q), U the ground-truth times
+/// (10 Hz) in ]T − ΔT, T]; for a discrete estimator U is restricted to its sample_times() (matched
+/// within 1e-6 s).
 #pragma once
 
 #include <span>

@@ -1,25 +1,26 @@
-// ctopt/spacecraft/random.hpp — the deterministic random numbers of the spacecraft simulator.
-//
-// The simulator must give bit-identical data for the same seed with any C++ standard library and
-// any number of threads, so it does not use the distributions of <random> (their algorithms are
-// unspecified and differ between libraries). Everything here is written out:
-//
-//  * splitmix64 (Steele, Lea, Flood 2014): the 64-bit finalizer mix64 and the Weyl-sequence
-//    generator built on it. stream_seed(seed, stream) derives one 64-bit seed per named stream, so
-//    every random quantity of a run (RandomStream) has its own independent sequence: adding a
-//    draw to one stream never shifts another.
-//  * xoshiro256** (Blackman, Vigna 2018): the generator of one stream, 256 bits of state filled
-//    from the stream seed by four splitmix64 outputs (never all zero).
-//  * uniform(): a double in [0, 1) from the top 53 bits of one output (exact multiples of 2⁻⁵³).
-//  * normal(): standard normal variates by the Marsaglia polar method (pairs; the second of each
-//    pair is kept for the next call).
-//  * unit_vector(): uniform on the sphere S², Marsaglia's (1972) method from a point of the unit
-//    disk; unit_quaternion(): uniform on S³ (hence Haar-uniform on SO(3)), Marsaglia's method from
-//    two points of the unit disk. Both use only +, ×, ÷ and √ (correctly rounded in IEEE 754).
-//
-// Reproducibility: the integer generators and uniform(), unit_vector(), unit_quaternion() are
-// bit-exact on every IEEE-754 machine; normal() also calls std::log, which comes from the
-// platform's math library (the same library gives the same bits; the simulator's sin/cos likewise).
+/// \file
+/// ctopt/spacecraft/random.hpp — the deterministic random numbers of the spacecraft simulator.
+///
+/// The simulator must give bit-identical data for the same seed with any C++ standard library and
+/// any number of threads, so it does not use the distributions of `<random>` (their algorithms are
+/// unspecified and differ between libraries). Everything here is written out:
+///
+///  * splitmix64 (Steele, Lea, Flood 2014): the 64-bit finalizer mix64 and the Weyl-sequence
+///    generator built on it. stream_seed(seed, stream) derives one 64-bit seed per named stream, so
+///    every random quantity of a run (RandomStream) has its own independent sequence: adding a
+///    draw to one stream never shifts another.
+///  * xoshiro256** (Blackman, Vigna 2018): the generator of one stream, 256 bits of state filled
+///    from the stream seed by four splitmix64 outputs (never all zero).
+///  * uniform(): a double in [0, 1) from the top 53 bits of one output (exact multiples of 2⁻⁵³).
+///  * normal(): standard normal variates by the Marsaglia polar method (pairs; the second of each
+///    pair is kept for the next call).
+///  * unit_vector(): uniform on the sphere S², Marsaglia's (1972) method from a point of the unit
+///    disk; unit_quaternion(): uniform on S³ (hence Haar-uniform on SO(3)), Marsaglia's method from
+///    two points of the unit disk. Both use only +, ×, ÷ and √ (correctly rounded in IEEE 754).
+///
+/// Reproducibility: the integer generators and uniform(), unit_vector(), unit_quaternion() are
+/// bit-exact on every IEEE-754 machine; normal() also calls std::log, which comes from the
+/// platform's math library (the same library gives the same bits; the simulator's sin/cos likewise).
 #pragma once
 
 #include <cmath>

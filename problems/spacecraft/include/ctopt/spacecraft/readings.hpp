@@ -1,19 +1,22 @@
-// ctopt/spacecraft/readings.hpp — time-stamped sensor readings and their noise model.
-//
-// Plain data, produced by the simulator (ctopt/spacecraft/simulation.hpp) or read from elsewhere,
-// consumed by the estimators (ctopt/spacecraft/estimator.hpp); nothing here knows either side.
-// Times in seconds from the start of the observation interval [0, T]; rates in rad/s; the sun
-// direction is a (noisy) unit vector; the magnetic field is in nT. The sensor frames coincide with
-// the body frame (C_SB = 1 in Eq. 43).
-//
-// Measurement models (Eq. 43, 46):
-//   gyro:  ϖ = ω_b(t) + b(t) + n,   n ~ N(0, σ_g² 1),   ḃ = w_b,  w_b ~ GP(0, δ σ_u² 1)
-//   sun:   y = C(q_BI(t)) s_I(t) + n,   n ~ N(0, σ_s² 1)    (not renormalized)
-//   TAM:   y = C(q_BI(t)) B_I(t) + n,   n ~ N(0, σ_B² 1)    (nT)
-// The noise factor F multiplies every sensor σ and the bias random-walk σ_u (Section IV.C); the
-// values for F = 1 are those of Crassidis & Markley 2003 with the misprint of the paper's Q_b
-// corrected (../shared/NOTES.md): σ_g = √10·1e-7 rad/s per reading at 1 Hz, σ_u = √10·1e-10 rad/s^{3/2},
-// σ_s = 5 mrad, σ_B = 50 nT. A longer sensor period subsamples the same sensors: σ per reading stays.
+/// \file
+/// ctopt/spacecraft/readings.hpp — time-stamped sensor readings and their noise model.
+///
+/// Plain data, produced by the simulator (ctopt/spacecraft/simulation.hpp) or read from elsewhere,
+/// consumed by the estimators (ctopt/spacecraft/estimator.hpp); nothing here knows either side.
+/// Times in seconds from the start of the observation interval [0, T]; rates in rad/s; the sun
+/// direction is a (noisy) unit vector; the magnetic field is in nT. The sensor frames coincide with
+/// the body frame (C_SB = 1 in Eq. 43).
+///
+/// Measurement models (Eq. 43, 46):
+///
+///     gyro:  ϖ = ω_b(t) + b(t) + n,   n ~ N(0, σ_g² 1),   ḃ = w_b,  w_b ~ GP(0, δ σ_u² 1)
+///     sun:   y = C(q_BI(t)) s_I(t) + n,   n ~ N(0, σ_s² 1)    (not renormalized)
+///     TAM:   y = C(q_BI(t)) B_I(t) + n,   n ~ N(0, σ_B² 1)    (nT)
+///
+/// The noise factor F multiplies every sensor σ and the bias random-walk σ_u (Section IV.C); the
+/// values for F = 1 are those of Crassidis & Markley 2003 with the misprint of the paper's Q_b
+/// corrected (../shared/NOTES.md): σ_g = √10·1e-7 rad/s per reading at 1 Hz, σ_u = √10·1e-10 rad/s^{3/2},
+/// σ_s = 5 mrad, σ_B = 50 nT. A longer sensor period subsamples the same sensors: σ per reading stays.
 #pragma once
 
 #include <vector>
@@ -24,9 +27,9 @@ namespace ctopt::spacecraft {
 
 /// Which sensors an estimator uses.
 struct SensorSet {
-  bool gyro = false;
-  bool sun = false;
-  bool tam = false;
+  bool gyro = false;  ///< the gyroscope
+  bool sun = false;   ///< the sun sensor
+  bool tam = false;   ///< the three-axis magnetometer (TAM)
   /// Number of bearing sensors used (sun, TAM).
   int num_bearing() const { return int(sun) + int(tam); }
 };
@@ -44,25 +47,25 @@ struct SensorNoise {
 
 /// One gyroscope reading ϖ at time t (rad/s, body frame).
 struct GyroReading {
-  double t = 0.0;
-  Eigen::Vector3d rate = Eigen::Vector3d::Zero();
+  double t = 0.0;                                  ///< time, s
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();  ///< measured rate ϖ, rad/s, body frame
 };
 
 /// One bearing-sensor reading: the measured vector in the body frame and the known reference
 /// vector b_I (Eq. 43) in the inertial frame at the same time.
 struct BearingReading {
-  double t = 0.0;
-  Eigen::Vector3d measured = Eigen::Vector3d::Zero();
-  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+  double t = 0.0;                                       ///< time, s
+  Eigen::Vector3d measured = Eigen::Vector3d::Zero();   ///< measured y, body frame (sun: direction; TAM: nT)
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  ///< b_I, inertial frame (sun: s_I; TAM: B_I, nT)
 };
 
 /// Everything a sensor suite delivered over [0, duration]; readings are sorted by time.
 struct SensorReadings {
   double duration = 0.0;        ///< T, seconds
   double sensor_period = 1.0;   ///< seconds between readings (all sensors)
-  std::vector<GyroReading> gyro;
-  std::vector<BearingReading> sun;
-  std::vector<BearingReading> tam;
+  std::vector<GyroReading> gyro;    ///< gyroscope readings, in time order
+  std::vector<BearingReading> sun;  ///< sun-sensor readings, in time order
+  std::vector<BearingReading> tam;  ///< magnetometer readings, in time order
 };
 
 }  // namespace ctopt::spacecraft

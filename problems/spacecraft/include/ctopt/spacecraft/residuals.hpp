@@ -1,23 +1,24 @@
-// ctopt/spacecraft/residuals.hpp — the error terms of the spacecraft problems (Section IV) as
-// expressions (lib/expr), written next to the equations they implement.
-//
-// q is the attitude spline q_BI(t) (an S3 spline whose control vertices are design variables), b the
-// gyro-bias spline (R³, same order and knots). Every function returns an expression; the problem
-// builders (ctopt/spacecraft/spline_problem.hpp) turn them into weighted residual blocks:
-//
-//   J_y = ½ Σ e_yᵀ R⁻¹ e_y,  e_y = y − C(q(t_m)) b_I                         bearing_error   (Eq. 44, 45)
-//   J_ω = ½ Σ e_ωᵀ R_gω⁻¹ e_ω, e_ω = ϖ_g − ω_b(t_g) − b(t_g)                  gyro_error      (Eq. 47, 48)
-//   splVan, instead of J_ω: one step error per pair of consecutive gyro readings,
-//       e_k = ½(ϖ_k + ϖ_{k+1}) − b(t_{k+½}) − ω_{k+½},
-//       ω_{k+½} = −(2/h) log(q(t_{k+1}) q(t_k)⁻¹), h = t_{k+1} − t_k,           vandersteen_step_error
-//     weighted by σ_g² 1 (see vandersteen_step_error; step_angular_velocity_body is ω_{k+½})
-//   J_b = ½ ∫ e_bᵀ Q_b⁻¹ e_b dt, e_b = ḃ(t)                                   bias_rate_error (Eq. 49, 50)
-//   J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt, e_d = I ω̇ + ω × I ω − u(t)                   dynamics_error  (Eq. 54, 55)
-//   priors at t = 0: e_A = rotation vector of q(0) μ_A⁻¹ (= 2 log(q(0) μ_A⁻¹) for S3's half-angle
-//   exp), e_b0 = b(0) − μ_b                                      attitude_prior_error, bias_prior_error
-//
-// A new sensor is one more function of the same kind; e.g. a star tracker measuring q_SI = q_SB q(t)
-// would contribute e = 2 log(q_meas (q_SB q(t))⁻¹) (docs/SPACECRAFT.md works this example through).
+/// \file
+/// ctopt/spacecraft/residuals.hpp — the error terms of the spacecraft problems (Section IV) as
+/// expressions (lib/expr), written next to the equations they implement.
+///
+/// q is the attitude spline q_BI(t) (an S3 spline whose control vertices are design variables), b the
+/// gyro-bias spline (R³, same order and knots). Every function returns an expression; the problem
+/// builders (ctopt/spacecraft/spline_problem.hpp) turn them into weighted residual blocks:
+///
+///     J_y = ½ Σ e_yᵀ R⁻¹ e_y,  e_y = y − C(q(t_m)) b_I                         bearing_error   (Eq. 44, 45)
+///     J_ω = ½ Σ e_ωᵀ R_gω⁻¹ e_ω, e_ω = ϖ_g − ω_b(t_g) − b(t_g)                  gyro_error      (Eq. 47, 48)
+///     splVan, instead of J_ω: one step error per pair of consecutive gyro readings,
+///         e_k = ½(ϖ_k + ϖ_{k+1}) − b(t_{k+½}) − ω_{k+½},
+///         ω_{k+½} = −(2/h) log(q(t_{k+1}) q(t_k)⁻¹), h = t_{k+1} − t_k,           vandersteen_step_error
+///       weighted by σ_g² 1 (see vandersteen_step_error; step_angular_velocity_body is ω_{k+½})
+///     J_b = ½ ∫ e_bᵀ Q_b⁻¹ e_b dt, e_b = ḃ(t)                                   bias_rate_error (Eq. 49, 50)
+///     J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt, e_d = I ω̇ + ω × I ω − u(t)                   dynamics_error  (Eq. 54, 55)
+///     priors at t = 0: e_A = rotation vector of q(0) μ_A⁻¹ (= 2 log(q(0) μ_A⁻¹) for S3's half-angle
+///     exp), e_b0 = b(0) − μ_b                                      attitude_prior_error, bias_prior_error
+///
+/// A new sensor is one more function of the same kind; e.g. a star tracker measuring q_SI = q_SB q(t)
+/// would contribute e = 2 log(q_meas (q_SB q(t))⁻¹) (docs/SPACECRAFT.md works this example through).
 #pragma once
 
 #include <string>

@@ -1,16 +1,17 @@
-// ctopt/spacecraft/sampled_trajectory.hpp — a discrete attitude trajectory: estimates at a finite
-// set of times only (the output of a filter such as the MEKF, ctopt/spacecraft/mekf.hpp).
-//
-//   SampledTrajectory x({0.0, 1.0, 2.0}, {q0, q1, q2});
-//   x.attitude(1.0);        // q1 (any t within 1e-9 s of a sample time)
-//   x.attitude(0.5);        // throws ctopt::InvalidArgument: 0.5 s is not a sample time
-//   x.sample_times();       // {0, 1, 2}: MADE (metric.hpp) uses only these times
-//
-// A filter's estimate is defined at its measurement times and nowhere in between (an
-// interpolation would be a different estimator), so attitude(t) answers only at one of
-// sample_times() within kTimeTolerance = 1e-9 s, as AttitudeTrajectory specifies for discrete
-// trajectories; the metric (made, Eq. 64) and the CSV dump then evaluate it only at the truth times
-// that are sample times. t_begin() and t_end() are the first and last sample time.
+/// \file
+/// ctopt/spacecraft/sampled_trajectory.hpp — a discrete attitude trajectory: estimates at a finite
+/// set of times only (the output of a filter such as the MEKF, ctopt/spacecraft/mekf.hpp).
+///
+///     SampledTrajectory x({0.0, 1.0, 2.0}, {q0, q1, q2});
+///     x.attitude(1.0);        // q1 (any t within 1e-9 s of a sample time)
+///     x.attitude(0.5);        // throws ctopt::InvalidArgument: 0.5 s is not a sample time
+///     x.sample_times();       // {0, 1, 2}: MADE (metric.hpp) uses only these times
+///
+/// A filter's estimate is defined at its measurement times and nowhere in between (an
+/// interpolation would be a different estimator), so attitude(t) answers only at one of
+/// sample_times() within kTimeTolerance = 1e-9 s, as AttitudeTrajectory specifies for discrete
+/// trajectories; the metric (made, Eq. 64) and the CSV dump then evaluate it only at the truth times
+/// that are sample times. t_begin() and t_end() are the first and last sample time.
 #pragma once
 
 #include <vector>

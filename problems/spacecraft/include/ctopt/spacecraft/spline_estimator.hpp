@@ -1,33 +1,34 @@
-// ctopt/spacecraft/spline_estimator.hpp — the spline estimators "splO" of Section IV.D: the
-// gyro-based (Section IV.A) or dynamics-based (Section IV.B) batch estimate with an S3 attitude
-// spline of order O, as an Estimator (ctopt/spacecraft/estimator.hpp).
-//
-// estimate() runs the pipeline of Section IV.E:
-//   1. the initial attitude sequence (ctopt/spacecraft/initialization.hpp): the q-method with both
-//      bearing sensors; with the gyro and one bearing sensor, gyro integration from the prior mean
-//      in n = max(1, round(T / settings.init_subbatch)) equal sub-batches [t_k, t_{k+1}], where
-//      after each sub-batch but the last the full problem over [0, t_{k+1}] (all sensors) is solved
-//      from the sequence so far, the sequence is replaced by that estimate at its times, and the
-//      next sub-batch is integrated from its final attitude with its final bias; otherwise the
-//      prior mean at every bearing-reading time; with settings.initial_guess = kConstantAtPrior
-//      always the prior mean at every bearing-reading time (the bad start of Fig. 14);
-//   2. the rough fit of Section III.G (sign association, additive fit with settings.accel_penalty,
-//      projection) of that sequence onto the knots;
-//   3. the full batch solve of SplineAttitudeProblem<O>: Levenberg–Marquardt with identity damping
-//      (Levenberg's; see estimator.cc for the measured reason), initial λ 1e-4, at most
-//      settings.max_iterations iterations, CHOLMOD.
-// The result carries the wall time of every iteration of the final solve (iteration_seconds,
-// Fig. 13) and, with settings.record_iterates, the estimate after every one of its iterations
-// (iterates, Fig. 14); the sub-batch solves of step 1 are not part of either.
-// Knot spacing: settings.knot_spacing, or by default the sensor period for O = 2 and twice the
-// sensor period otherwise (Section IV.E).
-//
-// The result is converged when the final solve ends on one of the solver's convergence criteria
-// with a finite cost; numerical failures anywhere in the pipeline (a DomainError or an
-// InvalidArgument from the fit or the solver) come back as converged = false with the reason.
-// Configuration errors (no bearing sensor, a knot spacing longer than T, bad σ's, …) throw
-// ctopt::InvalidArgument before any work. The splVan baseline (vandersteen_estimator.hpp) runs the
-// same pipeline at order 2 with its own gyro term (src/spline_pipeline.hpp).
+/// \file
+/// ctopt/spacecraft/spline_estimator.hpp — the spline estimators "splO" of Section IV.D: the
+/// gyro-based (Section IV.A) or dynamics-based (Section IV.B) batch estimate with an S3 attitude
+/// spline of order O, as an Estimator (ctopt/spacecraft/estimator.hpp).
+///
+/// estimate() runs the pipeline of Section IV.E:
+///   1. the initial attitude sequence (ctopt/spacecraft/initialization.hpp): the q-method with both
+///      bearing sensors; with the gyro and one bearing sensor, gyro integration from the prior mean
+///      in n = max(1, round(T / settings.init_subbatch)) equal sub-batches [t_k, t_{k+1}], where
+///      after each sub-batch but the last the full problem over [0, t_{k+1}] (all sensors) is solved
+///      from the sequence so far, the sequence is replaced by that estimate at its times, and the
+///      next sub-batch is integrated from its final attitude with its final bias; otherwise the
+///      prior mean at every bearing-reading time; with settings.initial_guess = kConstantAtPrior
+///      always the prior mean at every bearing-reading time (the bad start of Fig. 14);
+///   2. the rough fit of Section III.G (sign association, additive fit with settings.accel_penalty,
+///      projection) of that sequence onto the knots;
+///   3. the full batch solve of SplineAttitudeProblem<O>: Levenberg–Marquardt with identity damping
+///      (Levenberg's; see estimator.cc for the measured reason), initial λ 1e-4, at most
+///      settings.max_iterations iterations, CHOLMOD.
+/// The result carries the wall time of every iteration of the final solve (iteration_seconds,
+/// Fig. 13) and, with settings.record_iterates, the estimate after every one of its iterations
+/// (iterates, Fig. 14); the sub-batch solves of step 1 are not part of either.
+/// Knot spacing: settings.knot_spacing, or by default the sensor period for O = 2 and twice the
+/// sensor period otherwise (Section IV.E).
+///
+/// The result is converged when the final solve ends on one of the solver's convergence criteria
+/// with a finite cost; numerical failures anywhere in the pipeline (a DomainError or an
+/// InvalidArgument from the fit or the solver) come back as converged = false with the reason.
+/// Configuration errors (no bearing sensor, a knot spacing longer than T, bad σ's, …) throw
+/// ctopt::InvalidArgument before any work. The splVan baseline (vandersteen_estimator.hpp) runs the
+/// same pipeline at order 2 with its own gyro term (src/spline_pipeline.hpp).
 #pragma once
 
 #include "ctopt/spacecraft/estimator.hpp"

@@ -1,50 +1,53 @@
-// ctopt/spacecraft/spline_problem.hpp — the two spline estimation problems of Section IV as one
-// nonlinear least-squares problem builder.
-//
-//   SplineAttitudeProblem<6> p(readings, settings, {t_end, knot_spacing}, init_times, init_attitudes);
-//   const Summary s = p.solve(options);
-//   LieSpline<S3, 6> q = p.attitude();
-//
-// Design variables: the K control vertices of the attitude spline q_BI(t), an S3 spline of order O
-// on uniform knots with the given spacing whose valid range starts at 0 and covers [0, t_end]
-// (KnotSequence::uniform), each an S3 parameter block updated in the left chart. Linear splines
-// (O = 2) start half a spacing earlier, at −s/2: with the default spacing (the sensor period) every
-// reading then lies in the middle of a knot interval, where the constant rate of the geodesic
-// segment equals the mean rate over the interval (the midpoint rule); with knots at the readings the
-// rate at a reading would be a one-sided derivative, a first-order integration error that costs
-// several times the attainable accuracy in the default configuration. The splVan form
-// (grid.gyro_term = GyroTerm::kVandersteenStep, order 2 only) starts its knots at 0 instead: with the
-// sensor period as spacing they lie at the readings t_k = k h, so that vertex k is the attitude
-// q(t_k), and the gyro enters through discrete kinematic steps between them (below). In the gyro-based
-// form also the K control vertices of the gyro-bias spline b(t), an R³ B-spline with the same order
-// and knots (Section IV.A).
-//
-// Objective (the terms of ctopt/spacecraft/residuals.hpp, readings with t ≤ t_end):
-//   gyro-based (settings.sensors.gyro):   J = J_y + J_ω + J_b + priors       (Eq. 45, 48, 50, 51)
-//   dynamics-based (otherwise):           J = J_y + J_d + attitude prior     (Eq. 45, 55, 56)
-//   splVan (GyroTerm::kVandersteenStep):  J = J_y + J_step + J_b + priors, J_step = ½ Σ_k e_kᵀ R⁻¹ e_k
-//       with e_k = vandersteen_step_error for each pair of consecutive gyro readings in [0, t_end]
-//       and R = σ_g² 1 (one reading's information per step: σ_g² = σ_v²/h is the variance of the
-//       mean rate over a step of length h for the rate-noise density σ_v of Eq. 46)
-// with R = σ² 1 from settings.noise for each sensor, Q_b = σ_u² 1, Q_d = σ_d² 1
-// (settings.model.torque_noise_density), the integrals J_b and J_d by the composite Simpson rule on
-// [0, t_end] with 2 I + 1 nodes for I knots ("twice as many evaluations as knots", Section IV.E,
-// rounded up to the odd count Simpson needs), and the priors at t = 0: N(μ_A, σ_A² 1) on the
-// rotation vector of q(0) μ_A⁻¹ and, gyro-based only, N(μ_b, σ_b² 1) on b(0).
-//
-// Initialization (Section III.G): the attitude vertices are the rough fit of the given attitude
-// sequence (sign association, additive fit with settings.accel_penalty, projection), the sequence
-// restricted to the valid range and extended to its ends by holding its first and last element; the bias
-// vertices start at μ_b. Because q and −q are the same rotation, the prior's mean is taken with the
-// sign that makes q(0) μ_A⁻¹ have a non-negative scalar part at the initial point (log is smooth
-// there; the sign of an S3 spline's vertices is arbitrary).
-//
-// The object owns the vertex memory the solver writes (it is neither copyable nor movable). Errors:
-// ctopt::InvalidArgument naming the value for t_end ≤ 0, a non-positive knot spacing, no bearing
-// sensor in settings.sensors, a used sensor without readings in [0, t_end], non-positive noise
-// σ's, and whatever the fit rejects (ctopt/spline/fit.hpp); for GyroTerm::kVandersteenStep also an
-// order other than 2, no gyro in settings.sensors, fewer than two gyro readings in [0, t_end] and
-// two consecutive ones at the same time.
+/// \file
+/// ctopt/spacecraft/spline_problem.hpp — the two spline estimation problems of Section IV as one
+/// nonlinear least-squares problem builder.
+///
+///     SplineAttitudeProblem<6> p(readings, settings, {t_end, knot_spacing}, init_times, init_attitudes);
+///     const Summary s = p.solve(options);
+///     LieSpline<S3, 6> q = p.attitude();
+///
+/// Design variables: the K control vertices of the attitude spline q_BI(t), an S3 spline of order O
+/// on uniform knots with the given spacing whose valid range starts at 0 and covers [0, t_end]
+/// (KnotSequence::uniform), each an S3 parameter block updated in the left chart. Linear splines
+/// (O = 2) start half a spacing earlier, at −s/2: with the default spacing (the sensor period) every
+/// reading then lies in the middle of a knot interval, where the constant rate of the geodesic
+/// segment equals the mean rate over the interval (the midpoint rule); with knots at the readings the
+/// rate at a reading would be a one-sided derivative, a first-order integration error that costs
+/// several times the attainable accuracy in the default configuration. The splVan form
+/// (grid.gyro_term = GyroTerm::kVandersteenStep, order 2 only) starts its knots at 0 instead: with the
+/// sensor period as spacing they lie at the readings t_k = k h, so that vertex k is the attitude
+/// q(t_k), and the gyro enters through discrete kinematic steps between them (below). In the gyro-based
+/// form also the K control vertices of the gyro-bias spline b(t), an R³ B-spline with the same order
+/// and knots (Section IV.A).
+///
+/// Objective (the terms of ctopt/spacecraft/residuals.hpp, readings with t ≤ t_end):
+///
+///     gyro-based (settings.sensors.gyro):   J = J_y + J_ω + J_b + priors       (Eq. 45, 48, 50, 51)
+///     dynamics-based (otherwise):           J = J_y + J_d + attitude prior     (Eq. 45, 55, 56)
+///     splVan (GyroTerm::kVandersteenStep):  J = J_y + J_step + J_b + priors, J_step = ½ Σ_k e_kᵀ R⁻¹ e_k
+///         with e_k = vandersteen_step_error for each pair of consecutive gyro readings in [0, t_end]
+///         and R = σ_g² 1 (one reading's information per step: σ_g² = σ_v²/h is the variance of the
+///         mean rate over a step of length h for the rate-noise density σ_v of Eq. 46)
+///
+/// with R = σ² 1 from settings.noise for each sensor, Q_b = σ_u² 1, Q_d = σ_d² 1
+/// (settings.model.torque_noise_density), the integrals J_b and J_d by the composite Simpson rule on
+/// [0, t_end] with 2 I + 1 nodes for I knots ("twice as many evaluations as knots", Section IV.E,
+/// rounded up to the odd count Simpson needs), and the priors at t = 0: N(μ_A, σ_A² 1) on the
+/// rotation vector of q(0) μ_A⁻¹ and, gyro-based only, N(μ_b, σ_b² 1) on b(0).
+///
+/// Initialization (Section III.G): the attitude vertices are the rough fit of the given attitude
+/// sequence (sign association, additive fit with settings.accel_penalty, projection), the sequence
+/// restricted to the valid range and extended to its ends by holding its first and last element; the bias
+/// vertices start at μ_b. Because q and −q are the same rotation, the prior's mean is taken with the
+/// sign that makes q(0) μ_A⁻¹ have a non-negative scalar part at the initial point (log is smooth
+/// there; the sign of an S3 spline's vertices is arbitrary).
+///
+/// The object owns the vertex memory the solver writes (it is neither copyable nor movable). Errors:
+/// ctopt::InvalidArgument naming the value for t_end ≤ 0, a non-positive knot spacing, no bearing
+/// sensor in settings.sensors, a used sensor without readings in [0, t_end], non-positive noise
+/// σ's, and whatever the fit rejects (ctopt/spline/fit.hpp); for GyroTerm::kVandersteenStep also an
+/// order other than 2, no gyro in settings.sensors, fewer than two gyro readings in [0, t_end] and
+/// two consecutive ones at the same time.
 #pragma once
 
 #include <span>
@@ -129,6 +132,7 @@ class SplineAttitudeProblem {
   /// The solver problem and the registry mapping expression leaves to its parameter blocks: add
   /// further residual blocks with registry().add(problem(), make_residual_block(...)).
   Problem& problem() { return problem_; }
+  /// The registry of the expression leaves' parameter blocks (see problem()).
   expr::ParameterBlockRegistry& registry() { return registry_; }
 
  private:
@@ -148,7 +152,8 @@ class SplineAttitudeProblem {
   SplineProblemTerms terms_;
 };
 
-// The orders 2 … 16 are instantiated in src/spline_problem_o*.cc.
+/// Declares SplineAttitudeProblem<O> explicitly instantiated (orders 2 … 16 in
+/// src/spline_problem_o*.cc).
 #define CTOPT_SPACECRAFT_EXTERN_PROBLEM(O) extern template class SplineAttitudeProblem<O>;
 CTOPT_SPACECRAFT_EXTERN_PROBLEM(2)
 CTOPT_SPACECRAFT_EXTERN_PROBLEM(3)

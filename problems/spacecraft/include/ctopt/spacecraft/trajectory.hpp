@@ -1,9 +1,10 @@
-// ctopt/spacecraft/trajectory.hpp — an estimated attitude trajectory, whatever produced it.
-//
-// Every estimator returns one (splines of any order, and later the MEKF and the Vandersteen
-// spline), so that metrics, the experiment runner and the CSV dump never special-case an estimator.
-// A continuous estimator is defined at every t in [t_begin, t_end]; a discrete one (a filter) only
-// at its sample_times(), which then also define the times of its MADE (Section V, Eq. 64).
+/// \file
+/// ctopt/spacecraft/trajectory.hpp — an estimated attitude trajectory, whatever produced it.
+///
+/// Every estimator returns one (splines of any order, and later the MEKF and the Vandersteen
+/// spline), so that metrics, the experiment runner and the CSV dump never special-case an estimator.
+/// A continuous estimator is defined at every t in [t_begin, t_end]; a discrete one (a filter) only
+/// at its sample_times(), which then also define the times of its MADE (Section V, Eq. 64).
 #pragma once
 
 #include <memory>
@@ -32,6 +33,7 @@ class AttitudeTrajectory {
 /// An S3 spline as a continuous trajectory.
 class SplineTrajectory final : public AttitudeTrajectory {
  public:
+  /// The trajectory of `spline`, defined on its valid time range.
   explicit SplineTrajectory(AnySpline<S3> spline) : spline_(std::move(spline)) {}
   double t_begin() const override;
   double t_end() const override;

@@ -1,8 +1,9 @@
-// ctopt/lie/detail/rotation_matrix.hpp — checks and conversions of 3×3 rotation matrices shared by
-// S3, SO3 and SE3 (implemented in src/rotation_matrix.cc).
-//
-// Not part of the public interface: use SO3::from_matrix, SO3::project, S3::from_rotation_matrix,
-// SE3::from_coeffs instead, which call these with their own name in the error messages.
+/// \file
+/// ctopt/lie/detail/rotation_matrix.hpp — checks and conversions of 3×3 rotation matrices shared by
+/// S3, SO3 and SE3 (implemented in src/rotation_matrix.cc).
+///
+/// Not part of the public interface: use SO3::from_matrix, SO3::project, S3::from_rotation_matrix,
+/// SE3::from_coeffs instead, which call these with their own name in the error messages.
 #pragma once
 
 #include <string_view>

@@ -1,14 +1,15 @@
-// ctopt/lie/detail/trig_series.hpp — the scalar coefficient functions of the rotation formulas.
-//
-// The closed forms of exp, S(φ) and L(g) for S3, SO(3) and SE(3) are polynomials in φ^× whose
-// coefficients are ratios such as sin(x)/x or (x − sin x)/x³. Evaluated literally they are 0/0 at
-// x = 0 and lose digits to cancellation for small x. Each function here switches to its Taylor
-// series (enough terms for full double precision) below a threshold, so the results are accurate
-// to a few ulps for every x, with no 0/0 anywhere. All are even functions of x.
-//
-// Relations used by the groups (θ = |φ|):
-//   S3:  S = 1 + sinc²(θ) φ^× + 4 x_minus_sin_over_x3(2θ) φ^×²,  S⁻¹ = 1 − φ^× + one_minus_x_cot_x_over_x2(θ) φ^×²
-//   SO3: S = 1 + ½ sinc²(θ/2) φ^× + x_minus_sin_over_x3(θ) φ^×², S⁻¹ = 1 − ½ φ^× + ¼ one_minus_x_cot_x_over_x2(θ/2) φ^×²
+/// \file
+/// ctopt/lie/detail/trig_series.hpp — the scalar coefficient functions of the rotation formulas.
+///
+/// The closed forms of exp, S(φ) and L(g) for S3, SO(3) and SE(3) are polynomials in φ^× whose
+/// coefficients are ratios such as sin(x)/x or (x − sin x)/x³. Evaluated literally they are 0/0 at
+/// x = 0 and lose digits to cancellation for small x. Each function here switches to its Taylor
+/// series (enough terms for full double precision) below a threshold, so the results are accurate
+/// to a few ulps for every x, with no 0/0 anywhere. All are even functions of x.
+///
+/// Relations used by the groups (θ = |φ|):
+///   S3:  S = 1 + sinc²(θ) φ^× + 4 x_minus_sin_over_x3(2θ) φ^×²,  S⁻¹ = 1 − φ^× + one_minus_x_cot_x_over_x2(θ) φ^×²
+///   SO3: S = 1 + ½ sinc²(θ/2) φ^× + x_minus_sin_over_x3(θ) φ^×², S⁻¹ = 1 − ½ φ^× + ¼ one_minus_x_cot_x_over_x2(θ/2) φ^×²
 #pragma once
 
 #include <cmath>
