@@ -1,29 +1,34 @@
-// ctopt/imu/csv.hpp — reading an IMU recording from CSV and writing an orientation estimate as CSV.
-//
-//   const ImuRecording rec = read_imu_csv_file("walk.csv");           // throws ctopt::ParseError
-//   const OrientationEstimate est = estimate_orientation(rec, ImuSettings::consumer_mems());
-//   std::ofstream out("attitude.csv");
-//   write_orientation_csv(out, rec, est.attitude);
-//
-// Input layout (docs/IMU.md, "Command line"): a header row, exactly
-//     t,gx,gy,gz,ax,ay,az,mx,my,mz
-// then one row per sample: the time t in s, the gyro ϖ in rad/s, the accelerometer's specific force
-// a in m/s², the magnetic field m in any unit, all in the sensor frame S (ctopt/imu/recording.hpp).
-//   * Lines may end in CRLF; spaces and tabs around a field (or the header's names) are ignored;
-//     blank lines (only spaces) are skipped anywhere.
-//   * Numbers are decimal or exponent form ("1.5", "-2e-3", a leading '+' accepted), read with
-//     std::from_chars: the whole field must be the number ("1,5", "0x10", "1.5abc" are rejected).
-//   * Every row needs exactly 10 finite numbers, and t must increase strictly from row to row.
-// A wrong header, an empty input, a header without rows, fewer than two samples, or any bad row
-// raise one ctopt::ParseError. For bad rows the message names the source and lists EVERY bad line
-// (up to kMaxReportedLines of them, then "... and N more bad lines") with its line number (1 = the
-// header) and what was found and expected, so that a file can be fixed in one pass.
-//
-// Output layout: a header row `t,qx,qy,qz,qw`, then one row per sample with q = q_SE, the orientation
-// mapping East-North-Up earth coordinates to sensor coordinates, in the paper's order [ε; η] =
-// [x, y, z, w] (ctopt/lie/s3.hpp); every number printed with %.17g (round-trip precision).
-// write_imu_csv writes a recording in the input layout (same precision), so that
-// read_imu_csv(write_imu_csv(rec)) == rec exactly.
+/// \file
+/// ctopt/imu/csv.hpp — reading an IMU recording from CSV and writing an orientation estimate as CSV.
+///
+///      const ImuRecording rec = read_imu_csv_file("walk.csv");           // throws ctopt::ParseError
+///      const OrientationEstimate est = estimate_orientation(rec, ImuSettings::consumer_mems());
+///      std::ofstream out("attitude.csv");
+///      write_orientation_csv(out, rec, est.attitude);
+///
+/// Input layout (docs/IMU.md, "Command line"): a header row, exactly
+///
+///        t,gx,gy,gz,ax,ay,az,mx,my,mz
+///
+/// then one row per sample: the time t in s, the gyro ϖ in rad/s, the accelerometer's specific force
+/// a in m/s², the magnetic field m in any unit, all in the sensor frame S (ctopt/imu/recording.hpp).
+///
+///      * Lines may end in CRLF; spaces and tabs around a field (or the header's names) are ignored;
+///        blank lines (only spaces) are skipped anywhere.
+///      * Numbers are decimal or exponent form ("1.5", "-2e-3", a leading '+' accepted), read with
+///        std::from_chars: the whole field must be the number ("1,5", "0x10", "1.5abc" are rejected).
+///      * Every row needs exactly 10 finite numbers, and t must increase strictly from row to row.
+///
+/// A wrong header, an empty input, a header without rows, fewer than two samples, or any bad row
+/// raise one ctopt::ParseError. For bad rows the message names the source and lists EVERY bad line
+/// (up to kMaxReportedLines of them, then "... and N more bad lines") with its line number (1 = the
+/// header) and what was found and expected, so that a file can be fixed in one pass.
+///
+/// Output layout: a header row `t,qx,qy,qz,qw`, then one row per sample with q = q_SE, the orientation
+/// mapping East-North-Up earth coordinates to sensor coordinates, in the paper's order [ε; η] =
+/// [x, y, z, w] (ctopt/lie/s3.hpp); every number printed with %.17g (round-trip precision).
+/// write_imu_csv writes a recording in the input layout (same precision), so that
+/// read_imu_csv(write_imu_csv(rec)) == rec exactly.
 #pragma once
 
 #include <cstddef>

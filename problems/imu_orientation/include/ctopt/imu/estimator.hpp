@@ -1,16 +1,17 @@
-// ctopt/imu/estimator.hpp — continuous-time batch estimate of a strapdown IMU's orientation.
-//
-//   const ImuRecording rec = read_imu_csv_file("walk.csv");
-//   const OrientationEstimate est = estimate_orientation(rec, ImuSettings::consumer_mems());
-//   est.attitude[k]   // q_SE at rec.samples[k].t, [ε; η] (paper's order)
-//
-// The model (docs/IMU.md) follows the seed paper's Section IV.A with the IMU's sensors: an S3 spline
-// q_SE(t) and an R³ gyro-bias spline b(t); the gyro term of Eq. (47); the accelerometer as a bearing
-// of gravity and the magnetometer as a bearing of the earth field (Eq. 44) whose dip angle is a
-// design variable estimated with the trajectory; robust losses on both bearings; a random-walk
-// bias-rate term (Eq. 49) and a bias prior. Long recordings are processed in overlapping windows
-// (settings.window_length, settings.window_overlap) joined continuously. Every residual is an
-// expression (lib/expr).
+/// \file
+/// ctopt/imu/estimator.hpp — continuous-time batch estimate of a strapdown IMU's orientation.
+///
+///      const ImuRecording rec = read_imu_csv_file("walk.csv");
+///      const OrientationEstimate est = estimate_orientation(rec, ImuSettings::consumer_mems());
+///      est.attitude[k]   // q_SE at rec.samples[k].t, [ε; η] (paper's order)
+///
+/// The model (docs/IMU.md) follows the seed paper's Section IV.A with the IMU's sensors: an S3 spline
+/// q_SE(t) and an R³ gyro-bias spline b(t); the gyro term of Eq. (47); the accelerometer as a bearing
+/// of gravity and the magnetometer as a bearing of the earth field (Eq. 44) whose dip angle is a
+/// design variable estimated with the trajectory; robust losses on both bearings; a random-walk
+/// bias-rate term (Eq. 49) and a bias prior. Long recordings are processed in overlapping windows
+/// (settings.window_length, settings.window_overlap) joined continuously. Every residual is an
+/// expression (lib/expr).
 #pragma once
 
 #include <functional>

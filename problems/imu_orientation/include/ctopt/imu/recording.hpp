@@ -1,20 +1,23 @@
-// ctopt/imu/recording.hpp — a strapdown IMU recording: gyroscope, accelerometer and magnetometer
-// samples on one time base.
-//
-// Plain data, produced by the CSV reader (ctopt/imu/csv.hpp), the synthetic-recording generator
-// (ctopt/imu/simulation.hpp) or a user's own code, consumed by the estimators
-// (ctopt/imu/estimator.hpp, ctopt/imu/filter_baseline.hpp).
-//
-// Frames and units (docs/IMU.md):
-//   * S, the sensor frame: the frame of all three triads (they are assumed aligned and calibrated).
-//   * E, the earth frame: East-North-Up (x east, y north, z up), north being magnetic north.
-//   * gyro   ϖ = ω_S + b(t) + n_g        rad/s, the angular velocity of S relative to E in S
-//   * accel  a = C_SE (p̈_E − g_E) + n_a  m/s², the specific force; g_E = (0, 0, −g), so at rest a
-//                                         reads +g along the image of "up" in S
-//   * mag    m = C_SE m_E + n_m          any unit; m_E = |m| (0, cos δ, −sin δ) with the dip δ
-//                                         (positive when the field points down, northern hemisphere)
-// The orientation q(t) = q_SE(t) maps earth coordinates to sensor coordinates, C_SE = C(q) of the
-// seed paper's Eq. (32) with E in the role of the paper's inertial frame I.
+/// \file
+/// ctopt/imu/recording.hpp — a strapdown IMU recording: gyroscope, accelerometer and magnetometer
+/// samples on one time base.
+///
+/// Plain data, produced by the CSV reader (ctopt/imu/csv.hpp), the synthetic-recording generator
+/// (ctopt/imu/simulation.hpp) or a user's own code, consumed by the estimators
+/// (ctopt/imu/estimator.hpp, ctopt/imu/filter_baseline.hpp).
+///
+/// Frames and units (docs/IMU.md):
+///
+///      * S, the sensor frame: the frame of all three triads (they are assumed aligned and calibrated).
+///      * E, the earth frame: East-North-Up (x east, y north, z up), north being magnetic north.
+///      * gyro   ϖ = ω_S + b(t) + n_g        rad/s, the angular velocity of S relative to E in S
+///      * accel  a = C_SE (p̈_E − g_E) + n_a  m/s², the specific force; g_E = (0, 0, −g), so at rest a
+///                                            reads +g along the image of "up" in S
+///      * mag    m = C_SE m_E + n_m          any unit; m_E = |m| (0, cos δ, −sin δ) with the dip δ
+///                                            (positive when the field points down, northern hemisphere)
+///
+/// The orientation q(t) = q_SE(t) maps earth coordinates to sensor coordinates, C_SE = C(q) of the
+/// seed paper's Eq. (32) with E in the role of the paper's inertial frame I.
 #pragma once
 
 #include <cstddef>

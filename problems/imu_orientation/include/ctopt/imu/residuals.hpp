@@ -1,21 +1,22 @@
-// ctopt/imu/residuals.hpp — the error terms of the IMU orientation problem as expressions (lib/expr),
-// each next to the equation of the seed paper it follows.
-//
-// q is the attitude spline q_SE(t) (an S3 spline whose control vertices are design variables, S3 in
-// [ε; η] order), b the gyro-bias spline (R³, its own knots), d the magnetic dip δ (a scalar design
-// variable, an R¹ parameter block). The window problem (src/window_problem.hpp, docs/IMU.md) weights them:
-//
-//   J_ω = ½ Σ e_ωᵀ e_ω / σ_g²,  e_ω = ϖ − ω_S(t) − b(t)                          gyro_error     (Eq. 47, 48)
-//   J_a = ½ Σ ρ_a(|e_a|² / σ_a²), e_a = a/|a| − C(q(t)) u_E, u_E = (0, 0, 1)        accel_error    (Eq. 44 form)
-//   J_m = ½ Σ ρ_m(|e_m|² / σ_m²), e_m = m/|m| − C(q(t)) (0, cos δ, −sin δ)          mag_error      (Eq. 44 form)
-//   J_b = ½ ∫ ḃᵀ ḃ / σ_u² dt (Simpson)                                           bias_rate_error (Eq. 49, 50)
-//   priors at the window start: 2 log(q(t0) μ⁻¹) and b(t0) − μ_b        attitude_prior_error, bias_prior_error
-//
-// with C(q) = C_SE of Eq. (32) (rotate(q, x) = C(q) x maps earth to sensor coordinates), ω_S the
-// sensor angular velocity of Eq. (36) (q̇ = −½ (V ω_S) q), ρ the robust losses of settings.loss.
-// The accelerometer measures the specific force, which at rest points along "up" in S; its direction
-// is a bearing of the earth's up axis. The magnetometer's direction is a bearing of the earth field
-// m_E/|m_E| = (0, cos δ, −sin δ) in East-North-Up coordinates (north magnetic, δ > 0 pointing down).
+/// \file
+/// ctopt/imu/residuals.hpp — the error terms of the IMU orientation problem as expressions (lib/expr),
+/// each next to the equation of the seed paper it follows.
+///
+/// q is the attitude spline q_SE(t) (an S3 spline whose control vertices are design variables, S3 in
+/// [ε; η] order), b the gyro-bias spline (R³, its own knots), d the magnetic dip δ (a scalar design
+/// variable, an R¹ parameter block). The window problem (src/window_problem.hpp, docs/IMU.md) weights them:
+///
+///      J_ω = ½ Σ e_ωᵀ e_ω / σ_g²,  e_ω = ϖ − ω_S(t) − b(t)                          gyro_error     (Eq. 47, 48)
+///      J_a = ½ Σ ρ_a(|e_a|² / σ_a²), e_a = a/|a| − C(q(t)) u_E, u_E = (0, 0, 1)        accel_error    (Eq. 44 form)
+///      J_m = ½ Σ ρ_m(|e_m|² / σ_m²), e_m = m/|m| − C(q(t)) (0, cos δ, −sin δ)          mag_error      (Eq. 44 form)
+///      J_b = ½ ∫ ḃᵀ ḃ / σ_u² dt (Simpson)                                           bias_rate_error (Eq. 49, 50)
+///      priors at the window start: 2 log(q(t0) μ⁻¹) and b(t0) − μ_b        attitude_prior_error, bias_prior_error
+///
+/// with C(q) = C_SE of Eq. (32) (rotate(q, x) = C(q) x maps earth to sensor coordinates), ω_S the
+/// sensor angular velocity of Eq. (36) (q̇ = −½ (V ω_S) q), ρ the robust losses of settings.loss.
+/// The accelerometer measures the specific force, which at rest points along "up" in S; its direction
+/// is a bearing of the earth's up axis. The magnetometer's direction is a bearing of the earth field
+/// m_E/|m_E| = (0, cos δ, −sin δ) in East-North-Up coordinates (north magnetic, δ > 0 pointing down).
 #pragma once
 
 #include <cmath>

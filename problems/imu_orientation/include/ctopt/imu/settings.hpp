@@ -1,8 +1,9 @@
-// ctopt/imu/settings.hpp — the sensor model and the estimator options of the IMU orientation module.
-//
-// One struct, shared by the library call (ctopt/imu/estimator.hpp) and the command line
-// (`ctopt imu`, one flag per field). The defaults describe a consumer MEMS IMU and are chosen and
-// justified in docs/IMU.md; every field says its unit.
+/// \file
+/// ctopt/imu/settings.hpp — the sensor model and the estimator options of the IMU orientation module.
+///
+/// One struct, shared by the library call (ctopt/imu/estimator.hpp) and the command line
+/// (`ctopt imu`, one flag per field). The defaults describe a consumer MEMS IMU and are chosen and
+/// justified in docs/IMU.md; every field says its unit.
 #pragma once
 
 #include <string>
@@ -47,9 +48,9 @@ struct ImuSettings {
   int max_iterations = 0;              ///< Levenberg–Marquardt iterations per window
   int threads = 1;                     ///< worker threads of the solver (results do not depend on it)
 
-  /// The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
-  static constexpr int kMinOrder = 3;
-  static constexpr int kMaxOrder = 6;
+  // The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
+  static constexpr int kMinOrder = 3;  ///< the lowest supported spline order
+  static constexpr int kMaxOrder = 6;  ///< the highest supported spline order
 
   /// The defaults for a consumer MEMS IMU (docs/IMU.md).
   static ImuSettings consumer_mems();

@@ -1,29 +1,32 @@
-// ctopt/imu/simulation.hpp — synthetic IMU recordings with ground truth.
-//
-//   SimulationSettings cfg;              // 3 min at 100 Hz, consumer-MEMS noise and bias
-//   cfg.magnetic_disturbance = true;     // optional disturbances
-//   const SimulatedRecording sim = simulate_recording(cfg);
-//   sim.recording                        // input of estimate_orientation
-//   sim.truth[k], sim.in_motion[k]       // true q_SE and "in motion" at sample k
-//
-// The motion alternates rest (rest_duration) and motion (motion_duration) phases, starting at rest.
-// In a motion phase the angular velocity is a random sum of three sinusoids per axis (frequencies
-// 0.2 … 1.2 Hz, amplitudes drawn so that |ω| peaks at a few rad/s, max_rate per axis and sinusoid),
-// faded in and out by a 1 s raised cosine; the truth integrates it with 16 midpoint steps per sample
-// (q̇ = −½ (V ω) q, Eq. 36). Frames and sensor models are those of ctopt/imu/recording.hpp:
-//   gyro   ϖ = ω_S + b(t) + n_g,  b(t) = b_0 + random walk (σ gyro_bias_walk · √h per sample),
-//          b_0 ~ N(0, gyro_bias_offset² 1), n_g ~ N(0, (gyro_noise_density · √rate)² 1)
-//   accel  a = C_SE (p̈_E + (0, 0, g)) + n_a,  n_a ~ N(0, accel_noise² 1) (m/s²)
-//   mag    m = C_SE R_h(t) R_d(t) m_E + n_m,  m_E = field_strength (0, cos δ, −sin δ),
-//          n_m ~ N(0, (mag_noise · field_strength)² 1)
-// R_h(t) is the inhomogeneity of the field: a rotation by a small slowly varying vector (periods of
-// 30 … 90 s, amplitude field_inhomogeneity per axis). With magnetic_disturbance, R_d(t) turns the
-// field by disturbance_angle about a random horizontal axis for disturbance_duration s starting at
-// 25 % of the recording (0.5 s ramps); with acceleration_bursts, p̈_E has bursts of peak
-// burst_acceleration (1.5 s raised-cosine pulses in random directions, one every 4 s) during the
-// interval [55 %, 85 %] of the recording. The recording is a function of the settings alone
-// (std::mt19937_64 streams derived from the seed and a fixed normal sampler).
-// Errors: ctopt::InvalidArgument naming the field for non-positive duration/rate or negative noise.
+/// \file
+/// ctopt/imu/simulation.hpp — synthetic IMU recordings with ground truth.
+///
+///      SimulationSettings cfg;              // 3 min at 100 Hz, consumer-MEMS noise and bias
+///      cfg.magnetic_disturbance = true;     // optional disturbances
+///      const SimulatedRecording sim = simulate_recording(cfg);
+///      sim.recording                        // input of estimate_orientation
+///      sim.truth[k], sim.in_motion[k]       // true q_SE and "in motion" at sample k
+///
+/// The motion alternates rest (rest_duration) and motion (motion_duration) phases, starting at rest.
+/// In a motion phase the angular velocity is a random sum of three sinusoids per axis (frequencies
+/// 0.2 … 1.2 Hz, amplitudes drawn so that |ω| peaks at a few rad/s, max_rate per axis and sinusoid),
+/// faded in and out by a 1 s raised cosine; the truth integrates it with 16 midpoint steps per sample
+/// (q̇ = −½ (V ω) q, Eq. 36). Frames and sensor models are those of ctopt/imu/recording.hpp:
+///
+///      gyro   ϖ = ω_S + b(t) + n_g,  b(t) = b_0 + random walk (σ gyro_bias_walk · √h per sample),
+///             b_0 ~ N(0, gyro_bias_offset² 1), n_g ~ N(0, (gyro_noise_density · √rate)² 1)
+///      accel  a = C_SE (p̈_E + (0, 0, g)) + n_a,  n_a ~ N(0, accel_noise² 1) (m/s²)
+///      mag    m = C_SE R_h(t) R_d(t) m_E + n_m,  m_E = field_strength (0, cos δ, −sin δ),
+///             n_m ~ N(0, (mag_noise · field_strength)² 1)
+///
+/// R_h(t) is the inhomogeneity of the field: a rotation by a small slowly varying vector (periods of
+/// 30 … 90 s, amplitude field_inhomogeneity per axis). With magnetic_disturbance, R_d(t) turns the
+/// field by disturbance_angle about a random horizontal axis for disturbance_duration s starting at
+/// 25 % of the recording (0.5 s ramps); with acceleration_bursts, p̈_E has bursts of peak
+/// burst_acceleration (1.5 s raised-cosine pulses in random directions, one every 4 s) during the
+/// interval [55 %, 85 %] of the recording. The recording is a function of the settings alone
+/// (std::mt19937_64 streams derived from the seed and a fixed normal sampler).
+/// Errors: ctopt::InvalidArgument naming the field for non-positive duration/rate or negative noise.
 #pragma once
 
 #include <cstdint>
