@@ -11,27 +11,8 @@
 namespace ctopt::imu {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kDuration = 40.0;
-constexpr double kDisturbance = 5.0;
-#else
-constexpr double kDuration = 180.0;
-constexpr double kDisturbance = 20.0;
-#endif
-
-SimulationSettings recording_settings(bool disturbed) {
-  SimulationSettings s;
-  s.duration = kDuration;
-  s.rate = 100.0;
-  s.seed = 11;
-  s.magnetic_disturbance = disturbed;
-  s.acceleration_bursts = disturbed;
-  s.disturbance_duration = kDisturbance;
-  return s;
-}
-
 TEST(ImuAccuracy, BelowOneDegreeDuringMotionUndisturbed) {
-  const SimulatedRecording sim = simulate_recording(recording_settings(false));
+  const SimulatedRecording sim = simulate_recording(test::standard_recording(false));
   const OrientationEstimate est = estimate_orientation(sim.recording, ImuSettings::consumer_mems());
   const test::ErrorStats e = test::motion_errors(sim, est, test::angle_deg);
   std::printf("undisturbed: RMS %.3f deg, max %.3f deg over %d samples in motion, %d windows, %d iterations\n", e.rms,
@@ -40,7 +21,7 @@ TEST(ImuAccuracy, BelowOneDegreeDuringMotionUndisturbed) {
   EXPECT_LT(e.max, 1.0);
   EXPECT_LT(e.rms, 0.5);
   EXPECT_TRUE(est.converged);
-  EXPECT_NEAR(est.dip_angle, recording_settings(false).dip, 0.01);
+  EXPECT_NEAR(est.dip_angle, test::standard_recording(false).dip, 0.01);
   for (std::size_t k = 0; k < sim.bias.size(); ++k) EXPECT_LT((est.gyro_bias[k] - sim.bias[k]).norm(), 0.003) << k;
   // Nothing to downweight without disturbances (a few noise tails at most).
   EXPECT_LT(est.downweighted_accel, 10);
@@ -48,15 +29,15 @@ TEST(ImuAccuracy, BelowOneDegreeDuringMotionUndisturbed) {
 }
 
 TEST(ImuAccuracy, BelowTwoDegreesWithMagneticDisturbanceAndAccelerationBursts) {
-  const SimulatedRecording sim = simulate_recording(recording_settings(true));
+  const SimulatedRecording sim = simulate_recording(test::standard_recording(true));
   const OrientationEstimate est = estimate_orientation(sim.recording, ImuSettings::consumer_mems());
   const test::ErrorStats e = test::motion_errors(sim, est, test::angle_deg);
   std::printf("disturbed: RMS %.3f deg, max %.3f deg; %d accelerometer and %d magnetometer samples downweighted\n",
               e.rms, e.max, est.downweighted_accel, est.downweighted_mag);
   EXPECT_LT(e.max, 2.0);
   EXPECT_LT(e.rms, 1.0);
-  // The robust losses find the disturbed samples: the disturbance lasts kDisturbance s at 25 Hz.
-  EXPECT_GT(est.downweighted_mag, static_cast<int>(0.8 * 25.0 * kDisturbance));
+  // The robust losses find the disturbed samples: the disturbance lasts kStandardDisturbance s at 25 Hz.
+  EXPECT_GT(est.downweighted_mag, static_cast<int>(0.8 * 25.0 * test::kStandardDisturbance));
   EXPECT_GT(est.downweighted_accel, 0);
 
   // Plain least squares is visibly worse: the robust loss is what keeps the error small.

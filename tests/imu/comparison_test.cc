@@ -2,7 +2,9 @@
 // same synthetic recordings as accuracy_test.cc: the Riemannian orientation error during motion of
 // estimate_orientation with its defaults, and of the filter at its default gain and at the best of a
 // sweep of gains chosen with the truth (the most favourable filter a user could tune). The numbers
-// printed here are the ones docs/IMU.md records ("Against a filter").
+// printed here are the ones docs/IMU.md records ("Against a filter"). The full 3-min recording in
+// every build, also under ASan (about 20 s there): on the 40 s ASan variant of accuracy_test.cc the
+// claim would be a different one (one window, start included: batch 0.43° against the filter's 0.69°).
 #include <cstdio>
 #include <limits>
 
@@ -14,25 +16,6 @@
 namespace ctopt::imu {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kDuration = 40.0;
-constexpr double kDisturbance = 5.0;
-#else
-constexpr double kDuration = 180.0;
-constexpr double kDisturbance = 20.0;
-#endif
-
-SimulationSettings recording_settings(bool disturbed) {
-  SimulationSettings s;
-  s.duration = kDuration;
-  s.rate = 100.0;
-  s.seed = 11;
-  s.magnetic_disturbance = disturbed;
-  s.acceleration_bursts = disturbed;
-  s.disturbance_duration = kDisturbance;
-  return s;
-}
-
 test::ErrorStats filter_errors(const SimulatedRecording& sim, double beta) {
   MadgwickSettings m;
   m.beta = beta;
@@ -43,7 +26,7 @@ test::ErrorStats filter_errors(const SimulatedRecording& sim, double beta) {
 }
 
 void compare(bool disturbed) {
-  const SimulatedRecording sim = simulate_recording(recording_settings(disturbed));
+  const SimulatedRecording sim = simulate_recording(test::standard_recording(disturbed, 180.0, 20.0));
   const test::ErrorStats batch =
       test::motion_errors(sim, estimate_orientation(sim.recording, ImuSettings::consumer_mems()), test::angle_deg);
   const test::ErrorStats filter_default = filter_errors(sim, MadgwickSettings{}.beta);

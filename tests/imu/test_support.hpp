@@ -12,6 +12,29 @@
 
 namespace ctopt::imu::test {
 
+/// The must-show recording of accuracy_test.cc and comparison_test.cc: 3 min at 100 Hz (seed 11) with
+/// consumer-MEMS noise and bias, optionally with the 30° magnetic disturbance for 20 s and the
+/// 2 m/s² acceleration bursts; by default 40 s with a 5 s disturbance under ASan.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr double kStandardDuration = 40.0;     ///< s
+inline constexpr double kStandardDisturbance = 5.0;   ///< s
+#else
+inline constexpr double kStandardDuration = 180.0;    ///< s
+inline constexpr double kStandardDisturbance = 20.0;  ///< s
+#endif
+
+inline SimulationSettings standard_recording(bool disturbed, double duration = kStandardDuration,
+                                             double disturbance = kStandardDisturbance) {
+  SimulationSettings s;
+  s.duration = duration;
+  s.rate = 100.0;
+  s.seed = 11;
+  s.magnetic_disturbance = disturbed;
+  s.acceleration_bursts = disturbed;
+  s.disturbance_duration = disturbance;
+  return s;
+}
+
 /// Angle of q_est q_true⁻¹ in degrees (the Riemannian distance on SO(3)).
 inline double angle_deg(const S3& est, const S3& truth) {
   return (est * truth.inverse()).rotation_angle() * 180.0 / std::numbers::pi;
