@@ -336,32 +336,53 @@ typename LieSpline<G, Order>::AmbientJacobian LieSpline<G, Order>::J_derivative_
   return e.J_derivative[k];
 }
 
+// The S3-only members below guard their bodies with `if constexpr` although their `requires`
+// clauses already exclude every other group: C++20 says an explicit instantiation definition
+// (`template class LieSpline<SO3, 4>;` in lie_spline_*.cc) skips members whose constraints are not
+// satisfied, and g++ does so, but clang 14 instantiates them anyway and would fail on the S3-only
+// calls. With the guard the library also builds with clang (the libFuzzer build, tests/fuzz).
 template <LieGroup G, int Order>
 Eigen::Vector3d LieSpline<G, Order>::angular_velocity_body(double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::angular_velocity_body(evaluate(t, SplineRequest{1, -1}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::angular_velocity_body(evaluate(t, SplineRequest{1, -1}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 template <LieGroup G, int Order>
 Eigen::Vector3d LieSpline<G, Order>::angular_velocity_inertial(double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::angular_velocity_inertial(evaluate(t, SplineRequest{1, -1}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::angular_velocity_inertial(evaluate(t, SplineRequest{1, -1}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 template <LieGroup G, int Order>
 Eigen::Vector3d LieSpline<G, Order>::angular_acceleration_body(double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::angular_acceleration_body(evaluate(t, SplineRequest{2, -1}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::angular_acceleration_body(evaluate(t, SplineRequest{2, -1}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 template <LieGroup G, int Order>
 typename LieSpline<G, Order>::Vector3Jacobian LieSpline<G, Order>::J_omega_body_phi(double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::J_omega_body_phi(evaluate(t, SplineRequest{1, 1}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::J_omega_body_phi(evaluate(t, SplineRequest{1, 1}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 template <LieGroup G, int Order>
@@ -369,14 +390,22 @@ typename LieSpline<G, Order>::Vector3Jacobian LieSpline<G, Order>::J_omega_inert
     double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::J_omega_inertial_phi(evaluate(t, SplineRequest{1, 1}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::J_omega_inertial_phi(evaluate(t, SplineRequest{1, 1}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 template <LieGroup G, int Order>
 typename LieSpline<G, Order>::Vector3Jacobian LieSpline<G, Order>::J_alpha_body_phi(double t) const
   requires std::same_as<G, S3>
 {
-  return ctopt::J_alpha_body_phi(evaluate(t, SplineRequest{2, 2}));
+  if constexpr (std::same_as<G, S3>) {
+    return ctopt::J_alpha_body_phi(evaluate(t, SplineRequest{2, 2}));
+  } else {
+    __builtin_unreachable();  // excluded by the requires clause (see the note above)
+  }
 }
 
 }  // namespace ctopt
