@@ -571,7 +571,7 @@ TEST(ExperimentResultsTable, OneAlignedRowPerEstimator) {
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 5u) << table;
   EXPECT_EQ(lines[0], "MADE(10 s) in deg over 4 seeds (0 ... 3); T = 0.00555556 h, sensors gyro,sun,tam every 1 s");
-  EXPECT_EQ(lines[1].rfind("estimator  MADE mean deg  MADE std deg  failed", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[1].rfind("estimator  MADE mean deg  MADE std deg  MADE max deg  failed", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("rot10", 0), 0u);
   EXPECT_NE(lines[2].find("  10  "), std::string::npos) << lines[2];
   EXPECT_NE(lines[3].find("2 (seeds 1, 3)"), std::string::npos) << lines[3];
@@ -579,6 +579,16 @@ TEST(ExperimentResultsTable, OneAlignedRowPerEstimator) {
   EXPECT_NE(lines[4].find(" -  "), std::string::npos) << lines[4];  // no mean, no std
   // Columns are aligned: every row ends at the same column as the header.
   for (std::size_t i = 2; i < lines.size(); ++i) EXPECT_EQ(lines[i].size(), lines[1].size()) << lines[i];
+}
+
+TEST(ExperimentResultsTable, MaxDegIsTheWorstConvergedSeed) {
+  EstimatorResults r;
+  EXPECT_FALSE(r.max_deg().has_value());
+  r.made_deg = {std::nullopt, std::nullopt};
+  EXPECT_FALSE(r.max_deg().has_value());
+  r.made_deg = {0.5, std::nullopt, 3.25, 1.0};
+  ASSERT_TRUE(r.max_deg().has_value());
+  EXPECT_EQ(*r.max_deg(), 3.25);
 }
 
 std::vector<std::string> read_lines(const std::filesystem::path& path) {

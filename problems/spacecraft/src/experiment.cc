@@ -516,6 +516,13 @@ double EstimatorResults::mean_solve_seconds() const {
   return sum / static_cast<double>(solve_seconds.size());
 }
 
+std::optional<double> EstimatorResults::max_deg() const {
+  std::optional<double> worst;
+  for (const std::optional<double>& m : made_deg)
+    if (m && (!worst || *m > *worst)) worst = m;
+  return worst;
+}
+
 MadeStatistics made_statistics(const std::vector<std::optional<double>>& values) {
   MadeStatistics stats;
   double sum = 0.0;

@@ -213,13 +213,14 @@ std::string format_results_table(const ExperimentResults& results) {
 
   // With a sweep, a first column holding the value of each row's point.
   const std::size_t first = c.sweep ? 1 : 0;
-  std::vector<std::string> header{"estimator", "MADE mean deg", "MADE std deg", "failed", "mean iterations",
-                                  "mean solve s"};
+  std::vector<std::string> header{"estimator", "MADE mean deg", "MADE std deg", "MADE max deg", "failed",
+                                  "mean iterations", "mean solve s"};
   if (c.sweep) header.insert(header.begin(), std::string(sweep_parameter_info(c.sweep->parameter).column));
   std::vector<std::vector<std::string>> rows{header};
   for (const EstimatorResults& r : results.estimators) {
     std::vector<std::string> row{r.estimator, r.mean_deg ? printf_number("%.4g", *r.mean_deg) : "-",
-                                 r.std_deg ? printf_number("%.4g", *r.std_deg) : "-", failed_cell(r),
+                                 r.std_deg ? printf_number("%.4g", *r.std_deg) : "-",
+                                 r.max_deg() ? printf_number("%.4g", *r.max_deg()) : "-", failed_cell(r),
                                  printf_number("%.1f", r.mean_iterations()),
                                  printf_number("%.3g", r.mean_solve_seconds())};
     if (c.sweep) row.insert(row.begin(), r.value ? printf_number("%.6g", *r.value) : "-");
@@ -232,7 +233,7 @@ std::string format_results_table(const ExperimentResults& results) {
     std::string line;
     for (std::size_t j = 0; j < row.size(); ++j) {
       // The name and the failures left-aligned, the numbers right-aligned.
-      const bool left = j == first || j == first + 3;
+      const bool left = j == first || j == first + 4;
       const std::string pad(width[j] - row[j].size(), ' ');
       line += left ? row[j] + pad : pad + row[j];
       if (j + 1 < row.size()) line += "  ";

@@ -294,6 +294,9 @@ struct EstimatorResults {
   double mean_iterations() const;
   /// Mean solve time over all seeds, s.
   double mean_solve_seconds() const;
+  /// The largest MADE over the converged seeds, deg (nullopt if every seed failed): the worst case
+  /// of a Monte Carlo ensemble (docs/RELIABILITY.md).
+  std::optional<double> max_deg() const;
 };
 
 /// The first run's data and estimates (RunHooks::keep_first_seed).
