@@ -26,6 +26,7 @@
 #include "command.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/core/json.hpp"
 #include "ctopt/spacecraft/experiment.hpp"
 #include "ctopt/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/results.hpp"
@@ -97,6 +98,7 @@ struct AttitudeOptions {
       sweep_points, shard, test_max_duration;
   bool list_presets = false;
   bool verbose = false;
+  bool dry_run = false;
 };
 
 std::string d(double x) { return format_double(x); }
@@ -211,6 +213,9 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
       path_check("--dump"));
   app.add_flag("--verbose", o.verbose,
                "print the solver's iteration log of every solve on standard error,\nin seed order");
+  app.add_flag("--dry-run", o.dry_run,
+               "check the options, print the configuration that would run (JSON,\nthe \"config\" layout below) "
+               "and exit without running or writing\nanything");
   app.set_help_flag("-h,--help", "this text (every option with its default and unit)");
 }
 
@@ -435,6 +440,13 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
   } catch (const InvalidArgument& e) {
     err << "ctopt attitude: " << e.what() << "\n";
     return 2;
+  }
+  if (options.dry_run) {
+    out << "ctopt attitude: --dry-run: the options are valid; this configuration would run"
+        << (config.sweep ? " at " + std::to_string(config.sweep->values.size()) + " sweep values" : std::string())
+        << ":\n"
+        << write_json(sc::experiment_config_json(config), 2);
+    return 0;
   }
 
   const bool terminal = &err == &std::cerr && isatty(STDERR_FILENO) == 1;

@@ -1,16 +1,13 @@
 // `ctopt eval`: evaluates a spline file at the times of a text file and prints CSV.
-#include <charconv>
 #include <cmath>
 #include <ostream>
-#include <sstream>
 #include <string>
-#include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "times_file.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/core/json.hpp"
@@ -147,41 +144,6 @@ std::string help_text() {
   std::string spline, times, what;
   define_options(app, spline, times, what);
   return app.help();
-}
-
-struct TimeEntry {
-  double t;
-  int line;
-};
-
-/// Reads the times file (format in the help text); throws ctopt::ParseError "<path>:<line>: ...".
-std::vector<TimeEntry> read_times(const std::string& path) {
-  const std::string text = read_text_file(path);
-  std::vector<TimeEntry> times;
-  std::istringstream in(text);
-  std::string raw;
-  int line = 0;
-  while (std::getline(in, raw)) {
-    ++line;
-    std::string_view s(raw);
-    if (const std::size_t hash = s.find('#'); hash != std::string_view::npos) s = s.substr(0, hash);
-    const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-    while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-    while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-    if (s.empty()) continue;
-    double t = 0.0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), t);
-    const std::string where = path + ":" + std::to_string(line) + ": ";
-    if (r.ec == std::errc::result_out_of_range)
-      throw ParseError(where + "time '" + std::string(s) + "' is out of the range of double");
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-      throw ParseError(where + "'" + std::string(s) +
-                       "' is not a number, expected one time per line (e.g. 12.5 or 1e3)");
-    if (!std::isfinite(t))
-      throw ParseError(where + "time '" + std::string(s) + "' is not finite, expected a finite number");
-    times.push_back({t, line});
-  }
-  return times;
 }
 
 /// Column names of `value` for group G (file coordinates).

@@ -63,6 +63,7 @@ struct ImuOptions {
       order, knot_spacing, bias_knot_spacing, loss, accel_loss_scale, mag_loss_scale, window_length, window_overlap,
       accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta;
   bool no_mag = false;
+  bool dry_run = false;
 };
 
 /// Options of the batch estimator only (a usage error with --method madgwick).
@@ -188,6 +189,10 @@ void define_options(CLI::App& app, ImuOptions& o) {
                "do not use the magnetometer (both methods): tilt from gravity,\nheading from the gyro only "
                "(default: the magnetometer is used)")
       ->group("both methods");
+  app.add_flag("--dry-run", o.dry_run,
+               "check the options and read the recording, print what would run and\nexit without "
+               "estimating or writing the output")
+      ->group("both methods");
   app.set_help_flag("-h,--help", "this text (every option with its default and unit)")->group("both methods");
 }
 
@@ -202,6 +207,7 @@ std::string help_text() {
 struct ImuJob {
   std::string input, output;
   bool madgwick = false;
+  bool dry_run = false;
   imu::ImuSettings settings;
   imu::MadgwickSettings filter;
 };
@@ -209,6 +215,7 @@ struct ImuJob {
 ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
   const auto given = [&app](const char* name) { return app.count(name) > 0; };
   ImuJob job;
+  job.dry_run = o.dry_run;
   if (!given("--input")) throw UsageError("missing --input FILE, expected the IMU recording (CSV) to read");
   if (!given("--output")) throw UsageError("missing --output FILE, expected the CSV file to write the orientation to");
   job.input = o.input;
@@ -348,6 +355,23 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 2;
   }
 
+  if (job.dry_run) {
+    try {
+      const imu::ImuRecording rec = imu::read_imu_csv_file(job.input);
+      out << "ctopt imu: --dry-run: the options are valid and " << job.input << " reads; this would run\n";
+      row(out, "samples", std::to_string(rec.size()));
+      row(out, "duration", g6(rec.duration()) + " s");
+      row(out, "method", job.madgwick ? "madgwick (beta " + d(job.filter.beta) + " 1/s, zeta " + d(job.filter.zeta) + " 1/s)"
+                                      : "batch (order " + std::to_string(job.settings.order) + ", knot spacing " +
+                                            d(job.settings.knot_spacing) + " s, loss " + imu::to_string(job.settings.loss) + ")");
+      row(out, "magnetometer", job.settings.use_magnetometer ? "used" : "not used (--no-mag)");
+      row(out, "output", job.output + " (not written)");
+      return 0;
+    } catch (const std::exception& e) {
+      err << "ctopt imu: error: " << e.what() << "\n";
+      return 1;
+    }
+  }
   WindowProgress progress(err, &err == &std::cerr && isatty(STDERR_FILENO) == 1);
   try {
     for (const std::string& path : {job.output, job.output + ".tmp"})

@@ -210,6 +210,34 @@ void expect_orientation_file(const std::string& path, const imu::ImuRecording& r
   }
 }
 
+TEST(ImuCommand, DryRunReadsTheRecordingAndWritesNothing) {
+  const std::string in = temp_path("dry_in.csv"), out = temp_path("dry_out.csv");
+  write_small_recording(in);
+  std::filesystem::remove(out);
+  const Result r = imu_command({"--input", in, "--output", out, "--order", "6", "--dry-run"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const char* s : {"--dry-run: the options are valid", "samples       151", "duration      3 s",
+                        "method        batch (order 6,", "magnetometer  used", "(not written)"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(exists(out + ".tmp"));
+  const Result filter = imu_command({"--input", in, "--output", out, "--method", "madgwick", "--dry-run"});
+  ASSERT_EQ(filter.code, 0) << filter.err;
+  EXPECT_NE(filter.out.find("method        madgwick (beta "), std::string::npos) << filter.out;
+  EXPECT_FALSE(exists(out));
+  // The recording is read: a missing file fails as it would without --dry-run.
+  const Result missing = imu_command({"--input", temp_path("no_such.csv"), "--output", out, "--dry-run"});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("ctopt imu: error: cannot open the IMU recording"), std::string::npos) << missing.err;
+  EXPECT_FALSE(exists(out));
+  // Usage errors stay usage errors.
+  const Result usage = imu_command({"--input", in, "--output", out, "--order", "9", "--dry-run"});
+  EXPECT_EQ(usage.code, 2);
+  EXPECT_NE(usage.err.find("--order"), std::string::npos) << usage.err;
+  std::filesystem::remove(in);
+}
+
 TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   const std::string in = temp_path("run_in.csv"), out = temp_path("run_out.csv");
   const imu::ImuRecording rec = write_small_recording(in);

@@ -57,6 +57,36 @@ std::vector<std::string> with(std::vector<std::string> args, const std::vector<s
   return args;
 }
 
+TEST(AttitudeCommand, DryRunPrintsTheConfigurationAndRunsNothing) {
+  const std::string json = temp_path("dry.json"), dump = temp_path("dry_dump");
+  std::filesystem::remove(json);
+  std::filesystem::remove_all(dump);
+  const Result r = attitude({"--preset", "sun-tam", "--estimators", "spl6", "--seeds", "7", "--json", json, "--dump", dump,
+                             "--dry-run"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no progress: nothing ran
+  const std::string first = "ctopt attitude: --dry-run: the options are valid; this configuration would run:\n";
+  ASSERT_EQ(r.out.rfind(first, 0), 0u) << r.out;
+  const JsonValue config = parse_json(r.out.substr(first.size()), "dry-run output");
+  ASSERT_NE(config.find("seeds"), nullptr);
+  EXPECT_EQ(config.find("seeds")->as_number(), 7);
+  EXPECT_EQ(*config.find("estimators"), parse_json(R"(["spl6"])", "expected"));
+  EXPECT_EQ(*config.find("sensors"), parse_json(R"(["sun", "tam"])", "expected"));
+  EXPECT_FALSE(std::filesystem::exists(json));
+  EXPECT_FALSE(std::filesystem::exists(dump));
+  // A sweep says how many values it would run.
+  const Result sweep = attitude({"--preset", "fig5", "--sweep-points", "3", "--dry-run"});
+  ASSERT_EQ(sweep.code, 0) << sweep.err;
+  EXPECT_NE(sweep.out.find("would run at 3 sweep values:"), std::string::npos) << sweep.out;
+  // Invalid options are usage errors as without --dry-run; subcommands do not take it.
+  const Result bad = attitude({"--noise-factor", "-1", "--dry-run"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--noise-factor -1"), std::string::npos) << bad.err;
+  const Result merge = attitude({"merge", json, "--output", json, "--dry-run"});
+  EXPECT_EQ(merge.code, 2);
+  EXPECT_NE(merge.err.find("unknown option '--dry-run'"), std::string::npos) << merge.err;
+}
+
 TEST(AttitudeCommand, HelpListsEveryOptionWithItsDefault) {
   const Result r = attitude({"--help"});
   EXPECT_EQ(r.code, 0);
@@ -65,7 +95,7 @@ TEST(AttitudeCommand, HelpListsEveryOptionWithItsDefault) {
        {"usage: ctopt attitude [options]", "--sensors LIST", "--sensor-period S", "--duration H", "--estimators LIST",
         "--knot-spacing S", "--noise-factor F", "--thruster-factor F", "--prior-error DEG",
         "--initial-bias DEG_PER_H", "--made-window S", "--accel-penalty X", "--seeds N", "--first-seed K",
-        "--threads N", "--preset NAME", "--list-presets", "--json FILE", "--dump DIR", "--verbose", "-h, --help",
+        "--threads N", "--preset NAME", "--list-presets", "--json FILE", "--dump DIR", "--verbose", "--dry-run", "-h, --help",
         "--sweep-points N", "--shard K/N", "--test-max-duration H", "for tests", "ctopt attitude merge",
         "(default: gyro,sun,tam)", "(default: spl2,spl4,spl6,splVan,MEKF)", "(default: 100)", "(default: 0.2)",
         "(default: 120)", "(default: 10000)", "hours", "deg/h", "exit status", "truth.csv", "\"made_deg\""})
@@ -184,7 +214,7 @@ TEST(AttitudeCommand, ShortRealRunPrintsTheTableWritesJsonAndDump) {
   const std::vector<std::string> table = lines_of(r.out);
   ASSERT_EQ(table.size(), 3u) << r.out;
   EXPECT_EQ(table[0], "MADE(36 s) in deg over 2 seeds (0 ... 1); T = 0.02 h, sensors gyro,sun,tam every 1 s");
-  EXPECT_EQ(table[1].rfind("estimator  MADE mean deg  MADE std deg  failed", 0), 0u) << table[1];
+  EXPECT_EQ(table[1].rfind("estimator  MADE mean deg  MADE std deg  MADE max deg  failed", 0), 0u) << table[1];
   EXPECT_EQ(table[2].rfind("spl4 ", 0), 0u) << table[2];
   // Progress on stderr (not a terminal here: plain lines).
   EXPECT_NE(r.err.find("ctopt attitude: seeds 0/2 done"), std::string::npos) << r.err;
