@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target (tests/fuzz) for SECONDS each (default 60) under ASan/UBSan.
-# Usage: scripts/fuzz.sh [SECONDS]. Builds with clang in build/fuzz (CTOPT_BUILD_FUZZERS=ON), seeds
-# each run with tests/fuzz/corpus/<target>/ (copied into build/fuzz/corpus/<target>/, which keeps
-# what the fuzzer finds between runs) and writes crash, timeout and leak files to
-# build/fuzz/artifacts/. Exits 1 if any target found something, naming the file to turn into a
-# regression test. Work in progress (issue 13): not yet run by the test command.
+# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets without the fuzz_ prefix; default: all)
+#
+# Builds with clang in build/fuzz (CTOPT_BUILD_FUZZERS=ON, every library instrumented for coverage
+# and built with ASan/UBSan), seeds each run with tests/fuzz/corpus/<target>/ (copied into
+# build/fuzz/corpus/<target>/, which keeps what the fuzzer finds between runs), gives the
+# command-line targets a dictionary of the command's flags taken from its --help, and writes crash,
+# timeout and leak files to build/fuzz/artifacts/. Exits 1 if any target found something, naming
+# the file; once the bug is fixed, copy that file to tests/fuzz/regressions/<target>/, where every
+# test build replays it (ctest -R fuzz_replay). The CI (scripts/test.sh) runs this with 30 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -12,25 +16,57 @@ if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds < 1)); then
   echo "fuzz.sh: SECONDS '$seconds': expected a whole number of seconds >= 1" >&2
   exit 2
 fi
+shift || true
+all=(json spline_file imu_csv times cli_eval cli_attitude cli_imu)
+targets=("$@")
+((${#targets[@]})) || targets=("${all[@]}")
+for t in "${targets[@]}"; do
+  if [[ ! " ${all[*]} " =~ " $t " ]]; then
+    echo "fuzz.sh: unknown target '$t', expected one of: ${all[*]}" >&2
+    exit 2
+  fi
+done
+for tool in clang clang++; do
+  if ! command -v "$tool" >/dev/null; then
+    echo "fuzz.sh: $tool not found: run scripts/install-deps.sh (Debian's clang and libclang-rt-14-dev)" >&2
+    exit 1
+  fi
+done
 jobs=$(nproc 2>/dev/null || echo 2)
 launcher=()
 if command -v ccache >/dev/null; then export CCACHE_BASEDIR="$PWD"; launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" \
   -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
   -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
-targets=(json spline_file imu_csv)
-cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}"
-mkdir -p build/fuzz/artifacts
+cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli
+mkdir -p build/fuzz/artifacts build/fuzz/dict
 failed=0
 for t in "${targets[@]}"; do
   corpus=build/fuzz/corpus/$t
   mkdir -p "$corpus"
   cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
+  [ -d tests/fuzz/regressions/$t ] && cp -n tests/fuzz/regressions/$t/* "$corpus"/ 2>/dev/null || true
+  dict=()
+  if [[ $t == cli_* ]]; then
+    # Every flag and value word of the command's help, and the argument separator.
+    command=${t#cli_}
+    {
+      echo '"\x0a"'
+      for sub in "" merge plot approximation; do
+        [[ $command != attitude && -n $sub ]] && continue
+        build/fuzz/app/ctopt "$command" $sub --help 2>/dev/null | grep -oE -- '--[a-z][a-z-]*' || true
+      done | sort -u | sed 's/.*/"&"/'
+      printf '"%s"\n' spline.json times.txt imu.csv out.json out.csv default fig5 fig16 merge plot approximation \
+        gyro,sun,tam sun,tam spl4 spl6,MEKF splVan batch madgwick huber cauchy value,omega_body nan inf -1 0 1e308
+    } > build/fuzz/dict/$t.dict
+    dict=(-dict="build/fuzz/dict/$t.dict")
+  fi
   echo "== fuzz_$t for ${seconds} s =="
   if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-       "build/fuzz/tests/fuzz/fuzz_$t" "$corpus" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
-       -artifact_prefix="build/fuzz/artifacts/${t}-" -print_final_stats=1 2>"build/fuzz/$t.log"; then
+       "build/fuzz/tests/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+       -rss_limit_mb=2048 -artifact_prefix="build/fuzz/artifacts/${t}-" -print_final_stats=1 2>"build/fuzz/$t.log"; then
     echo "fuzz_$t: FOUND a failure, see build/fuzz/$t.log and build/fuzz/artifacts/${t}-*" >&2
+    tail -30 "build/fuzz/$t.log" >&2
     failed=1
   fi
   grep -E "^stat::number_of_executed_units|^Done" "build/fuzz/$t.log" || true
