@@ -40,16 +40,17 @@ CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE
   -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
 cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli
 mkdir -p build/fuzz/artifacts build/fuzz/dict
-failed=0
-for t in "${targets[@]}"; do
-  corpus=build/fuzz/corpus/$t
+# One target: its dictionary (command-line targets), then libFuzzer for $seconds; the exit status says
+# whether it found something. Up to $jobs targets run at once, each on one core.
+run_target() {
+  # Absolute paths: the command-line targets work in a sandbox directory of their own.
+  local t=$1 corpus=$PWD/build/fuzz/corpus/$1 dict=()
   mkdir -p "$corpus"
   cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
   [ -d tests/fuzz/regressions/$t ] && cp -n tests/fuzz/regressions/$t/* "$corpus"/ 2>/dev/null || true
-  dict=()
   if [[ $t == cli_* ]]; then
-    # Every flag and value word of the command's help, and the argument separator.
-    command=${t#cli_}
+    # Every flag of the command's help (and its subcommands'), some values, the argument separator.
+    local command=${t#cli_}
     {
       echo '"\x0a"'
       for sub in "" merge plot approximation; do
@@ -59,16 +60,30 @@ for t in "${targets[@]}"; do
       printf '"%s"\n' spline.json times.txt imu.csv out.json out.csv default fig5 fig16 merge plot approximation \
         gyro,sun,tam sun,tam spl4 spl6,MEKF splVan batch madgwick huber cauchy value,omega_body nan inf -1 0 1e308
     } > build/fuzz/dict/$t.dict
-    dict=(-dict="build/fuzz/dict/$t.dict")
+    dict=(-dict="$PWD/build/fuzz/dict/$t.dict")
   fi
-  echo "== fuzz_$t for ${seconds} s =="
-  if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-       "build/fuzz/tests/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
-       -rss_limit_mb=2048 -artifact_prefix="build/fuzz/artifacts/${t}-" -print_final_stats=1 2>"build/fuzz/$t.log"; then
+  local rc=0
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "build/fuzz/tests/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+    -rss_limit_mb=2048 -artifact_prefix="$PWD/build/fuzz/artifacts/${t}-" -print_final_stats=1 >"build/fuzz/$t.log" 2>&1 || rc=$?
+  echo $rc >"build/fuzz/$t.rc"
+}
+
+echo "fuzz.sh: ${#targets[@]} targets for ${seconds} s each, $jobs at a time (logs in build/fuzz/<target>.log)"
+for t in "${targets[@]}"; do
+  rm -f "build/fuzz/$t.rc"
+  while (($(jobs -rp | wc -l) >= jobs)); do wait -n || true; done
+  run_target "$t" &
+done
+wait
+failed=0
+for t in "${targets[@]}"; do
+  if [[ $(cat "build/fuzz/$t.rc" 2>/dev/null) == 0 ]]; then
+    echo "fuzz_$t: no failure in ${seconds} s, $(grep -E '^stat::number_of_executed_units' "build/fuzz/$t.log" | awk '{print $2}') inputs"
+  else
     echo "fuzz_$t: FOUND a failure, see build/fuzz/$t.log and build/fuzz/artifacts/${t}-*" >&2
-    tail -30 "build/fuzz/$t.log" >&2
+    tail -40 "build/fuzz/$t.log" >&2
     failed=1
   fi
-  grep -E "^stat::number_of_executed_units|^Done" "build/fuzz/$t.log" || true
 done
 exit $failed

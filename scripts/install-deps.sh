@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev
   python3-matplotlib   # ctopt attitude plot (scripts/plot_results.py)
   doxygen              # API reference and its documentation check (scripts/api-docs.sh)
+  clang libclang-rt-14-dev  # libFuzzer and clang's sanitizer runtimes (scripts/fuzz.sh, tests/fuzz)
 )
 
 missing=()

@@ -5,6 +5,9 @@
 # UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
 # keep the template-heavy test build short; tests run). Between the two, scripts/consumer-check.sh
 # builds and runs tests/consumer against the installed Release build and an installed Eigen-only build.
+# Last, scripts/fuzz.sh runs every libFuzzer target for 30 s (clang, ASan/UBSan; CTOPT_FUZZ_SECONDS
+# changes the time, 0 skips the step); the seed corpora and the regression inputs are also replayed
+# by both test builds (ctest -R fuzz_replay).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -34,3 +37,9 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"
+
+fuzz_seconds=${CTOPT_FUZZ_SECONDS:-30}
+if [[ $fuzz_seconds != 0 ]]; then
+  echo "== Fuzzing: every libFuzzer target for ${fuzz_seconds} s (clang, address, undefined) =="
+  bash scripts/fuzz.sh "$fuzz_seconds"
+fi

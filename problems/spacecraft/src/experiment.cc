@@ -213,7 +213,9 @@ EstimatorResults collect(const ExperimentConfig& point, std::optional<double> va
     r.iterations.push_back(e.iterations);
     r.solve_seconds.push_back(e.solve_seconds);
     if (!e.made_deg) r.failed.push_back(s.seed);
-    for (const auto& [name, x] : e.series) {
+    for (const auto& named : e.series) {
+      const std::string& name = named.first;  // not a structured binding: clang 14 cannot capture those
+      const JsonValue& x = named.second;
       auto it = std::find_if(r.series.begin(), r.series.end(), [&](const auto& v) { return v.first == name; });
       if (it == r.series.end()) {
         r.series.emplace_back(name, std::vector<JsonValue>());
