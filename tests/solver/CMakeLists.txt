@@ -9,3 +9,9 @@ ctopt_add_test(solver_allocation_test SOURCES allocation_test.cc DEPS ctopt::sol
 if(CTOPT_WITH_CHOLMOD)
   target_compile_definitions(solver_allocation_test PRIVATE CTOPT_TEST_CHOLMOD_MALLOC)
 endif()
+# Failure modes (issue 13); reaches the internal backends and the test-only factory seam in lib/solver/src.
+ctopt_add_test(solver_failure_modes_test SOURCES failure_modes_test.cc DEPS ctopt::solver GTest::gmock)
+target_include_directories(solver_failure_modes_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/solver/src)
+if(CTOPT_WITH_CHOLMOD)
+  target_compile_definitions(solver_failure_modes_test PRIVATE CTOPT_HAVE_CHOLMOD)
+endif()

@@ -139,7 +139,7 @@ TEST(LinearSolver, BackendsSolveAndRefactorizeInTheSamePattern) {
   for (const LinearSolverType type : types) {
     const auto solver = make_linear_solver(type);
     EXPECT_STREQ(solver->name(), to_string(type));
-    solver->analyze(m);
+    ASSERT_EQ(solver->analyze(m, nullptr), FactorizationStatus::kSuccess);
     for (int round = 0; round < 3; ++round) {
       for (int c = 0; c < m.n; ++c) {
         m.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] += 1.0;
@@ -147,7 +147,7 @@ TEST(LinearSolver, BackendsSolveAndRefactorizeInTheSamePattern) {
       }
       ASSERT_EQ(solver->factorize(m, nullptr), FactorizationStatus::kSuccess);
       Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.n, -1.0, 2.0), x(m.n);
-      solver->solve(b.data(), x.data());
+      ASSERT_TRUE(solver->solve(b.data(), x.data(), nullptr));
       EXPECT_NEAR((dense * x - b).norm(), 0.0, 1e-12) << to_string(type) << " round " << round;
     }
     // Indefinite values in the same pattern: reported, not thrown; then recover.

@@ -3,9 +3,11 @@
 // a rotation at a constant body rate, so that q(t) = exp(−½ ω t) q0 (q̇ = −½ (Vω) q, Eq. 36),
 // with fixed inertial reference directions.
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -195,6 +197,32 @@ TEST(SplineAttitudeProblem, HasOneBlockPerReadingQuadratureNodeAndPrior) {
   EXPECT_EQ(dyn.terms().bias_rate, 0);
   EXPECT_EQ(dyn.terms().dynamics, 2 * dyn.knots().num_knots() + 1);
   EXPECT_EQ(dyn.terms().priors, 1);
+}
+
+TEST(SplineAttitudeProblem, EveryResidualBlockIsNamedBySensorAndTime) {
+  const Scenario sc;
+  const SensorReadings r = sc.readings();
+  const AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
+  SplineAttitudeProblem<4> p(r, sc.settings({true, true, true}), {sc.T, 2.0}, init.times, init.attitudes);
+  const Problem& problem = p.problem();
+  std::map<std::string, int> kinds;  // name up to " at t = " / " from t = "
+  for (int k = 0; k < problem.num_residual_blocks(); ++k) {
+    const std::string& name = problem.residual_block_name(ResidualBlockId{k});
+    ASSERT_FALSE(name.empty()) << "residual block " << k;
+    ++kinds[name.substr(0, name.find(" t = "))];
+  }
+  const int n = static_cast<int>(r.gyro.size());
+  EXPECT_EQ(kinds["sun reading at"], n);
+  EXPECT_EQ(kinds["TAM reading at"], n);
+  EXPECT_EQ(kinds["gyro reading at"], n);
+  EXPECT_EQ(kinds["bias random-walk at"], p.terms().bias_rate);
+  EXPECT_EQ(kinds["attitude prior at"], 1);
+  EXPECT_EQ(kinds["bias prior at"], 1);
+  EXPECT_EQ(problem.describe_residual_block(ResidualBlockId{1}), "residual block 1 ('sun reading at t = 1 s')");
+  const int nodes = p.terms().bias_rate;
+  EXPECT_EQ(problem.residual_block_name(ResidualBlockId{problem.num_residual_blocks() - 2}),
+            "bias random-walk at t = 120 s (quadrature node " + std::to_string(nodes - 1) + " of " +
+                std::to_string(nodes) + ")");
 }
 
 TEST(SplineAttitudeProblem, InitialFitFollowsTheSequence) {

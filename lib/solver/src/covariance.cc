@@ -60,8 +60,10 @@ Covariance compute_covariance(const Problem& problem, const std::vector<Paramete
   detail::NormalEquations normal(program);
   normal.assemble(buffer, pool);
   std::unique_ptr<LinearSolver> solver = make_linear_solver(options.linear_solver);
-  solver->analyze(normal.matrix());
   std::string message;
+  if (solver->analyze(normal.matrix(), &message) != FactorizationStatus::kSuccess) {
+    throw DomainError("compute_covariance: " + message);
+  }
   if (solver->factorize(normal.matrix(), &message) != FactorizationStatus::kSuccess) {
     throw DomainError("compute_covariance: the Hessian is not positive definite (" + message +
                       "); the covariance is undefined (unconstrained directions, e.g. a gauge freedom)");
@@ -75,7 +77,7 @@ Covariance compute_covariance(const Problem& problem, const std::vector<Paramete
     for (int ca = 0; ca < offsets[a + 1] - offsets[a]; ++ca) {
       const int col = program.var_tangent_offset(va) + ca;
       e(col) = 1.0;
-      solver->solve(e.data(), x.data());
+      if (!solver->solve(e.data(), x.data(), &message)) throw DomainError("compute_covariance: " + message);
       e(col) = 0.0;
       for (std::size_t b = 0; b < blocks.size(); ++b) {
         const int vb = program.var_of_param(blocks[b].index);

@@ -1,5 +1,7 @@
 #include "ctopt/solver/linear_solver.hpp"
 
+#include <utility>
+
 #include "ctopt/core/error.hpp"
 #include "linear_solver_backends.hpp"
 
@@ -40,5 +42,21 @@ std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverType type) {
   }
   throw InvalidArgument("make_linear_solver: unknown LinearSolverType " + std::to_string(static_cast<int>(type)));
 }
+
+namespace detail {
+namespace {
+LinearSolverFactory& test_factory() {
+  static LinearSolverFactory factory;
+  return factory;
+}
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_solve_linear_solver(LinearSolverType type) {
+  const LinearSolverFactory& f = test_factory();
+  return f ? f(type) : make_linear_solver(type);
+}
+
+void set_linear_solver_factory_for_testing(LinearSolverFactory factory) { test_factory() = std::move(factory); }
+}  // namespace detail
 
 }  // namespace ctopt

@@ -86,7 +86,7 @@ bool Problem::is_parameter_block_constant(ParameterBlockId id) const { return pa
 ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFunction> function,
                                             std::vector<ParameterBlockId> blocks,
                                             Eigen::MatrixXd sqrt_information,
-                                            std::shared_ptr<const LossFunction> loss) {
+                                            std::shared_ptr<const LossFunction> loss, std::string name) {
   const std::string where =
       "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
   if (!function) throw InvalidArgument(where + ": residual function is null");
@@ -152,6 +152,7 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   info.function = std::move(function);
   info.loss = std::move(loss);
   info.sqrt_information = std::move(sqrt_information);
+  info.name = std::move(name);
   info.dim = dim;
   info.first_block = static_cast<int>(block_ids_.size());
   info.num_blocks = static_cast<int>(blocks.size());
@@ -160,6 +161,18 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   residuals_.push_back(std::move(info));
   num_residuals_ += dim;
   return ResidualBlockId{num_residual_blocks() - 1};
+}
+
+void Problem::set_residual_block_name(ResidualBlockId id, std::string name) {
+  residual(id);  // validates the id
+  residuals_[static_cast<std::size_t>(id.index)].name = std::move(name);
+}
+
+std::string Problem::describe_residual_block(ResidualBlockId id) const {
+  const std::string& name = residual(id).name;
+  std::string s = "residual block " + std::to_string(id.index);
+  if (!name.empty()) s += " ('" + name + "')";
+  return s;
 }
 
 void Problem::check_parameters_finite() const {

@@ -186,7 +186,13 @@ void Program::evaluate_residual(int r, EvaluationBuffer& buffer, bool with_jacob
   status = std::isfinite(buffer.cost[static_cast<std::size_t>(r)]) ? EvalStatus::kOk : EvalStatus::kNonFiniteCost;
 }
 
-EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians, ThreadPool& pool) {
+std::string at_iteration(int iteration) {
+  if (iteration < 0) return {};
+  if (iteration == 0) return " at the initial point (iteration 0)";
+  return " at iteration " + std::to_string(iteration);
+}
+
+EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians, ThreadPool& pool, int iteration) {
   if (static_cast<int>(scratch_.size()) < pool.num_threads()) {
     scratch_.assign(static_cast<std::size_t>(pool.num_threads()),
                     std::vector<double>(static_cast<std::size_t>(std::max(1, max_scratch_))));
@@ -205,7 +211,7 @@ EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians
       result.failed_residual = r;
       const ResidualLayout& lay = residuals_[static_cast<std::size_t>(r)];
       const double* res = buffer.residuals.data() + lay.residual_offset;
-      std::string what = "residual block " + std::to_string(r);
+      std::string what = problem_->describe_residual_block(ResidualBlockId{r});
       switch (buffer.status[static_cast<std::size_t>(r)]) {
         case EvalStatus::kReturnedFalse: what += ": evaluate() returned false"; break;
         case EvalStatus::kNonFiniteResidual: {
@@ -236,14 +242,14 @@ EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians
           break;
         case EvalStatus::kOk: break;
       }
-      result.failure = what;
+      result.failure = what + at_iteration(iteration);
       return result;
     }
     result.cost += buffer.cost[static_cast<std::size_t>(r)];
   }
   if (!std::isfinite(result.cost)) {
     result.ok = false;
-    result.failure = "total cost " + format_double(result.cost) + " is not finite (overflow)";
+    result.failure = "total cost " + format_double(result.cost) + " is not finite (overflow)" + at_iteration(iteration);
   }
   return result;
 }

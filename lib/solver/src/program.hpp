@@ -41,6 +41,9 @@ struct EvaluationResult {
   double cost = 0.0;            // Σ cost[r] in residual order
 };
 
+/// " at iteration N" / " at the initial point (iteration 0)" / "" for N < 0.
+std::string at_iteration(int iteration);
+
 class Program {
  public:
   explicit Program(const Problem& problem);
@@ -75,8 +78,10 @@ class Program {
   /// Allocates a buffer for this layout (once per solve).
   void init_buffer(EvaluationBuffer& buffer) const;
   /// Evaluates all residual blocks at the current parameter values into buffer (Jacobians only if
-  /// with_jacobians). Parallel over fixed chunks; deterministic.
-  EvaluationResult evaluate(EvaluationBuffer& buffer, bool with_jacobians, ThreadPool& pool);
+  /// with_jacobians). Parallel over fixed chunks; deterministic. A failure message names the
+  /// first failing block by index and name (Problem::describe_residual_block), the bad value, and
+  /// ends with " at iteration N" (" at the initial point (iteration 0)" for 0; nothing if N < 0).
+  EvaluationResult evaluate(EvaluationBuffer& buffer, bool with_jacobians, ThreadPool& pool, int iteration = -1);
 
   /// Copies the ambient values of all variable blocks into / back from `backup`.
   void save_state(std::vector<double>& backup) const;

@@ -11,6 +11,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "linear_solver_backends.hpp"
 #include "normal_equations.hpp"
 #include "program.hpp"
 #include "thread_pool.hpp"
@@ -50,6 +51,9 @@ void validate(const SolverOptions& o) {
   check_option(std::isfinite(o.min_diagonal) && o.min_diagonal > 0, "min_diagonal", o.min_diagonal, "finite and > 0");
   check_option(o.max_diagonal >= o.min_diagonal, "max_diagonal", o.max_diagonal, ">= min_diagonal");
   check_option(o.num_threads >= 1, "num_threads", o.num_threads, ">= 1");
+  check_option(std::isfinite(o.rank_deficiency_threshold) && o.rank_deficiency_threshold >= 0 &&
+                   o.rank_deficiency_threshold < 1,
+               "rank_deficiency_threshold", o.rank_deficiency_threshold, "in [0, 1)");
 }
 
 std::string sci2(double v) {
@@ -88,6 +92,78 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
+/// "; first failing pivot at tangent coordinate k of parameter block p" if the backend's message
+/// names a column ("... column c ..."), else "".
+std::string failing_pivot(const detail::Program& program, const std::string& factor_message) {
+  const auto pos = factor_message.find("column ");
+  if (pos == std::string::npos) return {};
+  const int col = std::atoi(factor_message.c_str() + pos + 7);
+  if (col < 0 || col >= program.num_tangent()) return {};
+  return "; first failing pivot at " + describe_column(program, col);
+}
+
+/// "" if the gradient and diag(H) are finite, else a description of the first non-finite entry
+/// (finite residuals and Jacobians can still overflow in JᵀJ or Jᵀr).
+std::string normal_equations_overflow(const detail::Program& program, const detail::NormalEquations& normal) {
+  for (int c = 0; c < program.num_tangent(); ++c) {
+    const double g = normal.gradient()[static_cast<std::size_t>(c)];
+    const double h = normal.diagonal()[static_cast<std::size_t>(c)];
+    if (!std::isfinite(g) || !std::isfinite(h)) {
+      return "the normal equations overflow (gradient " + format_double(g) + ", diagonal of H " + format_double(h) +
+             " at " + describe_column(program, c) + ") although every residual and Jacobian is finite";
+    }
+  }
+  return {};
+}
+
+/// The rank report (SolverOptions::check_rank): one factorization of the undamped H at the
+/// current point; see summary.hpp.
+void check_rank(Summary& summary, const SolverOptions& options, const detail::Program& program,
+                detail::NormalEquations& normal, LinearSolver& linear_solver) {
+  const auto t0 = Clock::now();
+  const int n = program.num_tangent();
+  normal.set_damped_diagonal(std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  std::string message;
+  const FactorizationStatus fs = linear_solver.factorize(normal.matrix(), &message);
+  if (fs == FactorizationStatus::kFailure) {
+    summary.rank_message = "rank check not done: " + message;
+  } else if (fs == FactorizationStatus::kNotPositiveDefinite) {
+    summary.rank_checked = true;
+    summary.rank_deficient = true;
+    summary.reciprocal_condition_estimate = 0.0;
+    summary.rank_message = "H = J^T J at the returned point is singular (" + message + failing_pivot(program, message) +
+                           "): a direction the residuals do not observe (gauge freedom, an unobserved block or "
+                           "axis, a missing prior)";
+  } else {
+    summary.rank_checked = true;
+    std::vector<double> d(static_cast<std::size_t>(n), 0.0);
+    linear_solver.pivots(d.data());
+    double rcond = 1.0;
+    int worst = 0;
+    for (int c = 0; c < n; ++c) {
+      const double h = normal.diagonal()[static_cast<std::size_t>(c)];
+      const double ratio = h > 0.0 ? d[static_cast<std::size_t>(c)] / h : 0.0;
+      if (ratio < rcond) {
+        rcond = ratio;
+        worst = c;
+      }
+    }
+    summary.reciprocal_condition_estimate = rcond;
+    if (rcond < options.rank_deficiency_threshold) {
+      summary.rank_deficient = true;
+      summary.rank_message = "H = J^T J at the returned point is numerically rank deficient: reciprocal condition "
+                             "estimate " + sci2(rcond) + " < rank_deficiency_threshold = " +
+                             sci2(options.rank_deficiency_threshold) + " at " + describe_column(program, worst) +
+                             " (that direction is almost unobserved)";
+    } else {
+      summary.rank_message = "full rank: reciprocal condition estimate " + sci2(rcond) + " (smallest at " +
+                             describe_column(program, worst) + ") >= rank_deficiency_threshold = " +
+                             sci2(options.rank_deficiency_threshold);
+    }
+  }
+  summary.linear_solver_time_seconds += seconds_since(t0);
+}
+
 }  // namespace
 
 Summary solve(Problem& problem, const SolverOptions& options) {
@@ -105,7 +181,12 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   auto notify_final = [&](const IterationSummary& it) {
     for (const IterationCallback& cb : options.callbacks) cb(it);
   };
+  // Set once H is assembled and analyzed: finish() then runs the rank check at the returned point.
+  const detail::Program* rank_program = nullptr;
+  detail::NormalEquations* rank_normal = nullptr;
+  LinearSolver* rank_solver = nullptr;
   auto finish = [&](TerminationReason reason, std::string message) {
+    if (options.check_rank && rank_normal) check_rank(summary, options, *rank_program, *rank_normal, *rank_solver);
     summary.termination_reason = reason;
     summary.message = std::move(message);
     summary.total_time_seconds = seconds_since(t_start);
@@ -116,7 +197,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   detail::ThreadPool pool(options.num_threads);
   summary.num_variable_blocks = program.num_variables();
   summary.num_tangent_variables = program.num_tangent();
-  std::unique_ptr<LinearSolver> linear_solver = make_linear_solver(options.linear_solver);
+  std::unique_ptr<LinearSolver> linear_solver = detail::make_solve_linear_solver(options.linear_solver);
   summary.linear_solver = linear_solver->name();
 
   detail::EvaluationBuffer buffers[2];
@@ -125,12 +206,9 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   int current = 0;
 
   auto t0 = Clock::now();
-  detail::EvaluationResult eval = program.evaluate(buffers[current], true, pool);
+  detail::EvaluationResult eval = program.evaluate(buffers[current], true, pool, 0);
   summary.evaluation_time_seconds += seconds_since(t0);
-  if (!eval.ok) {
-    return finish(TerminationReason::kInvalidInitialPoint,
-                  "Cannot start: " + eval.failure + " at the initial point");
-  }
+  if (!eval.ok) return finish(TerminationReason::kInvalidInitialPoint, "Cannot start: " + eval.failure);
   double cost = eval.cost;
   summary.initial_cost = summary.final_cost = cost;
 
@@ -151,10 +229,26 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   summary.assembly_time_seconds += seconds_since(t0);
   summary.hessian_nonzeros = static_cast<long long>(normal.matrix().values.size());
 
+  if (const std::string overflow = normal_equations_overflow(program, normal); !overflow.empty()) {
+    summary.iteration_log.push_back(it0);
+    notify_final(it0);
+    return finish(TerminationReason::kInvalidInitialPoint, "Cannot start: " + overflow + detail::at_iteration(0));
+  }
+
   t0 = Clock::now();
-  linear_solver->analyze(normal.matrix());
+  std::string analyze_message;
+  const FactorizationStatus analyzed = linear_solver->analyze(normal.matrix(), &analyze_message);
   summary.symbolic_analysis_time_seconds = seconds_since(t0);
   summary.linear_solver_time_seconds += summary.symbolic_analysis_time_seconds;
+  if (analyzed != FactorizationStatus::kSuccess) {
+    summary.iteration_log.push_back(it0);
+    notify_final(it0);
+    return finish(TerminationReason::kLinearSolverFailure,
+                  "The linear solver failed in the symbolic analysis before iteration 1: " + analyze_message);
+  }
+  rank_program = &program;
+  rank_normal = &normal;
+  rank_solver = linear_solver.get();
 
   const int n = program.num_tangent();
   std::vector<double> rhs(static_cast<std::size_t>(n)), delta(static_cast<std::size_t>(n)),
@@ -207,8 +301,12 @@ Summary solve(Problem& problem, const SolverOptions& options) {
     bool step_ok = fs == FactorizationStatus::kSuccess;
     if (step_ok) {
       for (int c = 0; c < n; ++c) rhs[static_cast<std::size_t>(c)] = -normal.gradient()[static_cast<std::size_t>(c)];
-      linear_solver->solve(rhs.data(), delta.data());
-      for (const double d : delta) {
+      if (!linear_solver->solve(rhs.data(), delta.data(), &factor_message)) {
+        fs = FactorizationStatus::kFailure;
+        step_ok = false;
+      }
+      for (std::size_t c = 0; step_ok && c < delta.size(); ++c) {
+        const double d = delta[c];
         if (!std::isfinite(d)) {
           step_ok = false;
           factor_message = "the linear solve produced a non-finite step";
@@ -222,15 +320,25 @@ Summary solve(Problem& problem, const SolverOptions& options) {
     std::string failure;
     if (!step_ok) {
       it.linear_solver_failed = true;
+      if (fs == FactorizationStatus::kFailure) {
+        // A backend failure (out of memory, too large, invalid input): damping cannot fix it, so
+        // both algorithms stop here, at the last accepted state.
+        it.iteration_time_seconds = seconds_since(t_iter);
+        it.cumulative_time_seconds = seconds_since(t_start);
+        it.cost = cost;
+        summary.iteration_log.push_back(it);
+        if (options.log) write_log_line(*options.log, it);
+        notify_final(it);
+        rank_normal = nullptr;  // the backend just failed; do not factorize again
+        return finish(TerminationReason::kLinearSolverFailure,
+                      std::string(lm ? "Levenberg-Marquardt" : "Gauss-Newton") + ": the linear solver failed at iteration " +
+                          std::to_string(iteration) + ": " + factor_message +
+                          "; the state of the last accepted iteration is kept");
+      }
       if (!lm) {
         if (fs == FactorizationStatus::kNotPositiveDefinite) {
           // Name the parameter block of the failing column if the message carries one.
-          const auto pos = factor_message.find("column ");
-          std::string where;
-          if (pos != std::string::npos) {
-            const int col = std::atoi(factor_message.c_str() + pos + 7);
-            where = "; first failing pivot at " + describe_column(program, col);
-          }
+          const std::string where = failing_pivot(program, factor_message);
           it.iteration_time_seconds = seconds_since(t_iter);
           it.cumulative_time_seconds = seconds_since(t_start);
           it.cost = cost;
@@ -273,12 +381,42 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       program.apply_step(delta.data());
       const int candidate = 1 - current;
       t0 = Clock::now();
-      const detail::EvaluationResult cand = program.evaluate(buffers[candidate], true, pool);
+      detail::EvaluationResult cand = program.evaluate(buffers[candidate], true, pool, iteration);
       summary.evaluation_time_seconds += seconds_since(t0);
+      double model = 0.0;  // L(0) - L(δ) = ½ δᵀ(λDδ − g), g at the accepted point
+      if (cand.ok) {
+        it.cost_change = cost - cand.cost;
+        for (int c = 0; c < n; ++c) {
+          model += delta[static_cast<std::size_t>(c)] *
+                   (damping[static_cast<std::size_t>(c)] * delta[static_cast<std::size_t>(c)] -
+                    normal.gradient()[static_cast<std::size_t>(c)]);
+        }
+        model *= 0.5;
+        it.relative_decrease = model > 0.0 ? it.cost_change / model : 0.0;
+        accepted = !lm || (model > 0.0 && it.cost_change > 0.0 && it.relative_decrease > options.min_relative_decrease);
+        if (accepted) {
+          t0 = Clock::now();
+          normal.assemble(buffers[candidate], pool);
+          summary.assembly_time_seconds += seconds_since(t0);
+          // Finite residuals and Jacobians can still overflow in H = J^T J or g = J^T r: such a
+          // candidate is rejected like a non-finite one, and H, g of the accepted point (still in
+          // buffers[current]) are assembled again.
+          if (std::string overflow = normal_equations_overflow(program, normal); !overflow.empty()) {
+            cand.ok = false;
+            cand.failure = std::move(overflow) + detail::at_iteration(iteration);
+            accepted = false;
+            t0 = Clock::now();
+            normal.assemble(buffers[current], pool);
+            summary.assembly_time_seconds += seconds_since(t0);
+          }
+        }
+      }
       if (!cand.ok) {
         program.restore_state(backup);
         it.step_is_non_finite = true;
         failure = cand.failure;
+        ++summary.num_non_finite_steps;
+        summary.last_non_finite_message = cand.failure;
         if (!lm) {
           it.cost = cost;
           it.iteration_time_seconds = seconds_since(t_iter);
@@ -290,58 +428,43 @@ Summary solve(Problem& problem, const SolverOptions& options) {
                         "Gauss-Newton step " + std::to_string(iteration) + " led to a point where " + cand.failure +
                             "; the previous state was restored");
         }
+      } else if (accepted) {
+        current = candidate;  // H and g were assembled from this evaluation above
+        const double old_cost = cost;
+        cost = cand.cost;
+        ++summary.successful_iterations;
+        gradient_norm = max_abs(normal.gradient());
+        if (lm) {
+          const double f = 2.0 * it.relative_decrease - 1.0;
+          lambda *= std::max(1.0 / 3.0, 1.0 - f * f * f);
+          nu = 2.0;
+        }
+        it.step_is_successful = true;
+        it.cost = cost;
+        it.iteration_time_seconds = seconds_since(t_iter);
+        it.cumulative_time_seconds = seconds_since(t_start);
+        summary.final_cost = cost;
+        summary.iteration_log.push_back(it);
+        if (options.log) write_log_line(*options.log, it);
+        for (const IterationCallback& cb : options.callbacks) {
+          if (cb(it) == CallbackReturn::kStop) {
+            return finish(TerminationReason::kUserRequested,
+                          "A callback requested stop after iteration " + std::to_string(iteration));
+          }
+        }
+        if (std::abs(old_cost - cost) <= options.function_tolerance * old_cost) {
+          return finish(TerminationReason::kFunctionTolerance,
+                        "Function tolerance reached: |cost change| / cost = " +
+                            sci2(old_cost > 0 ? std::abs(old_cost - cost) / old_cost : 0.0) +
+                            " <= function_tolerance = " + sci2(options.function_tolerance));
+        }
+        if (gradient_norm <= options.gradient_tolerance) {
+          return finish(TerminationReason::kGradientTolerance,
+                        "Gradient tolerance reached: |gradient|_inf = " + sci2(gradient_norm) +
+                            " <= gradient_tolerance = " + sci2(options.gradient_tolerance));
+        }
       } else {
-        it.cost_change = cost - cand.cost;
-        double model = 0.0;  // L(0) - L(δ) = ½ δᵀ(λDδ − g)
-        for (int c = 0; c < n; ++c) {
-          model += delta[static_cast<std::size_t>(c)] *
-                   (damping[static_cast<std::size_t>(c)] * delta[static_cast<std::size_t>(c)] -
-                    normal.gradient()[static_cast<std::size_t>(c)]);
-        }
-        model *= 0.5;
-        it.relative_decrease = model > 0.0 ? it.cost_change / model : 0.0;
-        accepted = !lm || (model > 0.0 && it.cost_change > 0.0 && it.relative_decrease > options.min_relative_decrease);
-        if (accepted) {
-          current = candidate;
-          const double old_cost = cost;
-          cost = cand.cost;
-          ++summary.successful_iterations;
-          t0 = Clock::now();
-          normal.assemble(buffers[current], pool);
-          summary.assembly_time_seconds += seconds_since(t0);
-          gradient_norm = max_abs(normal.gradient());
-          if (lm) {
-            const double f = 2.0 * it.relative_decrease - 1.0;
-            lambda *= std::max(1.0 / 3.0, 1.0 - f * f * f);
-            nu = 2.0;
-          }
-          it.step_is_successful = true;
-          it.cost = cost;
-          it.iteration_time_seconds = seconds_since(t_iter);
-          it.cumulative_time_seconds = seconds_since(t_start);
-          summary.final_cost = cost;
-          summary.iteration_log.push_back(it);
-          if (options.log) write_log_line(*options.log, it);
-          for (const IterationCallback& cb : options.callbacks) {
-            if (cb(it) == CallbackReturn::kStop) {
-              return finish(TerminationReason::kUserRequested,
-                            "A callback requested stop after iteration " + std::to_string(iteration));
-            }
-          }
-          if (std::abs(old_cost - cost) <= options.function_tolerance * old_cost) {
-            return finish(TerminationReason::kFunctionTolerance,
-                          "Function tolerance reached: |cost change| / cost = " +
-                              sci2(old_cost > 0 ? std::abs(old_cost - cost) / old_cost : 0.0) +
-                              " <= function_tolerance = " + sci2(options.function_tolerance));
-          }
-          if (gradient_norm <= options.gradient_tolerance) {
-            return finish(TerminationReason::kGradientTolerance,
-                          "Gradient tolerance reached: |gradient|_inf = " + sci2(gradient_norm) +
-                              " <= gradient_tolerance = " + sci2(options.gradient_tolerance));
-          }
-        } else {
-          program.restore_state(backup);
-        }
+        program.restore_state(backup);
       }
     }
     if (!accepted) {

@@ -38,7 +38,8 @@ std::string fmt(const char* f, double v) {
 std::string Summary::brief_report() const {
   return "ctopt::solve: cost " + fmt("%.6e", initial_cost) + " -> " + fmt("%.6e", final_cost) + " in " +
          std::to_string(iterations) + " iterations (" + std::to_string(successful_iterations) + " accepted), " +
-         to_string(termination_reason) + ", " + fmt("%.3g", total_time_seconds) + " s";
+         to_string(termination_reason) + ", " + fmt("%.3g", total_time_seconds) + " s" +
+         (rank_deficient ? ", RANK DEFICIENT: " + rank_message : std::string());
 }
 
 std::string Summary::full_report() const {
@@ -57,7 +58,13 @@ std::string Summary::full_report() const {
   s += "Final                 " + fmt("%.6e", final_cost) + "\n";
   s += "Change                " + fmt("%.6e", initial_cost - final_cost) + "\n\n";
   s += "Iterations            " + std::to_string(iterations) + " (" + std::to_string(successful_iterations) +
-       " successful, " + std::to_string(iterations - successful_iterations) + " unsuccessful)\n\n";
+       " successful, " + std::to_string(iterations - successful_iterations) + " unsuccessful)\n";
+  s += "Non-finite candidates " + std::to_string(num_non_finite_steps) +
+       (num_non_finite_steps > 0 ? " rejected (last: " + last_non_finite_message + ")" : std::string()) + "\n";
+  s += "Rank check            " +
+       (rank_checked ? std::string(rank_deficient ? "RANK DEFICIENT: " : "") + rank_message
+                     : (rank_message.empty() ? std::string("not done") : rank_message)) +
+       "\n\n";
   s += "Time (in seconds):\n";
   s += "  Residual + Jacobian evaluation  " + fmt("%.6f", evaluation_time_seconds) + "\n";
   s += "  Normal-equation assembly        " + fmt("%.6f", assembly_time_seconds) + "\n";

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
+#include "ctopt/core/format.hpp"
 #include "ctopt/expr/integral.hpp"
 #include "ctopt/imu/residuals.hpp"
 #include "ctopt/solver/loss_function.hpp"
@@ -14,6 +16,14 @@
 #include "window_problem.hpp"
 
 namespace ctopt::imu::detail {
+
+/// The residual-block name of quadrature node i of n (equally spaced on [t0, t1], the nodes of
+/// expr::quadrature_points): "<kind> at t = 12.5 s (quadrature node 25 of 101)".
+inline std::string quadrature_node_name(const char* kind, double t0, double t1, int n, int i) {
+  const double t = i == n - 1 ? t1 : t0 + i * ((t1 - t0) / (n - 1));
+  return std::string(kind) + " at t = " + format_double(t) + " s (quadrature node " + std::to_string(i) + " of " +
+         std::to_string(n) + ")";
+}
 
 /// 1/σ · 1 (n × n) as a square-root information matrix.
 inline Eigen::MatrixXd isotropic_sqrt_information(int n, double sigma) {
@@ -70,7 +80,8 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   // J_ω (Eq. 47, 48) at every sample.
   const Eigen::MatrixXd Sg = isotropic_sqrt_information(3, in.gyro_sigma);
   for (const ImuSample& x : samples) {
-    registry_.add(problem_, make_residual_block(gyro_error(q_, b_, x.t, x.gyro), Sg));
+    registry_.add(problem_, make_residual_block(gyro_error(q_, b_, x.t, x.gyro), Sg),
+                  "gyro reading at t = " + format_double(x.t) + " s");
   }
 
   // J_a and J_m (Eq. 44 form) at the bearing samples, robust.
@@ -84,23 +95,27 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
     if (a_norm > 0.0) {
       registry_.add(problem_, make_residual_block(accel_error(q_, x.t, Eigen::Vector3d(x.accel / a_norm)),
                                                   isotropic_sqrt_information(3, accel_sigma(s, a_norm, in.gravity)),
-                                                  accel_loss));
+                                                  accel_loss),
+                    "accelerometer reading at t = " + format_double(x.t) + " s");
       ++accel_blocks_;
     }
     const double m_norm = x.mag.norm();
     if (s.use_magnetometer && m_norm > 0.0) {
       registry_.add(problem_, make_residual_block(mag_error(q_, &dip_, x.t, Eigen::Vector3d(x.mag / m_norm)), Sm,
-                                                  mag_loss));
+                                                  mag_loss),
+                    "magnetometer reading at t = " + format_double(x.t) + " s");
       ++mag_blocks_;
     }
   }
 
   // J_b = ½ ∫ ḃᵀ ḃ / σ_u² dt (Eq. 49, 50), Simpson with 2 I + 1 nodes.
   const int nodes = 2 * b_knots_.num_knots() + 1;
+  const int first_bias_node = problem_.num_residual_blocks();
   for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
            [this](double t) { return bias_rate_error(b_, t); }, t0, t1, nodes, expr::QuadratureRule::kSimpson,
            isotropic_sqrt_information(3, s.gyro_bias_walk))) {
-    registry_.add(problem_, block);
+    registry_.add(problem_, block,
+                  quadrature_node_name("bias random-walk", t0, t1, nodes, problem_.num_residual_blocks() - first_bias_node));
   }
 
   // Priors at t0 (the sign of μ_A matching the initial q(t0): log is smooth there).
@@ -108,12 +123,15 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   S3 mean = in.prior_attitude;
   if ((initial.value(t0) * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
   registry_.add(problem_, make_residual_block(attitude_prior_error(q_, t0, mean),
-                                              isotropic_sqrt_information(3, in.prior_attitude_sigma)));
+                                              isotropic_sqrt_information(3, in.prior_attitude_sigma)),
+                "attitude prior at t = " + format_double(t0) + " s");
   registry_.add(problem_, make_residual_block(bias_prior_error(b_, t0, in.prior_bias),
-                                              isotropic_sqrt_information(3, in.prior_bias_sigma)));
+                                              isotropic_sqrt_information(3, in.prior_bias_sigma)),
+                "bias prior at t = " + format_double(t0) + " s");
   if (s.use_magnetometer && in.dip_prior && mag_blocks_ > 0) {
     registry_.add(problem_, make_residual_block(dip_prior_error(&dip_, in.initial_dip),
-                                                isotropic_sqrt_information(1, in.prior_dip_sigma)));
+                                                isotropic_sqrt_information(1, in.prior_dip_sigma)),
+                  "dip-angle prior");
   }
 }
 

@@ -24,6 +24,13 @@ Eigen::MatrixXd isotropic_sqrt_information(double sigma);
 int simpson_nodes(int num_knots);
 /// True if reading time t lies in [0, t_end] (with 1e-9 s of round-off at the end).
 inline bool in_interval(double t, double t_end) { return t >= 0.0 && t <= t_end + 1e-9; }
+/// The residual-block name of quadrature node i of n (equally spaced on [t0, t1], the nodes of
+/// expr::quadrature_points): "<kind> at t = 12.5 s (quadrature node 25 of 101)".
+inline std::string quadrature_node_name(const char* kind, double t0, double t1, int n, int i) {
+  const double t = i == n - 1 ? t1 : t0 + i * ((t1 - t0) / (n - 1));
+  return std::string(kind) + " at t = " + format_double(t) + " s (quadrature node " + std::to_string(i) + " of " +
+         std::to_string(n) + ")";
+}
 
 }  // namespace detail
 
@@ -77,23 +84,25 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
   using expr::make_residual_block;
   const EstimatorSettings& s = settings;
   // J_y: bearing sensors (Eq. 44, 45).
-  const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma) {
+  const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma, const char* kind) {
     const Eigen::MatrixXd S = detail::isotropic_sqrt_information(sigma);
     for (const BearingReading& r : list) {
       if (!detail::in_interval(r.t, t_end_)) continue;
-      add_block(make_residual_block(bearing_error(q_, r), S));
+      add_block(make_residual_block(bearing_error(q_, r), S),
+                std::string(kind) + " reading at t = " + format_double(r.t) + " s");
       ++terms_.bearing;
     }
   };
-  if (s.sensors.sun) add_bearings(readings.sun, s.noise.sun);
-  if (s.sensors.tam) add_bearings(readings.tam, s.noise.tam);
+  if (s.sensors.sun) add_bearings(readings.sun, s.noise.sun, "sun");
+  if (s.sensors.tam) add_bearings(readings.tam, s.noise.tam, "TAM");
 
   // Prior on the attitude at t = 0, with the sign of μ_A matching the initial q(0).
   const S3 q0 = attitude().value(0.0);
   S3 mean = s.prior_attitude_mean;
   if ((q0 * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
   add_block(make_residual_block(attitude_prior_error(q_, 0.0, mean),
-                                detail::isotropic_sqrt_information(s.prior_attitude_sigma)));
+                                detail::isotropic_sqrt_information(s.prior_attitude_sigma)),
+            "attitude prior at t = 0 s");
   ++terms_.priors;
 
   const int nodes = detail::simpson_nodes(knots_.num_knots());
@@ -107,7 +116,8 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
         const std::vector<GyroReading>& g = readings.gyro;
         for (std::size_t k = 0; k + 1 < g.size(); ++k) {
           if (!detail::in_interval(g[k].t, t_end_) || !detail::in_interval(g[k + 1].t, t_end_)) continue;
-          add_block(make_residual_block(vandersteen_step_error(q_, b_, g[k], g[k + 1]), Sg));
+          add_block(make_residual_block(vandersteen_step_error(q_, b_, g[k], g[k + 1]), Sg),
+                    "gyro step from t = " + format_double(g[k].t) + " s to t = " + format_double(g[k + 1].t) + " s");
           ++terms_.gyro_steps;
         }
       }
@@ -115,7 +125,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
       // J_ω (Eq. 47, 48).
       for (const GyroReading& r : readings.gyro) {
         if (!detail::in_interval(r.t, t_end_)) continue;
-        add_block(make_residual_block(gyro_error(q_, b_, r), Sg));
+        add_block(make_residual_block(gyro_error(q_, b_, r), Sg), "gyro reading at t = " + format_double(r.t) + " s");
         ++terms_.gyro;
       }
     }
@@ -123,12 +133,13 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this](double t) { return bias_rate_error(b_, t); }, 0.0, t_end_, nodes, expr::QuadratureRule::kSimpson,
              detail::isotropic_sqrt_information(s.noise.gyro_bias_walk))) {
-      add_block(block);
+      add_block(block, detail::quadrature_node_name("bias random-walk", 0.0, t_end_, nodes, terms_.bias_rate));
       ++terms_.bias_rate;
     }
     // Prior on the bias at t = 0.
     add_block(make_residual_block(bias_prior_error(b_, 0.0, s.prior_bias_mean),
-                                  detail::isotropic_sqrt_information(s.prior_bias_sigma)));
+                                  detail::isotropic_sqrt_information(s.prior_bias_sigma)),
+              "bias prior at t = 0 s");
     ++terms_.priors;
   } else {
     // J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt (Eq. 54, 55).
@@ -136,7 +147,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this, &model](double t) { return dynamics_error(q_, model, t); }, 0.0, t_end_, nodes,
              expr::QuadratureRule::kSimpson, detail::isotropic_sqrt_information(model.torque_noise_density))) {
-      add_block(block);
+      add_block(block, detail::quadrature_node_name("dynamics", 0.0, t_end_, nodes, terms_.dynamics));
       ++terms_.dynamics;
     }
   }

@@ -171,12 +171,14 @@ class ParameterBlockRegistry {
     ids_.emplace(v.data, id);
     return id;
   }
-  /// Adds the residual block (and any new parameter blocks) to `problem`.
-  ResidualBlockId add(Problem& problem, const ResidualBlock& block) {
+  /// Adds the residual block (and any new parameter blocks) to `problem`; `name` (optional) is
+  /// the block's name in the solver's failure messages (Problem::add_residual_block).
+  ResidualBlockId add(Problem& problem, const ResidualBlock& block, std::string name = {}) {
     std::vector<ParameterBlockId> ids;
     ids.reserve(block.variables.size());
     for (const VariableSlot& v : block.variables) ids.push_back(block_for(problem, v));
-    return problem.add_residual_block(block.function, std::move(ids), block.sqrt_information, block.loss);
+    return problem.add_residual_block(block.function, std::move(ids), block.sqrt_information, block.loss,
+                                      std::move(name));
   }
   /// Number of known blocks.
   std::size_t size() const { return ids_.size(); }

@@ -25,7 +25,7 @@ struct IterationSummary {
   double relative_decrease = 0.0;  ///< gain ratio ρ = actual / model decrease (LM); 0 if none
   double lambda = 0.0;          ///< LM damping used for this step (0 for Gauss–Newton)
   bool step_is_successful = false;  ///< the step was accepted
-  bool linear_solver_failed = false;  ///< factorization not positive definite for this damping
+  bool linear_solver_failed = false;  ///< factorization not positive definite for this damping, or the backend failed
   bool step_is_non_finite = false;    ///< the candidate could not be evaluated (non-finite / false)
   double iteration_time_seconds = 0.0;   ///< wall time of this iteration
   double cumulative_time_seconds = 0.0;  ///< wall time since the start of solve()

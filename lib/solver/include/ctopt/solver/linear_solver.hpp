@@ -8,7 +8,13 @@
 /// iteration on new values in the same pattern (numeric factorization, e.g. cholmod_factorize),
 /// solve() any number of times after a successful factorize().
 ///
-/// Backends:
+/// Failures: factorize() returns kNotPositiveDefinite when the VALUES make the matrix indefinite
+/// or singular (a zero or negative pivot; more damping can fix that) and kFailure when the backend
+/// itself fails (out of memory, integer overflow of its sizes, invalid input such as a pattern that
+/// differs from the analyzed one; damping cannot fix that). analyze() and solve() report such
+/// failures the same way. No member throws for these; the message names what failed in words
+/// (for CHOLMOD: the translated status, CHOLMOD's own message, the matrix size and stored entries).
+///
 /// Ordering: both backends factorize the matrix in the order given (natural ordering). The solver
 /// lays H out in a fill-reducing order of the variable BLOCKS (AMD on the block graph, computed
 /// once per solve), so no backend needs a permuted copy of H per factorization.
@@ -46,8 +52,12 @@ struct SymmetricCscMatrix {
   std::vector<double> values; ///< col_ptr[n] entries
 };
 
-/// Result of a numeric factorization.
-enum class FactorizationStatus { kSuccess, kNotPositiveDefinite, kFailure };
+/// Result of an analysis or a numeric factorization (see the header comment).
+enum class FactorizationStatus {
+  kSuccess,              ///< done
+  kNotPositiveDefinite,  ///< a pivot is zero, negative or not finite (depends on the values)
+  kFailure,              ///< the backend failed (out of memory, too large, invalid input, …)
+};
 
 /// A sparse SPD solver with analyze-once / factorize-many.
 class LinearSolver {
@@ -57,12 +67,18 @@ class LinearSolver {
   virtual const char* name() const = 0;
   /// Symbolic analysis of the pattern of `matrix` (values ignored). The pattern of every later
   /// factorize() call must be identical, and `matrix` must stay alive (backends may keep views).
-  virtual void analyze(const SymmetricCscMatrix& matrix) = 0;
-  /// Numeric factorization of the current values. Never throws for a non-SPD matrix: returns
-  /// kNotPositiveDefinite instead; `message` (if given) receives details.
+  /// Returns kSuccess or kFailure (`message`, if given, says why).
+  virtual FactorizationStatus analyze(const SymmetricCscMatrix& matrix, std::string* message) = 0;
+  /// Numeric factorization of the current values. Never throws: returns kNotPositiveDefinite for a
+  /// non-SPD matrix and kFailure for a backend failure; `message` (if given) receives details
+  /// naming the first failing column ("... at column c of n") for kNotPositiveDefinite.
   virtual FactorizationStatus factorize(const SymmetricCscMatrix& matrix, std::string* message) = 0;
-  /// x = H⁻¹ b after a successful factorize(); b and x have n entries and may not alias.
-  virtual void solve(const double* b, double* x) = 0;
+  /// x = H⁻¹ b after a successful factorize(); b and x have n entries and may not alias. Returns
+  /// false (and a message) if the backend fails.
+  virtual bool solve(const double* b, double* x, std::string* message) = 0;
+  /// The n pivots of the last successful factorize() by column of the matrix: D_kk of L D Lᵀ, or
+  /// L_kk² of L Lᵀ (so both kinds give the same numbers up to round-off).
+  virtual void pivots(double* d) const = 0;
 };
 
 /// Creates a backend; throws ctopt::InvalidArgument for kCholmod in a build without CHOLMOD.

@@ -16,7 +16,11 @@
 ///    and a Manifold defining its update (nullptr = Euclidean). Group-valued blocks use
 ///    LieGroupManifold<G> (left chart, ctopt/solver/lie_group_manifold.hpp);
 ///  * any block can be held constant; a block no residual touches is left untouched by solve().
-/// Residual blocks get dense indices too (ResidualBlockId::index).
+/// Residual blocks get dense indices too (ResidualBlockId::index), and an optional name (e.g.
+/// "sun reading at t = 17 s", given to add_residual_block or set_residual_block_name): every failure
+/// message of solve() that names a residual block says "residual block 17 ('sun reading at t = 17 s')"
+/// (just "residual block 17" for an unnamed one). The name is stored once with the block; nothing
+/// is allocated or formatted per evaluation.
 ///
 /// Everything is validated when it is added; errors throw ctopt::InvalidArgument with a message
 /// naming the offending value (unknown block id, size mismatches, duplicated blocks in one
@@ -32,6 +36,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -88,10 +93,21 @@ class Problem {
   /// identity); `loss` is ρ (nullptr = trivial). Throws ctopt::InvalidArgument for a null function,
   /// residual_dim() < 1, no blocks, an unknown or repeated block id, a count or size mismatch with
   /// function->parameter_block_sizes(), or a non-square, wrongly sized or non-finite S.
+  /// `name` (optional, empty = unnamed) is the block's name in failure messages (see the header
+  /// comment), e.g. "gyro reading at t = 12 s".
   ResidualBlockId add_residual_block(std::shared_ptr<const ResidualFunction> function,
                                      std::vector<ParameterBlockId> blocks,
                                      Eigen::MatrixXd sqrt_information = {},
-                                     std::shared_ptr<const LossFunction> loss = nullptr);
+                                     std::shared_ptr<const LossFunction> loss = nullptr,
+                                     std::string name = {});
+
+  /// Sets (or, with an empty string, clears) the name of a residual block. Throws on an unknown id.
+  void set_residual_block_name(ResidualBlockId id, std::string name);
+  /// The name of a residual block ("" if unnamed). Throws on an unknown id.
+  const std::string& residual_block_name(ResidualBlockId id) const { return residual(id).name; }
+  /// "residual block 17 ('sun reading at t = 17 s')", or "residual block 17" if unnamed: how
+  /// failure messages refer to the block. Throws on an unknown id.
+  std::string describe_residual_block(ResidualBlockId id) const;
 
   // ---- read access (used by the solver and by adapters) -----------------------------------
   /// Number of parameter blocks added.
@@ -153,6 +169,7 @@ class Problem {
     std::shared_ptr<const ResidualFunction> function;
     std::shared_ptr<const LossFunction> loss;
     Eigen::MatrixXd sqrt_information;
+    std::string name;
     int dim = 0;
     int first_block = 0;
     int num_blocks = 0;

@@ -19,6 +19,22 @@
 /// ρ > min_relative_decrease, then λ ← λ · max(1/3, 1 − (2ρ − 1)³), ν ← 2; otherwise restore the
 /// previous state bit for bit and set λ ← λ ν, ν ← 2ν. Starting λ = initial_lambda.
 /// Gauss–Newton: λ = 0, every finite step is accepted.
+///
+/// Rank check (check_rank, default on): after the solve, H = J̃ᵀJ̃ at the returned point is
+/// factorized once more WITHOUT damping (cost: one numeric factorization with the solve's backend,
+/// plus O(n)). A pivot ≤ 0 (singular H) or a reciprocal condition estimate
+///
+///     rcond = min_k D_kk / H_kk   (D the pivots of L D Lᵀ, or L_kk² of L Lᵀ)
+///
+/// below rank_deficiency_threshold sets Summary::rank_deficient, and Summary::rank_message names the
+/// parameter block and tangent coordinate of the worst pivot. D_kk / H_kk is the fraction of the
+/// information about coordinate k that the coordinates before it do not already carry (1 − the
+/// squared multiple correlation of column k of J̃ with the earlier columns); it does not depend on
+/// the units of the blocks (it is the pivot of the unit-diagonal scaling of H, whose largest pivot
+/// is 1). The default threshold 1e-10 flags a direction determined ~1e5 times worse than its
+/// coordinate's own information says (a column of J̃ equal to a combination of the others up to a
+/// relative 1e-5), well above round-off (~1e-16 for an exactly unobservable direction) and well
+/// below well-posed problems (the spacecraft accuracy-test problems give ~1e-6, at a bias vertex).
 #pragma once
 
 #include <optional>
@@ -57,6 +73,11 @@ struct SolverOptions {
   /// Threads for residual/Jacobian evaluation and assembly; the result is bit-identical for every
   /// value (each residual block is evaluated into its own storage, sums run in a fixed order).
   int num_threads = 1;
+
+  /// Factorize the undamped H once at the returned point and report its rank (see the header).
+  bool check_rank = true;
+  /// Summary::rank_deficient if min_k D_kk / H_kk is below this (in [0, 1); see the header).
+  double rank_deficiency_threshold = 1e-10;
 
   /// If set, a Ceres-style iteration log is written here.
   std::ostream* log = nullptr;

@@ -1,5 +1,25 @@
 /// \file
 /// ctopt/solver/summary.hpp — what solve() reports.
+///
+/// Failure modes (docs/GUIDE.md, "Solver failure modes"):
+///  * a residual block that cannot be evaluated or is not finite (evaluate() returned false, a
+///    NaN/inf residual, Jacobian entry or robust cost) is named by index and name and iteration:
+///    "residual block 17 ('sun reading at t = 17 s'): residual[1] = nan is not finite at iteration 4".
+///    At the initial point the solve ends with kInvalidInitialPoint. During the iterations LM rejects
+///    such a candidate, restores the state bit for bit and raises λ (counted in
+///    num_non_finite_steps, the last message in last_non_finite_message); Gauss–Newton ends with
+///    kNonFiniteStep. A candidate whose residuals and Jacobians are finite but whose H or g
+///    overflows is treated the same way. Candidates are evaluated with Jacobians before they are
+///    accepted, so the returned state is always the last accepted one and always finite.
+///  * a singular or indefinite damped system: LM raises λ; Gauss–Newton (λ = 0) ends with
+///    kLinearSolverFailure naming the parameter block and tangent coordinate of the first failing pivot.
+///  * a backend failure (CHOLMOD out of memory, integer overflow, invalid input): both algorithms
+///    end with kLinearSolverFailure and the backend's message in words; the state is the last
+///    accepted one.
+///  * rank deficiency at the returned point (an unobservable direction, e.g. rotation about the
+///    axis of a single bearing with no prior): the termination reason is unchanged (LM converges on
+///    the observable part); rank_deficient is set and rank_message names the parameter block and
+///    tangent coordinate. See SolverOptions::check_rank for the test and its threshold.
 #pragma once
 
 #include <string>
@@ -20,7 +40,7 @@ enum class TerminationReason {
   kUserRequested,         ///< a callback returned kStop
   kInvalidInitialPoint,   ///< a residual block is not evaluable/finite at the initial point
   kNonFiniteStep,         ///< Gauss–Newton: the step led to a non-evaluable/non-finite point
-  kLinearSolverFailure,   ///< Gauss–Newton: H not positive definite (singular system)
+  kLinearSolverFailure,   ///< H not positive definite (Gauss–Newton), or the backend failed (either algorithm)
   kDampingLimit,          ///< LM: λ exceeded max_lambda without an acceptable step
 };
 
@@ -56,9 +76,30 @@ struct Summary {
 
   std::vector<IterationSummary> iteration_log;  ///< one entry per iteration, including 0
 
+  /// LM candidates rejected because a residual block could not be evaluated or was not finite
+  /// there (or H, g overflowed); each such rejection raised λ. (Gauss–Newton stops at the first: 1.)
+  int num_non_finite_steps = 0;
+  /// The failure of the last such candidate, naming the residual block and the iteration, e.g.
+  /// "residual block 0 ('range at t = 3 s'): residual[0] = nan is not finite at iteration 2".
+  std::string last_non_finite_message;
+
+  /// True if the rank check ran (SolverOptions::check_rank, a variable block exists, and the
+  /// backend did not fail).
+  bool rank_checked = false;
+  /// True if the undamped H = J̃ᵀJ̃ at the returned point is singular (a pivot ≤ 0) or its
+  /// reciprocal condition estimate is below SolverOptions::rank_deficiency_threshold.
+  bool rank_deficient = false;
+  /// min_k D_kk / H_kk over the pivots D of H at the returned point, i.e. min/max of the pivots of
+  /// the unit-diagonal scaled matrix diag(H)^-½ H diag(H)^-½ (in (0, 1]; 0 if singular, or not checked).
+  double reciprocal_condition_estimate = 0.0;
+  /// The rank report: "full rank: …", or what is deficient, naming the parameter block and tangent
+  /// coordinate ("… at tangent coordinate 2 of parameter block 0 …"); empty if not checked.
+  std::string rank_message;
+
   /// True if is_converged(termination_reason).
   bool converged() const { return is_converged(termination_reason); }
-  /// One line: "LM: cost 1.2e+03 -> 4.5e-02 in 7 iterations (FUNCTION_TOLERANCE), 0.12 s".
+  /// One line: "ctopt::solve: cost 1.2e+03 -> 4.5e-02 in 7 iterations (5 accepted), FUNCTION_TOLERANCE,
+  /// 0.12 s", followed by ", RANK DEFICIENT: <rank_message>" if rank_deficient.
   std::string brief_report() const;
   /// A multi-line report in the style of Ceres' FullReport.
   std::string full_report() const;

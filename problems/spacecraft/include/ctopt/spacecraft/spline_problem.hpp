@@ -51,6 +51,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -137,7 +138,9 @@ class SplineAttitudeProblem {
 
  private:
   void add_terms(const SensorReadings& readings, const EstimatorSettings& settings);
-  void add_block(const expr::ResidualBlock& block) { registry_.add(problem_, block); }
+  void add_block(const expr::ResidualBlock& block, std::string name) {
+    registry_.add(problem_, block, std::move(name));
+  }
 
   KnotSequence knots_;
   bool gyro_based_;
