@@ -1,6 +1,6 @@
 // Fuzz target: ctopt::parse_json (ctopt/core/json.hpp). Property: the text either parses — and then
 // writing the value and parsing it again gives the same value — or parse_json throws
-// ctopt::ParseError whose message starts with the source name. Anything else is a finding.
+// ctopt::ParseError whose message starts with "<source>:<line>:<column>: ". Anything else is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -9,6 +9,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
+#include "position.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -16,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     value = ctopt::parse_json(text, "fuzz.json");
   } catch (const ctopt::ParseError& e) {
-    if (std::string_view(e.what()).substr(0, 9) != "fuzz.json") std::abort();  // must name the source
+    if (!ctopt::fuzz::names_line_and_column(e.what(), "fuzz.json")) std::abort();  // source:line:column:
     return 0;
   }
   const std::string written = ctopt::write_json(value);
