@@ -69,8 +69,9 @@ seed at one value).
               "duration_s", "duration_h", "readings_per_sensor", "estimators",
               "knot_spacing_s" (one per estimator), "noise_factor", "thruster_factor",
               "prior_error_deg", "initial_bias_deg_per_h", "made_window_s",
-              "made_window_fraction", "accel_penalty", "seeds", "first_seed", "threads",
-              "test_max_duration_h", "truth_period_s", "prior_attitude_sigma_deg",
+              "made_window_fraction", "accel_penalty", "loss", "loss_scale", "seeds",
+              "first_seed", "threads", "test_max_duration_h", "truth_period_s",
+              "prior_attitude_sigma_deg",
               "prior_bias_sigma_deg_per_h", "initial_guess" ("section-iv-e" or
               "constant-at-prior"); null where the sweep's values differ},
    "shard": null or {"index": K, "count": N}, "seed_numbers": [the seeds of this file],
@@ -93,7 +94,7 @@ unknown sensor, estimator or preset, no bearing sensor).
 /// The option texts, bound to CLI11 and converted after parsing.
 struct AttitudeOptions {
   std::string sensors, sensor_period, duration, estimators, knot_spacing, noise_factor, thruster_factor,
-      prior_error, initial_bias, made_window, accel_penalty, prior_bias_sigma, seeds, first_seed, threads, preset, json, dump,
+      prior_error, initial_bias, made_window, accel_penalty, loss, loss_scale, prior_bias_sigma, seeds, first_seed, threads, preset, json, dump,
       sweep_points, shard, test_max_duration;
   bool list_presets = false;
   bool verbose = false;
@@ -179,6 +180,20 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
       "acceleration penalty of the rough initialization fit (Sec. III.G),\n>= 0 (default: " +
           d(def.accel_penalty) + ")",
       number_check("--accel-penalty", non_negative, "a number >= 0"));
+  add("--loss", o.loss, "KIND",
+      "robust loss of the spline estimators' gyro, sun and TAM residuals:\nnone, huber or cauchy (the MEKF "
+      "ignores it; default: " + sc::to_string(def.loss) + ")",
+      library_check([](const std::string& t) {
+        try {
+          sc::parse_robust_loss(t);
+        } catch (const InvalidArgument& e) {
+          throw InvalidArgument("--loss '" + t + "': " + e.what());
+        }
+      }));
+  add("--loss-scale", o.loss_scale, "SIGMA",
+      "scale of --loss on the residual norm, in units of the sensor's\nnoise sigma, > 0 (default: " +
+          d(def.loss_scale) + ")",
+      number_check("--loss-scale", positive, "a number of sigma > 0"));
   add("--prior-bias-sigma", o.prior_bias_sigma, "DEG_PER_H",
       "standard deviation of the estimators' gyro-bias prior on each axis,\ndeg/h, > 0 (default: " +
           d(def.prior_bias_sigma_deg_per_h) + ")",
@@ -245,6 +260,8 @@ sc::ExperimentConfig make_config(const CLI::App& app, const AttitudeOptions& o) 
     c.made_window_fraction.reset();  // the preset's MADE(T/8) or MADE(T) gives way to the flag
   }
   if (given("--accel-penalty")) c.accel_penalty = *to_double(o.accel_penalty);
+  if (given("--loss")) c.loss = sc::parse_robust_loss(o.loss);
+  if (given("--loss-scale")) c.loss_scale = *to_double(o.loss_scale);
   if (given("--prior-bias-sigma")) c.prior_bias_sigma_deg_per_h = *to_double(o.prior_bias_sigma);
   if (given("--seeds")) c.seeds = static_cast<int>(*to_integer(o.seeds));
   if (given("--first-seed")) c.first_seed = static_cast<std::uint64_t>(*to_integer(o.first_seed));

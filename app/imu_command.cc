@@ -45,9 +45,14 @@ constexpr const char* kFooter = R"(input (--input): a header row exactly
 then one row per sample: time t (s, strictly increasing), gyro (rad/s), specific force
 (m/s^2; at rest +g along up), magnetic field (any unit), all in the sensor frame. CRLF line
 ends, spaces around fields and blank lines are accepted; every bad row is reported with its
-line number.
+line number. Bad readings (--bad-samples skip, the default): a nan/inf field or a row
+repeating the previous time is read, then skipped and counted in the summary ("bad
+samples"): a sample with a bad t or gyro, or a repeated time, is dropped (no output row);
+a bad accelerometer or magnetometer triad gives no term for that sensor at that sample.
+--bad-samples reject reports them as bad lines instead. A time before the previous row's
+is always a bad line.
 
-output (--output): a header row t,qx,qy,qz,qw, then one row per input sample: q_SE in the
+output (--output): a header row t,qx,qy,qz,qw, then one row per kept input sample: q_SE in the
 order [x, y, z, w] (vector part first), 17 significant digits. The file is written only when
 the run succeeds (through FILE.tmp, renamed at the end). A summary table goes to standard
 output, progress over the batch windows to standard error.
@@ -61,7 +66,7 @@ a missing --input or --output).
 struct ImuOptions {
   std::string input, output, method, gyro_noise_density, gyro_bias_walk, accel_noise, mag_noise, initial_bias_sigma,
       order, knot_spacing, bias_knot_spacing, loss, accel_loss_scale, mag_loss_scale, window_length, window_overlap,
-      accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta;
+      accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta, bad_samples;
   bool no_mag = false;
 };
 
@@ -188,6 +193,9 @@ void define_options(CLI::App& app, ImuOptions& o) {
                "do not use the magnetometer (both methods): tilt from gravity,\nheading from the gyro only "
                "(default: the magnetometer is used)")
       ->group("both methods");
+  add("both methods", "--bad-samples", o.bad_samples, "POLICY",
+      "skip or reject input rows with a nan/inf field or a repeated time\n(see below) (default: skip)",
+      choice_check("--bad-samples", {"skip", "reject"}, "skip or reject"));
   app.set_help_flag("-h,--help", "this text (every option with its default and unit)")->group("both methods");
 }
 
@@ -202,6 +210,7 @@ std::string help_text() {
 struct ImuJob {
   std::string input, output;
   bool madgwick = false;
+  imu::BadSamplePolicy bad_samples = imu::BadSamplePolicy::kSkip;
   imu::ImuSettings settings;
   imu::MadgwickSettings filter;
 };
@@ -219,6 +228,7 @@ ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
       throw UsageError("--output '" + job.output + "' is the --input file, expected a different file");
   }
   job.madgwick = given("--method") && o.method == "madgwick";
+  if (given("--bad-samples")) job.bad_samples = imu::parse_bad_sample_policy(o.bad_samples);
   const auto only_with = [&given](const auto& flags, const char* method, const char* other) {
     for (const char* flag : flags)
       if (given(flag))
@@ -352,7 +362,9 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   try {
     for (const std::string& path : {job.output, job.output + ".tmp"})
       if (const std::string why = unwritable_file_reason("--output", path); !why.empty()) throw InvalidArgument(why);
-    const imu::ImuRecording rec = imu::read_imu_csv_file(job.input);
+    const imu::ImuRecording raw = imu::read_imu_csv_file(job.input, job.bad_samples);
+    const imu::ScreenedRecording screened(raw, job.bad_samples);  // the estimators then find nothing
+    const imu::ImuRecording& rec = screened.recording();
 
     std::vector<S3> attitude;
     std::string windows = "-", iterations = "-", converged = "-", downweighted = "-", dip = "-", method;
@@ -384,7 +396,11 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
     const double duration = rec.duration();
     out << "ctopt imu: " << job.input << " -> " << job.output << "\n";
-    row(out, "samples", std::to_string(rec.size()));
+    row(out, "samples", std::to_string(rec.size()) +
+                            (screened.report.dropped.empty()
+                                 ? std::string()
+                                 : " (of " + std::to_string(raw.size()) + " rows; " +
+                                       std::to_string(screened.report.dropped.size()) + " dropped)"));
     row(out, "duration", g6(duration) + " s");
     row(out, "rate", g6(static_cast<double>(rec.size() - 1) / duration) + " Hz (mean)");
     row(out, "method", method);
@@ -394,6 +410,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     row(out, "converged", converged);
     row(out, "dip angle", dip);
     row(out, "downweighted", downweighted);
+    row(out, "bad samples", screened.report.total() == 0 ? std::string("none") : screened.report.summary());
     out.flush();
     if (not_converged)
       err << "ctopt imu: warning: the solve did not converge in every window within --max-iterations "

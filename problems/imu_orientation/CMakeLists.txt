@@ -6,6 +6,7 @@
 ctopt_add_module(NAME imu
   SOURCES
     src/recording.cc
+    src/screening.cc
     src/settings.cc
     src/simulation.cc
     src/initialization.cc

@@ -167,8 +167,14 @@ TEST(MadgwickFilter, ErrorPaths) {
   one.samples.push_back(m.recording.samples[0]);
   EXPECT_THROW(madgwick_filter(one, s), InvalidArgument);
   ImuRecording backwards = m.recording;
-  backwards.samples[3].t = backwards.samples[2].t;
+  backwards.samples[3].t = backwards.samples[1].t;
   EXPECT_THROW(madgwick_filter(backwards, s), InvalidArgument);
+  // A repeated time is skipped by default (tests/imu/bad_data_test.cc), rejected on request.
+  ImuRecording repeated = m.recording;
+  repeated.samples[3].t = repeated.samples[2].t;
+  EXPECT_EQ(madgwick_filter(repeated, s).data.repeated, 1);
+  s.bad_samples = BadSamplePolicy::kReject;
+  EXPECT_THROW(madgwick_filter(repeated, s), InvalidArgument);
 }
 
 }  // namespace

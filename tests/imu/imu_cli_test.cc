@@ -85,6 +85,7 @@ TEST(ImuCommand, HelpListsEveryOptionWithItsDefaultAndUnit) {
       {"--beta X", d(filter.beta), "1/s"},
       {"--zeta X", d(filter.zeta), "1/s"},
       {"--no-mag", "the magnetometer is used", "heading"},
+      {"--bad-samples POLICY", "skip", "nan/inf"},
   };
   for (const auto& o : options) {
     const std::string block = option_block(r.out, o.name);
@@ -164,7 +165,8 @@ TEST(ImuCommand, BadInputFileExitsOneNamingTheLinesAndWritesNothing) {
          "0.2,0,0,0,0,0,9.8,0,20,-40\r\n0.2,0,0,0,0,0,9.8,0,20,-40\r\n";
   }
   for (const char* method : {"batch", "madgwick"}) {
-    const Result r = imu_command({"--input", in, "--output", out, "--method", method});
+    // --bad-samples reject: the repeated time is a bad line too.
+    const Result r = imu_command({"--input", in, "--output", out, "--method", method, "--bad-samples", "reject"});
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_EQ(r.out, "");
     for (const std::string& s : {"ctopt imu: error: " + in + ": 2 bad lines of 4 rows", std::string("line 3: 9 columns"),
@@ -172,6 +174,13 @@ TEST(ImuCommand, BadInputFileExitsOneNamingTheLinesAndWritesNothing) {
       EXPECT_NE(r.err.find(s), std::string::npos) << r.err << "\nexpected: " << s;
     EXPECT_FALSE(exists(out));
     EXPECT_FALSE(exists(out + ".tmp"));
+    // The default (skip): the 9 columns are still malformed text; the repeated time is a bad reading.
+    const Result skip = imu_command({"--input", in, "--output", out, "--method", method});
+    EXPECT_EQ(skip.code, 1) << skip.err;
+    EXPECT_EQ(skip.err, "ctopt imu: error: " + in + ": 1 bad line of 4 rows, expected rows of 10 numbers "
+                        "t,gx,gy,gz,ax,ay,az,mx,my,mz (s, rad/s, m/s^2, any unit) with non-decreasing t:\n  line 3: 9 "
+                        "columns '0.1,0,0,0,0,0,9.8,0,20', expected 10 (t,gx,gy,gz,ax,ay,az,mx,my,mz)\n");
+    EXPECT_FALSE(exists(out));
   }
   // An existing output file is left as it was.
   {
@@ -219,7 +228,7 @@ TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   EXPECT_FALSE(exists(out + ".tmp"));
   for (const char* s : {"samples       151", "duration      3 s", "rate          50 Hz", "method        batch (order ",
                         "windows       ", "iterations    ", "converged     ", "dip angle     ", " deg",
-                        "downweighted  accel "})
+                        "downweighted  accel ", "bad samples   none"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   // Several windows: progress on standard error, one line at the end at least.
   const Result windows = imu_command({"--input", in, "--output", out, "--window-length", "1", "--window-overlap", "0.2",
@@ -240,6 +249,72 @@ TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   EXPECT_NE(no_mag.out.find("magnetometer  not used (--no-mag)"), std::string::npos) << no_mag.out;
   EXPECT_NE(no_mag.out.find("dip angle     -"), std::string::npos) << no_mag.out;
   EXPECT_EQ(no_mag.out.find(", mag "), std::string::npos) << no_mag.out;
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
+TEST(ImuCommand, BadSamplesAreSkippedAndReportedOrRejectedWithTheirLine) {
+  const std::string in = temp_path("nan_in.csv"), out = temp_path("nan_out.csv");
+  const imu::ImuRecording rec = write_small_recording(in);
+  std::vector<std::string> lines;
+  {
+    std::ifstream f(in);
+    for (std::string line; std::getline(f, line);) lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 152u);
+  const auto replace_field = [&](std::size_t line, int column, const std::string& text) {
+    std::vector<std::string> fields;
+    std::istringstream row(lines[line - 1]);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    fields[static_cast<std::size_t>(column)] = text;
+    std::string joined;
+    for (std::size_t i = 0; i < fields.size(); ++i) joined += (i ? "," : "") + fields[i];
+    lines[line - 1] = joined;
+  };
+  replace_field(11, 2, "nan");    // sample 9: gyro y
+  replace_field(21, 8, "inf");    // sample 19: mag y
+  replace_field(31, 5, "-nan");   // sample 29: accel x
+  lines.insert(lines.begin() + 41, lines[40]);  // line 42 repeats line 41 (sample 39)
+  {
+    std::ofstream f(in);
+    for (const std::string& l : lines) f << l << "\n";
+  }
+  for (const char* method : {"batch", "madgwick"}) {
+    const Result r = imu_command({"--input", in, "--output", out, "--method", method});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const std::string& s :
+         {std::string("samples       150 (of 152 rows; 2 dropped)"),
+          std::string("bad samples   4 bad readings: 1 gyro (sample dropped), 1 accel (no term), 1 mag (no term), 1 "
+                      "repeated time (sample dropped); first: sample 9 (t = ") +
+              format_double(rec.samples[9].t) + " s) gyro, sample 19 (t = " + format_double(rec.samples[19].t) +
+              " s) mag, sample 29 (t = " + format_double(rec.samples[29].t) + " s) accel, sample 40 (t = " +
+              format_double(rec.samples[39].t) + " s) repeated time"})
+      EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+    // One finite unit quaternion per kept sample, none at the dropped sample's time.
+    std::ifstream f(out);
+    std::string line;
+    std::getline(f, line);
+    int rows = 0;
+    for (; std::getline(f, line); ++rows) {
+      std::istringstream row(line);
+      std::vector<double> v;
+      for (std::string field; std::getline(row, field, ',');) v.push_back(std::stod(field));
+      ASSERT_EQ(v.size(), 5u);
+      EXPECT_NE(v[0], rec.samples[9].t);
+      EXPECT_NEAR(std::sqrt(v[1] * v[1] + v[2] * v[2] + v[3] * v[3] + v[4] * v[4]), 1.0, 1e-12) << line;
+    }
+    EXPECT_EQ(rows, 150);
+  }
+  // --bad-samples reject: every one a bad line.
+  const Result r = imu_command({"--input", in, "--output", out, "--bad-samples", "reject"});
+  EXPECT_EQ(r.code, 1);
+  for (const char* s : {": 4 bad lines of 152 rows", "line 11: column gy 'nan' is not finite",
+                        "line 21: column my 'inf' is not finite", "line 31: column ay '-nan' is not finite",
+                        "line 42: time t = "})
+    EXPECT_NE(r.err.find(s), std::string::npos) << s << "\n" << r.err;
+  const Result bad_flag = imu_command({"--input", in, "--output", out, "--bad-samples", "drop"});
+  EXPECT_EQ(bad_flag.code, 2);
+  EXPECT_NE(bad_flag.err.find("--bad-samples"), std::string::npos) << bad_flag.err;
   std::filesystem::remove(in);
   std::filesystem::remove(out);
 }

@@ -17,3 +17,4 @@ ctopt_add_test(spacecraft_plot_cli_test SOURCES plot_cli_test.cc DEPS ctopt_app_
 target_compile_definitions(spacecraft_plot_cli_test PRIVATE CTOPT_CLI_PATH="$<TARGET_FILE:ctopt_cli>")
 add_dependencies(spacecraft_plot_cli_test ctopt_cli)
 ctopt_add_test(spacecraft_mekf_test SOURCES mekf_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::spacecraft_estimators)

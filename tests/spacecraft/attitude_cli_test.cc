@@ -144,6 +144,30 @@ TEST(AttitudeCommand, UsageErrorsExitTwoNamingTheFlagTheValueAndTheRange) {
   }
 }
 
+TEST(AttitudeCommand, RobustLossFlags) {
+  const Result help = attitude({"--help"});
+  for (const char* s : {"--loss KIND", "none, huber or cauchy (the MEKF ignores it; default: none)", "--loss-scale SIGMA",
+                        "noise sigma, > 0 (default: 5)"})
+    EXPECT_NE(help.out.find(s), std::string::npos) << s;
+  const struct {
+    std::vector<std::string> args;
+    const char* message;
+  } cases[] = {
+      {{"--loss", "tukey"}, "--loss 'tukey': robust loss 'tukey', expected none, huber or cauchy"},
+      {{"--loss-scale", "0"}, "--loss-scale 0: out of range, expected a number of sigma > 0"},
+      {{"--loss-scale", "x"}, "--loss-scale 'x': not a finite number, expected a number of sigma > 0"},
+  };
+  for (const auto& c : cases) {
+    const Result r = attitude(c.args);
+    EXPECT_EQ(r.code, 2) << c.message;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << "stderr: " << r.err << "\nexpected: " << c.message;
+    EXPECT_EQ(r.out, "");
+  }
+  const Result run = attitude(with(kShortRun, {"--loss", "huber", "--loss-scale", "4"}));
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("spl4"), std::string::npos) << run.out;
+}
+
 TEST(AttitudeCommand, ListPresets) {
   const Result r = attitude({"--list-presets"});
   EXPECT_EQ(r.code, 0) << r.err;

@@ -324,14 +324,24 @@ TEST(Mekf, MissingReadingsAreSkipped) {
 
 TEST(Mekf, NumericalFailureIsReportedWithTheTimeAndTheEstimatesBefore) {
   const SimulatedData& data = noisy_run();
+  // A NaN reading no longer reaches the filter: it is skipped and reported (ctopt/spacecraft/screening.hpp,
+  // tests/spacecraft/bad_data_test.cc), so the numerical failure below comes from an overflow.
   SensorReadings nan_reading = data.readings;
   nan_reading.tam[50].measured(1) = std::nan("");
   const EstimateResult r = MekfEstimator().estimate(nan_reading, settings_for(data, {true, true, true}));
-  EXPECT_FALSE(r.converged);
-  EXPECT_EQ(r.message, "MEKF failed: the update is not finite at t = 50 s");
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.message, "filtered 721 times (gyro form); skipped 1 tam reading (1 non-finite; t = 50 s)");
   ASSERT_TRUE(r.trajectory);
-  EXPECT_EQ(r.trajectory->sample_times().size(), 50u);
-  EXPECT_EQ(r.trajectory->t_end(), 49.0);
+  EXPECT_EQ(r.trajectory->sample_times().size(), 721u);
+  SensorReadings overflow = data.readings;  // H P Hᵀ + R overflows at t = 50 s: the estimates before are kept
+  overflow.tam[50].reference *= 1e200;
+  overflow.tam[50].measured *= 1e200;
+  const EstimateResult o = MekfEstimator().estimate(overflow, settings_for(data, {true, true, true}));
+  EXPECT_FALSE(o.converged);
+  EXPECT_EQ(o.message, "MEKF failed: the innovation covariance H P H^T + R is not positive definite at t = 50 s");
+  ASSERT_TRUE(o.trajectory);
+  EXPECT_EQ(o.trajectory->sample_times().size(), 50u);
+  EXPECT_EQ(o.trajectory->t_end(), 49.0);
 
   SensorReadings huge = data.readings;  // H P Hᵀ + R overflows
   huge.sun[0].reference *= 1e200;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <istream>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -89,9 +90,14 @@ void strip_cr(std::string& line) {
 
 }  // namespace
 
-ImuRecording read_imu_csv(std::istream& in, const std::string& source_name) {
-  const std::string expected_rows = std::string("rows of ") + std::to_string(kColumns) + " finite numbers " +
-                                    kImuCsvHeader + " (s, rad/s, m/s^2, any unit) with strictly increasing t";
+ImuRecording read_imu_csv(std::istream& in, const std::string& source_name, BadSamplePolicy bad_samples) {
+  // kSkip: non-finite numbers and repeated times are bad readings, left to the estimators' screening.
+  const bool keep_bad = bad_samples == BadSamplePolicy::kSkip;
+  const std::string expected_rows =
+      keep_bad ? std::string("rows of ") + std::to_string(kColumns) + " numbers " + kImuCsvHeader +
+                     " (s, rad/s, m/s^2, any unit) with non-decreasing t"
+               : std::string("rows of ") + std::to_string(kColumns) + " finite numbers " + kImuCsvHeader +
+                     " (s, rad/s, m/s^2, any unit) with strictly increasing t";
   std::string line;
   std::size_t line_number = 0;
   // The header: the first non-blank line.
@@ -150,6 +156,10 @@ ImuRecording read_imu_csv(std::istream& in, const std::string& source_name) {
                    " is not a number, expected a finite decimal number";
             break;
           case NumberStatus::kNotFinite:
+            if (keep_bad) {  // "nan", "inf", "1e999": a bad reading (ctopt/imu/screening.hpp)
+              if (std::isfinite(v[c])) v[c] = std::numeric_limits<double>::quiet_NaN();  // out of range
+              continue;
+            }
             what = std::string("column ") + kColumnNames[c] + " " + quoted(fields[c]) +
                    " is not finite, expected a finite number";
             break;
@@ -157,7 +167,11 @@ ImuRecording read_imu_csv(std::istream& in, const std::string& source_name) {
         join(problem, "; ", what);
       }
       if (t_ok) {
-        if (previous_t && !(v[0] > *previous_t))
+        if (keep_bad && previous_t && v[0] < *previous_t)
+          join(problem, "; ",
+               "time t = " + format_double(v[0]) + " s is before t = " + format_double(*previous_t) + " s of line " +
+                   std::to_string(previous_t_line) + ", expected non-decreasing times");
+        if (!keep_bad && previous_t && !(v[0] > *previous_t))
           join(problem, "; ",
                "time t = " + format_double(v[0]) + " s is not after t = " + format_double(*previous_t) +
                    " s of line " + std::to_string(previous_t_line) + ", expected strictly increasing times");
@@ -197,10 +211,10 @@ ImuRecording read_imu_csv(std::istream& in, const std::string& source_name) {
   return rec;
 }
 
-ImuRecording read_imu_csv_file(const std::string& path) {
+ImuRecording read_imu_csv_file(const std::string& path, BadSamplePolicy bad_samples) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError("cannot open the IMU recording '" + path + "' for reading");
-  return read_imu_csv(in, path);
+  return read_imu_csv(in, path, bad_samples);
 }
 
 void write_imu_csv(std::ostream& out, const ImuRecording& recording) {

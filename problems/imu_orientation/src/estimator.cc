@@ -110,8 +110,10 @@ constexpr double kFirstAttitudeSigma = 1.0;  // rad
 
 }  // namespace
 
-OrientationEstimate estimate_orientation(const ImuRecording& recording, const ImuSettings& settings,
+OrientationEstimate estimate_orientation(const ImuRecording& input, const ImuSettings& settings,
                                          const ProgressCallback& progress) {
+  const ScreenedRecording screened(input, settings.bad_samples);  // bad samples skipped or rejected
+  const ImuRecording& recording = screened.recording();
   validate_recording(recording);
   settings.validate();
   const ImuSettings& s = settings;
@@ -122,6 +124,7 @@ OrientationEstimate estimate_orientation(const ImuRecording& recording, const Im
   const std::vector<WindowRange> windows = plan_windows(recording, s);
 
   OrientationEstimate out;
+  out.data = screened.report;
   out.attitude.resize(n);
   out.gyro_bias.resize(n);
   out.converged = true;

@@ -79,12 +79,15 @@ S3 attitude_from_gravity_and_field(const Eigen::Vector3d& accel, const Eigen::Ve
   return S3::from_rotation_matrix(c, 1e-9);
 }
 
-MadgwickEstimate madgwick_filter(const ImuRecording& recording, const MadgwickSettings& settings) {
+MadgwickEstimate madgwick_filter(const ImuRecording& input, const MadgwickSettings& settings) {
+  const ScreenedRecording screened(input, settings.bad_samples);  // bad samples skipped or rejected
+  const ImuRecording& recording = screened.recording();
   validate_recording(recording);
   settings.validate();
   const std::vector<ImuSample>& samples = recording.samples;
   const bool use_mag = settings.use_magnetometer;
   MadgwickEstimate est;
+  est.data = screened.report;
   est.attitude.reserve(samples.size());
   est.gyro_bias.reserve(samples.size());
 
@@ -117,6 +120,15 @@ MadgwickEstimate madgwick_filter(const ImuRecording& recording, const MadgwickSe
   for (std::size_t k = 1; k < samples.size(); ++k) {
     const ImuSample& s = samples[k];
     const double dt = s.t - samples[k - 1].t;
+    if (dt > kMadgwickRestartGap) {  // a gap: restart from this sample's gravity and field (see header)
+      try {
+        q = attitude_from_gravity_and_field(s.accel, s.mag, use_mag);
+        record(q, s);
+        continue;
+      } catch (const InvalidArgument&) {
+        // no attitude from this sample's readings: propagate as usual
+      }
+    }
     const Eigen::Vector3d omega = 0.5 * (samples[k - 1].gyro + s.gyro) - bias;
     const Eigen::Vector4d qp = (S3::exp(-0.5 * dt * omega) * q).coeffs();
 

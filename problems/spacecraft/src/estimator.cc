@@ -67,6 +67,10 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
     throw InvalidArgument("spline estimator: max_iterations = " + std::to_string(s.max_iterations) +
                           ", expected at least 1");
   }
+  if (s.loss != RobustLoss::kNone && (!std::isfinite(s.loss_scale) || !(s.loss_scale > 0.0))) {
+    throw InvalidArgument("spline estimator: loss_scale = " + format_double(s.loss_scale) +
+                          " (sigma), expected a finite value > 0");
+  }
   if (!std::isfinite(s.init_subbatch) || !(s.init_subbatch > 0.0)) {
     throw InvalidArgument("spline estimator: init_subbatch = " + format_double(s.init_subbatch) +
                           " s, expected a finite value > 0");
@@ -90,11 +94,15 @@ EstimateResult SplineEstimator::estimate(const SensorReadings& readings, const E
 
 namespace detail {
 
-EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_term, const SensorReadings& readings,
+EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_term, const SensorReadings& input,
                                     const EstimatorSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
+  check_settings(input, settings);
+  // Non-finite readings and repeated times left out (or rejected), unsorted ones rejected.
+  const std::string who = gyro_term == GyroTerm::kVandersteenStep ? "splVan" : "spl" + std::to_string(order);
+  const ScreenedReadings screened(input, settings.sensors, settings.bad_readings, who);
+  const SensorReadings& readings = screened.readings();
   const double T = readings.duration;
-  check_settings(readings, settings);
   // The problem builder's checks, before any work (throws InvalidArgument).
   validate_spline_problem(readings, settings, {T, spacing, gyro_term});
 
@@ -161,6 +169,8 @@ EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_ter
     result.converged = false;
     result.message = std::string("failed: ") + e.what();
   }
+  result.data = screened.report;
+  if (result.data.total() > 0) result.message += "; " + result.data.summary();
   result.solve_seconds = seconds();
   return result;
 }

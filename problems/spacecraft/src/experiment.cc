@@ -271,6 +271,7 @@ void validate_point(const ExperimentConfig& config) {
            "longer than " + duration_text(config) + ", expected a window in ]0, " + seconds(config.duration) + "]");
   if (!std::isfinite(config.accel_penalty) || config.accel_penalty < 0.0)
     reject("--accel-penalty " + format_double(config.accel_penalty), "out of range, expected a finite number >= 0");
+  if (config.loss != RobustLoss::kNone) check_positive("--loss-scale", config.loss_scale, "", "a finite number (sigma)");
   // A filter estimates only at the sensor times k × period <= T: its MADE window must hold one.
   if (std::find(config.estimators.begin(), config.estimators.end(), "MEKF") != config.estimators.end() &&
       std::isfinite(config.duration / config.sensor_period) &&
@@ -491,6 +492,8 @@ EstimatorSettings estimator_settings(const ExperimentConfig& config, const Simul
   s.prior_attitude_mean = data.prior_attitude_mean;
   s.knot_spacing = effective_knot_spacing(config, estimator);
   s.accel_penalty = config.accel_penalty;
+  s.loss = config.loss;
+  s.loss_scale = config.loss_scale;
   s.prior_bias_sigma = config.prior_bias_sigma_deg_per_h * kDegreePerHour;
   s.initial_guess = config.initial_guess;
   s.record_iterates = config.record_iterates;

@@ -141,9 +141,13 @@ std::string health(const FilterState& x) {
 
 }  // namespace
 
-EstimateResult MekfEstimator::estimate(const SensorReadings& readings, const EstimatorSettings& settings) const {
+EstimateResult MekfEstimator::estimate(const SensorReadings& input, const EstimatorSettings& settings) const {
   const auto start = std::chrono::steady_clock::now();
-  check_settings(readings, settings);
+  // Non-finite readings and repeated times left out (or rejected), unsorted ones rejected: a
+  // left-out bearing is no update, a left-out gyro reading holds the previous rate (propagate only).
+  const ScreenedReadings screened(input, settings.sensors, settings.bad_readings, "MEKF");
+  const SensorReadings& readings = screened.readings();
+  check_settings(readings, settings);  // after screening: a used sensor must keep a reading
   const SensorSet& used = settings.sensors;
   const bool gyro_form = used.gyro;
   const std::vector<double> times = filter_times(readings, used);
@@ -225,6 +229,8 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& readings, const Est
   result.message = failure.empty() ? "filtered " + std::to_string(times.size()) + " times (" +
                                          (gyro_form ? "gyro" : "dynamics") + " form)"
                                    : "MEKF failed: " + failure;
+  result.data = screened.report;
+  if (result.data.total() > 0) result.message += "; " + result.data.summary();
   result.iterations = 1;
   result.final_cost = 0.0;
   result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

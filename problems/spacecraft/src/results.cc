@@ -73,6 +73,8 @@ JsonValue::Object point_config_json(const ExperimentConfig& c) {
       {"initial_bias_deg_per_h", c.initial_bias_deg_per_h},
       {"made_window_s", c.made_window},
       {"accel_penalty", c.accel_penalty},
+      {"loss", to_string(c.loss)},
+      {"loss_scale", c.loss_scale},
       {"seeds", c.seeds},
       {"first_seed", seed_number(c.first_seed)},
       {"threads", c.threads},

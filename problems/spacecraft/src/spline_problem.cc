@@ -1,5 +1,7 @@
 // The order-independent parts of SplineAttitudeProblem (ctopt/spacecraft/spline_problem.hpp).
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "ctopt/core/error.hpp"
@@ -113,5 +115,46 @@ Eigen::MatrixXd isotropic_sqrt_information(double sigma) {
 }
 
 int simpson_nodes(int num_knots) { return 2 * num_knots + 1; }
+
+void fill_initialization_gaps(std::vector<double>& times, std::vector<S3>& attitudes, double knot_spacing,
+                              double sensor_period) {
+  const double longest = 1.5 * std::max(knot_spacing, sensor_period);  // NaN period: the knot spacing
+  std::vector<double> t_out;
+  std::vector<S3> q_out;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (k > 0 && times[k] - times[k - 1] > longest) {
+      if (t_out.empty()) {
+        t_out.assign(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(k));
+        q_out.assign(attitudes.begin(), attitudes.begin() + static_cast<std::ptrdiff_t>(k));
+      }
+      const double t0 = times[k - 1], gap = times[k] - t0;
+      S3 d = attitudes[k] * attitudes[k - 1].inverse();  // left chart: q(u) = exp(u log d) q0
+      if (d.w() < 0.0) d = S3::from_coeffs(-d.coeffs());
+      const Eigen::Vector3d step = d.log();
+      const int n = static_cast<int>(std::ceil(gap / knot_spacing));
+      for (int i = 1; i < n; ++i) {
+        const double u = static_cast<double>(i) / n;
+        t_out.push_back(t0 + u * gap);
+        q_out.push_back(S3::exp(u * step) * attitudes[k - 1]);
+      }
+    }
+    if (!t_out.empty()) {
+      t_out.push_back(times[k]);
+      q_out.push_back(attitudes[k]);
+    }
+  }
+  if (t_out.empty()) return;
+  times = std::move(t_out);
+  attitudes = std::move(q_out);
+}
+
+std::shared_ptr<const LossFunction> measurement_loss(const EstimatorSettings& settings) {
+  switch (settings.loss) {
+    case RobustLoss::kHuber: return std::make_shared<HuberLoss>(settings.loss_scale);
+    case RobustLoss::kCauchy: return std::make_shared<CauchyLoss>(settings.loss_scale);
+    case RobustLoss::kNone: break;
+  }
+  return nullptr;
+}
 
 }  // namespace ctopt::spacecraft::detail

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/solver/loss_function.hpp"
 #include "ctopt/spacecraft/residuals.hpp"
 #include "ctopt/spacecraft/spline_problem.hpp"
 #include "ctopt/spline/basis.hpp"
@@ -20,6 +22,15 @@ namespace detail {
 KnotSequence spline_problem_knots(const SplineGrid& grid, int order);
 /// 1/σ · 1 (3 × 3) as a square-root information matrix.
 Eigen::MatrixXd isotropic_sqrt_information(double sigma);
+/// The robust loss of the measurement residuals (settings.loss at settings.loss_scale), nullptr for
+/// RobustLoss::kNone (ctopt/spacecraft/robust_loss.hpp).
+std::shared_ptr<const LossFunction> measurement_loss(const EstimatorSettings& settings);
+/// Fills every gap of the initialization sequence longer than 1.5 × max(knot spacing, sensor period)
+/// with attitudes interpolated along the geodesic at the knot spacing, so that the rough fit sees
+/// every control vertex even where readings are missing (for sorted `times`). Clean data, a reading
+/// every sensor period, has no such gap and is left exactly as it is.
+void fill_initialization_gaps(std::vector<double>& times, std::vector<S3>& attitudes, double knot_spacing,
+                              double sensor_period);
 /// The number of Simpson nodes for an integral over a spline with `num_knots` knots: 2 I + 1.
 int simpson_nodes(int num_knots);
 /// True if reading time t lies in [0, t_end] (with 1e-9 s of round-off at the end).
@@ -64,6 +75,7 @@ SplineAttitudeProblem<O>::SplineAttitudeProblem(const SensorReadings& readings, 
     times.push_back(knots_.t_max());
     attitudes.push_back(attitudes.back());
   }
+  detail::fill_initialization_gaps(times, attitudes, grid.knot_spacing, readings.sensor_period);
   const std::vector<S3> vertices = fit_control_vertices<S3>(knots_, times, attitudes, fit);
   for (std::size_t k = 0; k < vertices.size(); ++k) {
     Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
@@ -76,12 +88,13 @@ template <int O>
 void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const EstimatorSettings& settings) {
   using expr::make_residual_block;
   const EstimatorSettings& s = settings;
+  const std::shared_ptr<const LossFunction> loss = detail::measurement_loss(s);  // null: least squares
   // J_y: bearing sensors (Eq. 44, 45).
   const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma) {
     const Eigen::MatrixXd S = detail::isotropic_sqrt_information(sigma);
     for (const BearingReading& r : list) {
       if (!detail::in_interval(r.t, t_end_)) continue;
-      add_block(make_residual_block(bearing_error(q_, r), S));
+      add_block(make_residual_block(bearing_error(q_, r), S, loss));
       ++terms_.bearing;
     }
   };
@@ -107,7 +120,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
         const std::vector<GyroReading>& g = readings.gyro;
         for (std::size_t k = 0; k + 1 < g.size(); ++k) {
           if (!detail::in_interval(g[k].t, t_end_) || !detail::in_interval(g[k + 1].t, t_end_)) continue;
-          add_block(make_residual_block(vandersteen_step_error(q_, b_, g[k], g[k + 1]), Sg));
+          add_block(make_residual_block(vandersteen_step_error(q_, b_, g[k], g[k + 1]), Sg, loss));
           ++terms_.gyro_steps;
         }
       }
@@ -115,7 +128,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
       // J_ω (Eq. 47, 48).
       for (const GyroReading& r : readings.gyro) {
         if (!detail::in_interval(r.t, t_end_)) continue;
-        add_block(make_residual_block(gyro_error(q_, b_, r), Sg));
+        add_block(make_residual_block(gyro_error(q_, b_, r), Sg, loss));
         ++terms_.gyro;
       }
     }

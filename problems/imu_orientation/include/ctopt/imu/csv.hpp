@@ -17,7 +17,8 @@
 ///        blank lines (only spaces) are skipped anywhere.
 ///      * Numbers are decimal or exponent form ("1.5", "-2e-3", a leading '+' accepted), read with
 ///        std::from_chars: the whole field must be the number ("1,5", "0x10", "1.5abc" are rejected).
-///      * Every row needs exactly 10 finite numbers, and t must increase strictly from row to row.
+///      * Every row needs exactly 10 finite numbers, and t must increase strictly from row to row
+///        (with BadSamplePolicy::kSkip: non-finite numbers and repeated times pass, see read_imu_csv).
 ///
 /// A wrong header, an empty input, a header without rows, fewer than two samples, or any bad row
 /// raise one ctopt::ParseError. For bad rows the message names the source and lists EVERY bad line
@@ -37,6 +38,7 @@
 #include <vector>
 
 #include "ctopt/imu/recording.hpp"
+#include "ctopt/imu/screening.hpp"
 #include "ctopt/lie/s3.hpp"
 
 namespace ctopt::imu {
@@ -51,12 +53,17 @@ inline constexpr std::size_t kMaxReportedLines = 20;
 /// Reads a recording in the layout of the header from `in`; `source_name` (e.g. the file name)
 /// starts every error message. Throws ctopt::ParseError naming the source, every bad line (number,
 /// content, expectation), or a wrong header (found and expected), an empty input, no rows or a
-/// single sample. The result passes validate_recording.
-ImuRecording read_imu_csv(std::istream& in, const std::string& source_name);
+/// single sample. With bad_samples = kReject (the default) the result passes validate_recording.
+/// With kSkip a field that is a non-finite number ("nan", "inf", "1e999") is read as NaN/inf and a
+/// row may repeat the previous row's time: these are bad readings for the estimators' screening
+/// (ctopt/imu/screening.hpp), not malformed text; a time before the previous row's is still a bad
+/// line ("expected non-decreasing times"), and so is everything else above.
+ImuRecording read_imu_csv(std::istream& in, const std::string& source_name,
+                          BadSamplePolicy bad_samples = BadSamplePolicy::kReject);
 
 /// Opens `path` and reads it with read_imu_csv (errors name the path); throws ctopt::ParseError if
 /// the file cannot be opened.
-ImuRecording read_imu_csv_file(const std::string& path);
+ImuRecording read_imu_csv_file(const std::string& path, BadSamplePolicy bad_samples = BadSamplePolicy::kReject);
 
 /// Writes `recording` in the input layout (header, %.17g numbers): the inverse of read_imu_csv.
 void write_imu_csv(std::ostream& out, const ImuRecording& recording);

@@ -27,21 +27,25 @@ namespace ctopt::imu {
 
 /// The result of estimate_orientation.
 struct OrientationEstimate {
-  std::vector<S3> attitude;                 ///< q_SE at each input sample time
-  std::vector<Eigen::Vector3d> gyro_bias;   ///< estimated gyro bias at each input sample time, rad/s
+  /// q_SE at each sample of the screened recording (the input without data.dropped; ctopt/imu/screening.hpp)
+  std::vector<S3> attitude;
+  std::vector<Eigen::Vector3d> gyro_bias;   ///< estimated gyro bias at the same samples, rad/s
   double dip_angle = 0.0;                   ///< estimated magnetic dip δ, rad (0 without magnetometer)
   int windows = 0;                          ///< number of batch windows solved
   int iterations = 0;                       ///< solver iterations summed over the windows
   bool converged = false;                   ///< every window's solve converged
   int downweighted_accel = 0;               ///< accelerometer samples beyond the robust scale at the solution
   int downweighted_mag = 0;                 ///< magnetometer samples beyond the robust scale at the solution
+  ImuDataReport data;                       ///< the bad readings skipped (settings.bad_samples = kSkip)
 };
 
 /// Progress report: called after each window with (windows done, windows in all).
 using ProgressCallback = std::function<void(int done, int total)>;
 
-/// Estimates the orientation over the whole recording (see header). Throws ctopt::InvalidArgument
-/// for a recording that fails validate_recording or settings that fail ImuSettings::validate.
+/// Estimates the orientation over the whole recording (see header), after screening it with
+/// settings.bad_samples (ctopt/imu/screening.hpp). Throws ctopt::InvalidArgument for unsorted times,
+/// bad samples under BadSamplePolicy::kReject, a screened recording that fails validate_recording,
+/// or settings that fail ImuSettings::validate.
 OrientationEstimate estimate_orientation(const ImuRecording& recording, const ImuSettings& settings,
                                          const ProgressCallback& progress = {});
 

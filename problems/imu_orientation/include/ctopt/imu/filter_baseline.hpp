@@ -31,6 +31,11 @@
 ///      * Start. Without settings.initial_attitude the filter starts at attitude_from_gravity_and_field
 ///        of the first sample (tilt from gravity, heading from the field), so there is no start
 ///        transient; attitude[0] is that attitude.
+///      * Gaps. After a gap longer than kMadgwickRestartGap with no samples (a logger or a sensor bus
+///        that stopped) the motion in between is unknown and one propagation step over it is
+///        meaningless; the filter restarts at attitude_from_gravity_and_field of the sample after
+///        the gap (if its accelerometer and, with the magnetometer, its field give an attitude;
+///        otherwise it propagates). Clean recordings at ≥ 1 Hz have no such gap.
 ///
 /// Without the magnetometer the heading is the initial one carried by the gyro (unobservable).
 ///
@@ -45,9 +50,13 @@
 #include <Eigen/Core>
 
 #include "ctopt/imu/recording.hpp"
+#include "ctopt/imu/screening.hpp"
 #include "ctopt/lie/s3.hpp"
 
 namespace ctopt::imu {
+
+/// A gap between consecutive samples longer than this restarts madgwick_filter (see header), s.
+inline constexpr double kMadgwickRestartGap = 1.0;
 
 /// Options of madgwick_filter (see header for the units).
 struct MadgwickSettings {
@@ -55,6 +64,9 @@ struct MadgwickSettings {
   double zeta = 0.0;                  ///< gyro-bias gain ζ, 1/s, >= 0 (0: no bias compensation)
   bool use_magnetometer = true;       ///< false: the IMU-only filter (gravity only; heading from the gyro)
   std::optional<S3> initial_attitude; ///< q_SE at the first sample; default: from the first sample's readings
+  /// Non-finite values and repeated times: skip (a dropped sample or a zeroed triad is no
+  /// correction: propagate only) or reject (ctopt/imu/screening.hpp).
+  BadSamplePolicy bad_samples = BadSamplePolicy::kSkip;
 
   /// Throws ctopt::InvalidArgument naming the field and value if β or ζ is negative or not finite.
   void validate() const;
@@ -62,12 +74,14 @@ struct MadgwickSettings {
 
 /// The result of madgwick_filter.
 struct MadgwickEstimate {
-  std::vector<S3> attitude;                ///< q_SE at each input sample time
+  std::vector<S3> attitude;                ///< q_SE at each sample of the screened recording
   std::vector<Eigen::Vector3d> gyro_bias;  ///< the bias estimate b̂ at each sample, rad/s (zero for ζ = 0)
   double dip_angle = 0.0;                  ///< mean dip of the measured field in E, rad (0 without magnetometer)
+  ImuDataReport data;                      ///< the bad readings skipped (settings.bad_samples = kSkip)
 };
 
-/// Runs the filter over the recording (see header). Throws ctopt::InvalidArgument for a recording
+/// Runs the filter over the recording (see header) after screening it with settings.bad_samples.
+/// Throws ctopt::InvalidArgument for unsorted times, bad samples under kReject, a screened recording
 /// that fails validate_recording, settings that fail validate, or (without initial_attitude) a
 /// first sample with a zero accelerometer reading.
 MadgwickEstimate madgwick_filter(const ImuRecording& recording, const MadgwickSettings& settings);

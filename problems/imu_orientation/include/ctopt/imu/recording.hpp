@@ -45,7 +45,8 @@ struct ImuRecording {
 };
 
 /// Checks that a recording has at least two samples, finite values everywhere and strictly
-/// increasing times; throws ctopt::InvalidArgument naming the first offending sample (its index, time
+/// increasing times (the estimators first screen a raw recording into this form,
+/// ctopt/imu/screening.hpp); throws ctopt::InvalidArgument naming the first offending sample (its index, time
 /// and value) and what was expected.
 void validate_recording(const ImuRecording& recording);
 

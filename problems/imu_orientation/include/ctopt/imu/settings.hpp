@@ -8,6 +8,8 @@
 
 #include <string>
 
+#include "ctopt/imu/screening.hpp"
+
 namespace ctopt::imu {
 
 /// The robust loss applied to the accelerometer and magnetometer residuals.
@@ -47,6 +49,9 @@ struct ImuSettings {
   double window_overlap = 0.0;         ///< overlap of consecutive windows, s
   int max_iterations = 0;              ///< Levenberg–Marquardt iterations per window
   int threads = 1;                     ///< worker threads of the solver (results do not depend on it)
+  /// Non-finite values and repeated times: skip and report them (the default) or reject the
+  /// recording (ctopt/imu/screening.hpp; `--bad-samples`).
+  BadSamplePolicy bad_samples = BadSamplePolicy::kSkip;
 
   // The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
   static constexpr int kMinOrder = 3;  ///< the lowest supported spline order

@@ -31,6 +31,8 @@
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/spacecraft/model.hpp"
 #include "ctopt/spacecraft/readings.hpp"
+#include "ctopt/spacecraft/robust_loss.hpp"
+#include "ctopt/spacecraft/screening.hpp"
 #include "ctopt/spacecraft/trajectory.hpp"
 
 namespace ctopt::spacecraft {
@@ -73,6 +75,16 @@ struct EstimatorSettings {
   /// Batch estimators: keep the estimate after every iteration of the final solve in
   /// EstimateResult::iterates (for Fig. 14's MADE over iterations). Ignored by filters.
   bool record_iterates = false;
+  /// Non-finite readings and repeated times: skip and report them in EstimateResult::data (the
+  /// default), or reject the data (ctopt/spacecraft/screening.hpp). Unsorted readings are always
+  /// rejected.
+  BadReadingPolicy bad_readings = BadReadingPolicy::kSkip;
+  /// Robust loss of the sun, TAM and gyro residuals of the spline estimators and splVan (the MEKF
+  /// ignores it); kNone = plain least squares, the paper's estimators (ctopt/spacecraft/robust_loss.hpp).
+  RobustLoss loss = RobustLoss::kNone;
+  /// Scale c of the robust loss, in units of the sensor σ on the residual norm;
+  /// finite and > 0 (used only when loss != kNone).
+  double loss_scale = 5.0;
 };
 
 /// What an estimator returns.
@@ -90,6 +102,9 @@ struct EstimateResult {
   /// after the rough fit), 1, 2, … of the final solve (a rejected step repeats the previous
   /// estimate). Empty otherwise.
   std::vector<std::shared_ptr<const AttitudeTrajectory>> iterates;
+  /// The readings left out as bad (non-finite, repeated time; ctopt/spacecraft/screening.hpp);
+  /// data.summary() is also appended to message when something was skipped.
+  DataReport data;
 };
 
 /// An attitude estimator (see header).

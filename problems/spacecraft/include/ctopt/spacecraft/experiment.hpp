@@ -96,6 +96,10 @@ struct ExperimentConfig {
   double initial_bias_deg_per_h = 0.0;  ///< simulated initial gyro bias on each axis (--initial-bias)
   double made_window = 100.0;           ///< ΔT of MADE(ΔT), s (--made-window)
   double accel_penalty = 1e4;           ///< λ of the rough initialization fit (--accel-penalty)
+  /// Robust loss of the spline estimators' measurement residuals (`--loss`; the MEKF ignores it;
+  /// ctopt/spacecraft/robust_loss.hpp).
+  RobustLoss loss = RobustLoss::kNone;
+  double loss_scale = 5.0;              ///< scale of the loss, units of the sensor σ (--loss-scale)
   /// σ of the estimators' gyro-bias prior P_b = σ² 1, deg/h (`--prior-bias-sigma`; the paper: 0.2).
   double prior_bias_sigma_deg_per_h = 0.2;
   /// Where the batch estimators start (Fig. 14: the prior mean, constant).

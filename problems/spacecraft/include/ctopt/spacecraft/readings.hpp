@@ -17,6 +17,10 @@
 /// values for F = 1 are those of Crassidis & Markley 2003 with the misprint of the paper's Q_b
 /// corrected (../shared/NOTES.md): σ_g = √10·1e-7 rad/s per reading at 1 Hz, σ_u = √10·1e-10 rad/s^{3/2},
 /// σ_s = 5 mrad, σ_B = 50 nT. A longer sensor period subsamples the same sensors: σ per reading stays.
+///
+/// Readings from elsewhere may be bad: the estimators skip non-finite readings and repeated times
+/// (and report them) and reject unsorted lists (ctopt/spacecraft/screening.hpp); missing readings
+/// need nothing.
 #pragma once
 
 #include <vector>

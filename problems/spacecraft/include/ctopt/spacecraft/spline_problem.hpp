@@ -48,6 +48,11 @@
 /// σ's, and whatever the fit rejects (ctopt/spline/fit.hpp); for GyroTerm::kVandersteenStep also an
 /// order other than 2, no gyro in settings.sensors, fewer than two gyro readings in [0, t_end] and
 /// two consecutive ones at the same time.
+///
+/// With EstimatorSettings::loss ≠ RobustLoss::kNone every J_y, J_ω and J_step block carries that
+/// robust loss at EstimatorSettings::loss_scale (ctopt/spacecraft/robust_loss.hpp); the priors and the
+/// integrals stay least squares. The problem takes the readings as they are: the estimators screen
+/// bad readings first (ctopt/spacecraft/screening.hpp); a direct user should too.
 #pragma once
 
 #include <span>
