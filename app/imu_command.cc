@@ -45,9 +45,14 @@ constexpr const char* kFooter = R"(input (--input): a header row exactly
 then one row per sample: time t (s, strictly increasing), gyro (rad/s), specific force
 (m/s^2; at rest +g along up), magnetic field (any unit), all in the sensor frame. CRLF line
 ends, spaces around fields and blank lines are accepted; every bad row is reported with its
-line number.
+line number. Bad readings (--bad-samples skip, the default): a nan/inf field or a row
+repeating the previous time is read, then skipped and counted in the summary ("bad
+samples"): a sample with a bad t or gyro, or a repeated time, is dropped (no output row);
+a bad accelerometer or magnetometer triad gives no term for that sensor at that sample.
+--bad-samples reject reports them as bad lines instead. A time before the previous row's
+is always a bad line.
 
-output (--output): a header row t,qx,qy,qz,qw, then one row per input sample: q_SE in the
+output (--output): a header row t,qx,qy,qz,qw, then one row per kept input sample: q_SE in the
 order [x, y, z, w] (vector part first), 17 significant digits. The file is written only when
 the run succeeds (through FILE.tmp, renamed at the end). A summary table goes to standard
 output, progress over the batch windows to standard error.
@@ -61,7 +66,7 @@ a missing --input or --output).
 struct ImuOptions {
   std::string input, output, method, gyro_noise_density, gyro_bias_walk, accel_noise, mag_noise, initial_bias_sigma,
       order, knot_spacing, bias_knot_spacing, loss, accel_loss_scale, mag_loss_scale, window_length, window_overlap,
-      accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta;
+      accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta, bad_samples;
   bool no_mag = false;
   bool dry_run = false;
 };
@@ -189,6 +194,9 @@ void define_options(CLI::App& app, ImuOptions& o) {
                "do not use the magnetometer (both methods): tilt from gravity,\nheading from the gyro only "
                "(default: the magnetometer is used)")
       ->group("both methods");
+  add("both methods", "--bad-samples", o.bad_samples, "POLICY",
+      "skip or reject input rows with a nan/inf field or a repeated time\n(see below) (default: skip)",
+      choice_check("--bad-samples", {"skip", "reject"}, "skip or reject"));
   app.add_flag("--dry-run", o.dry_run,
                "check the options and read the recording, print what would run and\nexit without "
                "estimating or writing the output")
@@ -208,6 +216,7 @@ struct ImuJob {
   std::string input, output;
   bool madgwick = false;
   bool dry_run = false;
+  imu::BadSamplePolicy bad_samples = imu::BadSamplePolicy::kSkip;
   imu::ImuSettings settings;
   imu::MadgwickSettings filter;
 };
@@ -226,6 +235,7 @@ ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
       throw UsageError("--output '" + job.output + "' is the --input file, expected a different file");
   }
   job.madgwick = given("--method") && o.method == "madgwick";
+  if (given("--bad-samples")) job.bad_samples = imu::parse_bad_sample_policy(o.bad_samples);
   const auto only_with = [&given](const auto& flags, const char* method, const char* other) {
     for (const char* flag : flags)
       if (given(flag))
@@ -333,6 +343,14 @@ void write_output(const std::string& path, const imu::ImuRecording& rec, const s
   }
 }
 
+/// The "samples" row: the samples estimated from, and how many rows were dropped if any were.
+std::string samples_cell(const imu::ImuRecording& raw, const imu::ScreenedRecording& screened) {
+  const std::size_t dropped = screened.report.dropped.size();
+  return std::to_string(screened.recording().size()) +
+         (dropped == 0 ? std::string()
+                       : " (of " + std::to_string(raw.size()) + " rows; " + std::to_string(dropped) + " dropped)");
+}
+
 }  // namespace
 
 int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -357,14 +375,17 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   if (job.dry_run) {
     try {
-      const imu::ImuRecording rec = imu::read_imu_csv_file(job.input);
+      const imu::ImuRecording raw = imu::read_imu_csv_file(job.input, job.bad_samples);
+      const imu::ScreenedRecording screened(raw, job.bad_samples);
+      const imu::ImuRecording& rec = screened.recording();
       out << "ctopt imu: --dry-run: the options are valid and " << job.input << " reads; this would run\n";
-      row(out, "samples", std::to_string(rec.size()));
+      row(out, "samples", samples_cell(raw, screened));
       row(out, "duration", g6(rec.duration()) + " s");
       row(out, "method", job.madgwick ? "madgwick (beta " + d(job.filter.beta) + " 1/s, zeta " + d(job.filter.zeta) + " 1/s)"
                                       : "batch (order " + std::to_string(job.settings.order) + ", knot spacing " +
                                             d(job.settings.knot_spacing) + " s, loss " + imu::to_string(job.settings.loss) + ")");
       row(out, "magnetometer", job.settings.use_magnetometer ? "used" : "not used (--no-mag)");
+      row(out, "bad samples", screened.report.total() == 0 ? std::string("none") : screened.report.summary());
       row(out, "output", job.output + " (not written)");
       return 0;
     } catch (const std::exception& e) {
@@ -376,7 +397,9 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   try {
     for (const std::string& path : {job.output, job.output + ".tmp"})
       if (const std::string why = unwritable_file_reason("--output", path); !why.empty()) throw InvalidArgument(why);
-    const imu::ImuRecording rec = imu::read_imu_csv_file(job.input);
+    const imu::ImuRecording raw = imu::read_imu_csv_file(job.input, job.bad_samples);
+    const imu::ScreenedRecording screened(raw, job.bad_samples);  // the estimators then find nothing
+    const imu::ImuRecording& rec = screened.recording();
 
     std::vector<S3> attitude;
     std::string windows = "-", iterations = "-", converged = "-", downweighted = "-", dip = "-", method;
@@ -408,7 +431,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
     const double duration = rec.duration();
     out << "ctopt imu: " << job.input << " -> " << job.output << "\n";
-    row(out, "samples", std::to_string(rec.size()));
+    row(out, "samples", samples_cell(raw, screened));
     row(out, "duration", g6(duration) + " s");
     row(out, "rate", g6(static_cast<double>(rec.size() - 1) / duration) + " Hz (mean)");
     row(out, "method", method);
@@ -418,6 +441,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     row(out, "converged", converged);
     row(out, "dip angle", dip);
     row(out, "downweighted", downweighted);
+    row(out, "bad samples", screened.report.total() == 0 ? std::string("none") : screened.report.summary());
     out.flush();
     if (not_converged)
       err << "ctopt imu: warning: the solve did not converge in every window within --max-iterations "
