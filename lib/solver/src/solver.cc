@@ -273,6 +273,16 @@ Summary solve(Problem& problem, const SolverOptions& options) {
                       " <= gradient_tolerance = " + sci2(options.gradient_tolerance));
   }
 
+  // Records an iteration that ends the solve (its times, the current cost), logs it and runs the
+  // callbacks (a stop request changes nothing then).
+  auto record_final_iteration = [&](IterationSummary& it, Clock::time_point t_iter) {
+    it.cost = cost;
+    it.iteration_time_seconds = seconds_since(t_iter);
+    it.cumulative_time_seconds = seconds_since(t_start);
+    summary.iteration_log.push_back(it);
+    if (options.log) write_log_line(*options.log, it);
+    notify_final(it);
+  };
   double lambda = options.initial_lambda;
   double nu = 2.0;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
@@ -323,12 +333,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       if (fs == FactorizationStatus::kFailure) {
         // A backend failure (out of memory, too large, invalid input): damping cannot fix it, so
         // both algorithms stop here, at the last accepted state.
-        it.iteration_time_seconds = seconds_since(t_iter);
-        it.cumulative_time_seconds = seconds_since(t_start);
-        it.cost = cost;
-        summary.iteration_log.push_back(it);
-        if (options.log) write_log_line(*options.log, it);
-        notify_final(it);
+        record_final_iteration(it, t_iter);
         rank_normal = nullptr;  // the backend just failed; do not factorize again
         return finish(TerminationReason::kLinearSolverFailure,
                       std::string(lm ? "Levenberg-Marquardt" : "Gauss-Newton") + ": the linear solver failed at iteration " +
@@ -339,23 +344,13 @@ Summary solve(Problem& problem, const SolverOptions& options) {
         if (fs == FactorizationStatus::kNotPositiveDefinite) {
           // Name the parameter block of the failing column if the message carries one.
           const std::string where = failing_pivot(program, factor_message);
-          it.iteration_time_seconds = seconds_since(t_iter);
-          it.cumulative_time_seconds = seconds_since(t_start);
-          it.cost = cost;
-          summary.iteration_log.push_back(it);
-          if (options.log) write_log_line(*options.log, it);
-          notify_final(it);
+          record_final_iteration(it, t_iter);
           return finish(TerminationReason::kLinearSolverFailure,
                         "Gauss-Newton: the normal equations are singular or not positive definite at iteration " +
                             std::to_string(iteration) + " (" + factor_message + where +
                             "); the problem may have unconstrained directions (gauge freedom, unobserved blocks)");
         }
-        it.iteration_time_seconds = seconds_since(t_iter);
-        it.cumulative_time_seconds = seconds_since(t_start);
-        it.cost = cost;
-        summary.iteration_log.push_back(it);
-        if (options.log) write_log_line(*options.log, it);
-        notify_final(it);
+        record_final_iteration(it, t_iter);
         return finish(TerminationReason::kLinearSolverFailure, "Gauss-Newton: linear solver failed at iteration " +
                                                                    std::to_string(iteration) + ": " + factor_message);
       }
@@ -365,12 +360,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       it.step_norm = std::sqrt(step_sq);
       const double x_norm = program.state_norm();
       if (it.step_norm <= options.parameter_tolerance * (x_norm + options.parameter_tolerance)) {
-        it.cost = cost;
-        it.iteration_time_seconds = seconds_since(t_iter);
-        it.cumulative_time_seconds = seconds_since(t_start);
-        summary.iteration_log.push_back(it);
-        if (options.log) write_log_line(*options.log, it);
-        notify_final(it);
+        record_final_iteration(it, t_iter);
         return finish(TerminationReason::kParameterTolerance,
                       "Parameter tolerance reached: |step| = " + sci2(it.step_norm) +
                           " <= parameter_tolerance * (|x| + parameter_tolerance) = " +
@@ -418,12 +408,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
         ++summary.num_non_finite_steps;
         summary.last_non_finite_message = cand.failure;
         if (!lm) {
-          it.cost = cost;
-          it.iteration_time_seconds = seconds_since(t_iter);
-          it.cumulative_time_seconds = seconds_since(t_start);
-          summary.iteration_log.push_back(it);
-          if (options.log) write_log_line(*options.log, it);
-          notify_final(it);
+          record_final_iteration(it, t_iter);
           return finish(TerminationReason::kNonFiniteStep,
                         "Gauss-Newton step " + std::to_string(iteration) + " led to a point where " + cand.failure +
                             "; the previous state was restored");
