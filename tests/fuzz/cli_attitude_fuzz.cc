@@ -4,7 +4,6 @@
 // Property: tests/fuzz/cli_fuzz_support.hpp (exit 0, 1 or 2 with a message naming the command).
 #include <cstddef>
 #include <cstdint>
-#include <sstream>
 
 #include "cli_fuzz_support.hpp"
 #include "command.hpp"
@@ -15,10 +14,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::vector<std::string> args = ctopt::fuzz::arguments_from_bytes(data, size);
-  args.emplace_back("--dry-run");
-  std::ostringstream out, err;
-  const int code = ctopt::app::run_attitude(args, out, err);
-  ctopt::fuzz::check_exit(code, out.str(), err.str(), "attitude");
+  ctopt::fuzz::run_command(data, size, ctopt::app::run_attitude, "attitude", "--dry-run");
   return 0;
 }

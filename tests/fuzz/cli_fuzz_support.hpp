@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 #include <string>
 #include <string_view>
@@ -94,6 +95,18 @@ inline void check_exit(int code, const std::string& out, const std::string& err,
                  err.c_str());
     std::abort();
   }
+}
+
+/// One fuzz input through a command: the argument vector of `data` (with `extra` appended, e.g.
+/// "--dry-run"), run with string streams, and check_exit on what it did.
+template <class Run>
+void run_command(const std::uint8_t* data, std::size_t size, Run run, std::string_view command,
+                 const char* extra = nullptr) {
+  std::vector<std::string> args = arguments_from_bytes(data, size);
+  if (extra) args.emplace_back(extra);
+  std::ostringstream out, err;
+  const int code = run(args, out, err);
+  check_exit(code, out.str(), err.str(), command);
 }
 
 }  // namespace ctopt::fuzz

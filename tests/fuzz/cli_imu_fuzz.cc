@@ -1,10 +1,9 @@
-// Fuzz target: the command line of `ctopt imu` (app/imu_command.cc) with --dry-run appended: the options are checked and the
-// --input file is read (the sandbox's imu.csv, or a made-up name that must fail cleanly), nothing
-// is estimated or written.
+// Fuzz target: the command line of `ctopt imu` (app/imu_command.cc) with --dry-run appended: the
+// options are checked and the --input file is read (the sandbox's imu.csv, or a made-up name that
+// must fail cleanly), nothing is estimated or written.
 // Property: tests/fuzz/cli_fuzz_support.hpp (exit 0, 1 or 2 with a message naming the command).
 #include <cstddef>
 #include <cstdint>
-#include <sstream>
 
 #include "cli_fuzz_support.hpp"
 #include "command.hpp"
@@ -15,10 +14,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::vector<std::string> args = ctopt::fuzz::arguments_from_bytes(data, size);
-  args.emplace_back("--dry-run");
-  std::ostringstream out, err;
-  const int code = ctopt::app::run_imu(args, out, err);
-  ctopt::fuzz::check_exit(code, out.str(), err.str(), "imu");
+  ctopt::fuzz::run_command(data, size, ctopt::app::run_imu, "imu", "--dry-run");
   return 0;
 }
