@@ -1,4 +1,5 @@
-// Fuzz target: the command line of `ctopt eval` (app/eval_command.cc), run for real on the sandbox's spline.json and times.txt.
+// Fuzz target: the command line of `ctopt eval` (app/eval_command.cc), run for real on the
+// sandbox's spline.json and times.txt.
 // Property: tests/fuzz/cli_fuzz_support.hpp (exit 0, 1 or 2 with a message naming the command).
 #include <cstddef>
 #include <cstdint>
