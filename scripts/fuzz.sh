@@ -34,8 +34,13 @@ for tool in clang clang++; do
 done
 jobs=$(nproc 2>/dev/null || echo 2)
 launcher=()
-if command -v ccache >/dev/null; then export CCACHE_BASEDIR="$PWD"; launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" \
+# Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache then
+# must not hash the build directory into the key, or no other checkout would reuse the objects.
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" \
   -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
   -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
 cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli

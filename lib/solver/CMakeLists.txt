@@ -4,6 +4,7 @@
 set(CTOPT_SOLVER_SOURCES
   src/manifold.cc
   src/loss_function.cc
+  src/robust_loss_kind.cc
   src/robust_correction.cc
   src/problem.cc
   src/thread_pool.cc

@@ -22,7 +22,6 @@ ctopt_add_module(NAME spacecraft_estimators
     src/qmethod.cc
     src/initialization.cc
     src/screening.cc
-    src/robust_loss.cc
     src/estimator.cc
     src/vandersteen_estimator.cc
     src/mekf_model.cc

@@ -82,7 +82,7 @@ TEST(ImuSettings, RobustLossNamesRoundTrip) {
     EXPECT_EQ(parse_robust_loss(to_string(l)), l);
   }
   EXPECT_EQ(to_string(RobustLoss::kCauchy), "cauchy");
-  expect_invalid([] { parse_robust_loss("tukey"); }, {"'tukey'", "none, huber, cauchy"});
+  expect_invalid([] { parse_robust_loss("tukey"); }, {"'tukey'", "expected none, huber or cauchy"});
 }
 
 ImuRecording small_recording() {

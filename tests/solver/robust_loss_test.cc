@@ -3,13 +3,16 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "ctopt/solver/loss_function.hpp"
 #include "ctopt/solver/robust_correction.hpp"
+#include "ctopt/solver/robust_loss_kind.hpp"
 #include "ctopt/solver/solver.hpp"
+#include "ctopt/core/error.hpp"
 #include "test_residuals.hpp"
 
 namespace ctopt {
@@ -116,6 +119,43 @@ TEST(RobustLoss, OutlierInfluenceIsBounded) {
   EXPECT_TRUE(sc.converged()) << sc.full_report();
   EXPECT_LT(std::abs(x_cauchy - 1.0), 0.01);
   EXPECT_GT(std::abs(x_ls - 1.0), 10.0);
+}
+
+/// The message of the InvalidArgument `f` throws ("" if it throws nothing).
+template <class F>
+std::string invalid_argument_message(F f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobustLossKind, NamesRoundTripAndUnknownNamesAreRejected) {
+  for (RobustLoss l : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy})
+    EXPECT_EQ(parse_robust_loss(to_string(l)), l);
+  EXPECT_EQ(to_string(RobustLoss::kHuber), "huber");
+  EXPECT_EQ(invalid_argument_message([] { parse_robust_loss("tukey"); }),
+            "robust loss 'tukey', expected none, huber or cauchy");
+  EXPECT_EQ(invalid_argument_message([] { parse_robust_loss(""); }), "robust loss '', expected none, huber or cauchy");
+}
+
+TEST(RobustLossKind, MakesTheNamedLossAtItsScale) {
+  EXPECT_EQ(make_robust_loss(RobustLoss::kNone, 5.0), nullptr);
+  EXPECT_EQ(make_robust_loss(RobustLoss::kNone, std::nan("")), nullptr);  // the scale is unused then
+  const double s = 100.0;  // |r| = 10 > c = 2: both losses are beyond their quadratic part
+  double got[3], want[3];
+  make_robust_loss(RobustLoss::kHuber, 2.0)->evaluate(s, got);
+  HuberLoss(2.0).evaluate(s, want);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(got[k], want[k]);
+  make_robust_loss(RobustLoss::kCauchy, 2.0)->evaluate(s, got);
+  CauchyLoss(2.0).evaluate(s, want);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(got[k], want[k]);
+  EXPECT_EQ(invalid_argument_message([] { make_robust_loss(RobustLoss::kHuber, 0.0); }),
+            "robust loss huber: scale 0, expected a finite number > 0");
+  EXPECT_EQ(invalid_argument_message([] { make_robust_loss(RobustLoss::kCauchy, INFINITY); }),
+            "robust loss cauchy: scale inf, expected a finite number > 0");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// to_string / parse_robust_loss and ImuSettings::consumer_mems / validate (ctopt/imu/settings.hpp).
+// ImuSettings::consumer_mems / validate (ctopt/imu/settings.hpp).
 #include <cmath>
 #include <string>
 
@@ -7,22 +7,6 @@
 #include "ctopt/imu/settings.hpp"
 
 namespace ctopt::imu {
-
-std::string to_string(RobustLoss loss) {
-  switch (loss) {
-    case RobustLoss::kNone: return "none";
-    case RobustLoss::kHuber: return "huber";
-    case RobustLoss::kCauchy: return "cauchy";
-  }
-  return "unknown";
-}
-
-RobustLoss parse_robust_loss(const std::string& text) {
-  if (text == "none") return RobustLoss::kNone;
-  if (text == "huber") return RobustLoss::kHuber;
-  if (text == "cauchy") return RobustLoss::kCauchy;
-  throw InvalidArgument("robust loss '" + text + "' is not known, expected one of none, huber, cauchy");
-}
 
 ImuSettings ImuSettings::consumer_mems() {
   // Every value is justified in docs/IMU.md ("Defaults").

@@ -30,15 +30,6 @@ inline Eigen::MatrixXd isotropic_sqrt_information(int n, double sigma) {
   return Eigen::MatrixXd::Identity(n, n) / sigma;
 }
 
-/// The robust loss of settings.loss at scale c (in whitened units), nullptr for kNone.
-inline std::shared_ptr<const LossFunction> robust_loss(RobustLoss loss, double c) {
-  switch (loss) {
-    case RobustLoss::kHuber: return std::make_shared<HuberLoss>(c);
-    case RobustLoss::kCauchy: return std::make_shared<CauchyLoss>(c);
-    case RobustLoss::kNone: break;
-  }
-  return nullptr;
-}
 
 template <int O>
 WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
@@ -85,8 +76,8 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   }
 
   // J_a and J_m (Eq. 44 form) at the bearing samples, robust.
-  const auto accel_loss = robust_loss(s.loss, s.accel_loss_scale);
-  const auto mag_loss = robust_loss(s.loss, s.mag_loss_scale);
+  const auto accel_loss = make_robust_loss(s.loss, s.accel_loss_scale);
+  const auto mag_loss = make_robust_loss(s.loss, s.mag_loss_scale);
   const Eigen::MatrixXd Sm = isotropic_sqrt_information(3, s.mag_noise);
   for (std::size_t k = 0; k < samples.size(); ++k) {
     if ((in.first_index + k) % static_cast<std::size_t>(in.bearing_step) != 0) continue;

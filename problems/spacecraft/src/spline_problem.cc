@@ -149,12 +149,7 @@ void fill_initialization_gaps(std::vector<double>& times, std::vector<S3>& attit
 }
 
 std::shared_ptr<const LossFunction> measurement_loss(const EstimatorSettings& settings) {
-  switch (settings.loss) {
-    case RobustLoss::kHuber: return std::make_shared<HuberLoss>(settings.loss_scale);
-    case RobustLoss::kCauchy: return std::make_shared<CauchyLoss>(settings.loss_scale);
-    case RobustLoss::kNone: break;
-  }
-  return nullptr;
+  return make_robust_loss(settings.loss, settings.loss_scale);
 }
 
 }  // namespace ctopt::spacecraft::detail

@@ -9,20 +9,15 @@
 #include <string>
 
 #include "ctopt/imu/screening.hpp"
+#include "ctopt/solver/robust_loss_kind.hpp"
 
 namespace ctopt::imu {
 
-/// The robust loss applied to the accelerometer and magnetometer residuals.
-enum class RobustLoss {
-  kNone,    ///< plain least squares
-  kHuber,   ///< Huber, quadratic inside the scale
-  kCauchy,  ///< Cauchy (Lorentzian), ρ(s) = c² log(1 + s/c²)
-};
-
-/// The name used on the command line and in output: "none", "huber", "cauchy".
-std::string to_string(RobustLoss loss);
-/// Parses "none", "huber" or "cauchy"; throws ctopt::InvalidArgument naming the text otherwise.
-RobustLoss parse_robust_loss(const std::string& text);
+// The robust loss applied to the accelerometer and magnetometer residuals, by name ("none",
+// "huber", "cauchy"): ctopt/solver/robust_loss_kind.hpp.
+using ctopt::parse_robust_loss;
+using ctopt::RobustLoss;
+using ctopt::to_string;
 
 /// Sensor model and estimator options (see header; defaults in docs/IMU.md).
 struct ImuSettings {

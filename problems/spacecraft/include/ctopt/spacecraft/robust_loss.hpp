@@ -7,7 +7,7 @@
 /// estimators, unchanged). Otherwise:
 ///
 ///  * spline estimators and splVan: every sun, TAM and gyro residual block (J_y, J_ω or J_step) gets
-///    the loss ρ of ctopt/solver/loss_function.hpp with scale c = loss_scale on the whitened
+///    the loss ρ of ctopt/solver/robust_loss_kind.hpp with scale c = loss_scale on the whitened
 ///    residual norm |S r| (units of the sensor's σ): Huber is quadratic up to c σ and linear beyond,
 ///    Cauchy is c² log(1 + s/c²). The priors and the bias random-walk and dynamics integrals keep
 ///    plain least squares (they are no measurements).
@@ -21,20 +21,12 @@
 /// runs are all but unchanged (docs/SPACECRAFT.md, "Bad data").
 #pragma once
 
-#include <string>
+#include "ctopt/solver/robust_loss_kind.hpp"
 
 namespace ctopt::spacecraft {
 
-/// The robust loss of the measurement residuals (see header).
-enum class RobustLoss {
-  kNone,    ///< plain least squares (the default)
-  kHuber,   ///< Huber, quadratic up to loss_scale σ, linear beyond
-  kCauchy,  ///< Cauchy (Lorentzian), ρ(s) = c² log(1 + s/c²)
-};
-
-/// "none", "huber" or "cauchy".
-std::string to_string(RobustLoss loss);
-/// Parses "none", "huber" or "cauchy"; throws ctopt::InvalidArgument naming the text otherwise.
-RobustLoss parse_robust_loss(const std::string& text);
+using ctopt::parse_robust_loss;  // "none", "huber" or "cauchy" (ctopt/solver/robust_loss_kind.hpp)
+using ctopt::RobustLoss;         // the robust loss of the measurement residuals (see header)
+using ctopt::to_string;
 
 }  // namespace ctopt::spacecraft
