@@ -273,14 +273,17 @@ Summary solve(Problem& problem, const SolverOptions& options) {
                       " <= gradient_tolerance = " + sci2(options.gradient_tolerance));
   }
 
-  // Records an iteration that ends the solve (its times, the current cost), logs it and runs the
-  // callbacks (a stop request changes nothing then).
-  auto record_final_iteration = [&](IterationSummary& it, Clock::time_point t_iter) {
+  // Records an iteration (its times, the current cost) in the summary and the log.
+  auto record_iteration = [&](IterationSummary& it, Clock::time_point t_iter) {
     it.cost = cost;
     it.iteration_time_seconds = seconds_since(t_iter);
     it.cumulative_time_seconds = seconds_since(t_start);
     summary.iteration_log.push_back(it);
     if (options.log) write_log_line(*options.log, it);
+  };
+  // The same for an iteration that ends the solve, then the callbacks (a stop request changes nothing).
+  auto record_final_iteration = [&](IterationSummary& it, Clock::time_point t_iter) {
+    record_iteration(it, t_iter);
     notify_final(it);
   };
   double lambda = options.initial_lambda;
@@ -425,12 +428,8 @@ Summary solve(Problem& problem, const SolverOptions& options) {
           nu = 2.0;
         }
         it.step_is_successful = true;
-        it.cost = cost;
-        it.iteration_time_seconds = seconds_since(t_iter);
-        it.cumulative_time_seconds = seconds_since(t_start);
         summary.final_cost = cost;
-        summary.iteration_log.push_back(it);
-        if (options.log) write_log_line(*options.log, it);
+        record_iteration(it, t_iter);
         for (const IterationCallback& cb : options.callbacks) {
           if (cb(it) == CallbackReturn::kStop) {
             return finish(TerminationReason::kUserRequested,
@@ -456,11 +455,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       // LM: rejected step (not PD, non-finite candidate, or no decrease). State already restored.
       lambda *= nu;
       nu *= 2.0;
-      it.cost = cost;
-      it.iteration_time_seconds = seconds_since(t_iter);
-      it.cumulative_time_seconds = seconds_since(t_start);
-      summary.iteration_log.push_back(it);
-      if (options.log) write_log_line(*options.log, it);
+      record_iteration(it, t_iter);
       for (const IterationCallback& cb : options.callbacks) {
         if (cb(it) == CallbackReturn::kStop) {
           return finish(TerminationReason::kUserRequested,
