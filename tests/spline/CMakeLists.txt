@@ -21,3 +21,4 @@ ctopt_add_test(spline_segment_kernel_so3_test SOURCES segment_kernel_so3_test.cc
 ctopt_add_test(spline_segment_kernel_se3_test SOURCES segment_kernel_se3_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_segment_kernel_r3_test SOURCES segment_kernel_r3_test.cc DEPS ctopt::spline)
 ctopt_add_test(spline_segment_kernel_s1_test SOURCES segment_kernel_s1_test.cc DEPS ctopt::spline)
+ctopt_add_test(spline_segment_cache_test SOURCES segment_cache_test.cc DEPS ctopt::spline)

@@ -3,16 +3,21 @@
 // d^k g/dt^k equal LieSpline's (themselves checked against finite differences); the rate w and its
 // derivatives ẇ, ẅ equal finite differences in time, and their Jacobians equal central finite
 // differences in the left chart of every active vertex; one sweep with several seeds equals the sum
-// of separate sweeps. Fixed seeds.
+// of separate sweeps; computed from a SegmentCache's increments, everything (values, rates and
+// every Jacobian block, at every level, with and without Jacobians) is bit-identical to the
+// uncached computation. Fixed seeds.
 #pragma once
 
 #include <array>
+#include <cstring>
+#include <vector>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "ctopt/spline/basis.hpp"
 #include "ctopt/spline/lie_spline_impl.hpp"
+#include "ctopt/spline/segment_cache.hpp"
 #include "ctopt/spline/segment_kernel.hpp"
 #include "lie_spline_property.hpp"
 
@@ -41,6 +46,51 @@ typename G::Tangent rate_quantity(const SegmentKernel<G, O>& k, int n) {
   return n == 0 ? k.rate() : n == 1 ? k.rate_derivative() : k.rate_second_derivative();
 }
 
+/// Bit-for-bit equality of two fixed-size matrices (no tolerance).
+template <class A, class B>
+bool bit_equal(const A& a, const B& b) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (std::memcmp(&a.data()[i], &b.data()[i], sizeof(double)) != 0) return false;
+  }
+  return true;
+}
+
+/// The kernel from a SegmentCache of the whole spline equals the uncached kernel bit for bit.
+template <class G, int O>
+void check_cached_kernel_is_bit_identical(const LieSpline<G, O>& spline, double t) {
+  constexpr int D = G::kDof;
+  std::vector<const double*> memory;
+  for (int k = 0; k < spline.num_control_vertices(); ++k) memory.push_back(spline.control_vertex(k).coeffs().data());
+  SegmentCache<G> cache(spline.num_control_vertices());
+  for (const bool jacobians : {false, true}) {
+    cache.refresh(memory, jacobians);
+    for (int lv = 0; lv <= 3; ++lv) {
+      const auto level = static_cast<SegmentLevel>(lv);
+      const KernelAt<G, O> ka = kernel_at(spline, t, level, jacobians);
+      std::array<const double*, O> values;
+      for (int j = 0; j < O; ++j) values[j] = memory[static_cast<std::size_t>(ka.basis.first_vertex + j)];
+      const SegmentIncrement<G>* inc = cache.template lookup<O>(ka.basis.first_vertex, values, jacobians);
+      ASSERT_NE(inc, nullptr) << "lookup missed, level " << lv;
+      SegmentKernel<G, O> kc;
+      kc.compute(ka.vertices[0], inc, ka.basis.beta, level, jacobians);
+      EXPECT_TRUE(bit_equal(kc.value().coeffs(), ka.kernel.value().coeffs())) << "value, level " << lv;
+      for (int n = 0; n <= lv; ++n) {
+        EXPECT_TRUE(bit_equal(kc.derivative(n), ka.kernel.derivative(n))) << "derivative " << n << ", level " << lv;
+      }
+      if (!jacobians) continue;
+      SegmentSeeds<D, D> seeds;
+      seeds.value.setIdentity();
+      if (lv >= 1) seeds.rate.setIdentity();
+      if (lv >= 2) seeds.rate_derivative.setIdentity();
+      if (lv >= 3) seeds.rate_second_derivative.setIdentity();
+      std::array<Eigen::Matrix<double, D, D>, O> oc, ou;
+      kc.backward(seeds, oc);
+      ka.kernel.backward(seeds, ou);
+      for (int j = 0; j < O; ++j) EXPECT_TRUE(bit_equal(oc[j], ou[j])) << "Jacobian block " << j << ", level " << lv;
+    }
+  }
+}
+
 template <class G, int O>
 void check_segment_kernel(unsigned seed) {
   constexpr int D = G::kDof;
@@ -52,6 +102,8 @@ void check_segment_kernel(unsigned seed) {
     const KernelAt<G, O> ka = kernel_at(spline, t, SegmentLevel::kRateSecondDerivative, true);
     const SegmentKernel<G, O>& k = ka.kernel;
     ASSERT_EQ(ka.basis.first_vertex, e.first_vertex);
+
+    check_cached_kernel_is_bit_identical(spline, t);
 
     // Values: the same spline as LieSpline (Eq. 12, 15–17).
     EXPECT_TRUE(near_rel(k.value().coeffs(), e.value.coeffs(), 1e-13));

@@ -43,38 +43,6 @@ S3 S3::from_rotation_matrix(const Eigen::Matrix3d& r, double tolerance) {
   return S3(detail::quaternion_from_rotation_matrix(r), Unchecked{});
 }
 
-S3 S3::exp(const Tangent& phi) {
-  if (!all_finite(phi)) {
-    throw InvalidArgument("S3::exp: tangent vector " + format_values(phi) +
-                          " has a non-finite coordinate");
-  }
-  const double theta = phi.norm();
-  const double sinc = detail::sinc(theta);
-  return S3(Ambient(sinc * phi(0), sinc * phi(1), sinc * phi(2), std::cos(theta)), Unchecked{});
-}
-
-S3::Tangent S3::log() const {
-  const Eigen::Vector3d e = q_.head<3>();
-  const double n = e.norm();
-  const double eta = q_(3);
-  if (n == 0.0) {
-    if (eta < 0.0) {
-      throw DomainError("S3::log: undefined at q = -1 (coefficients " + format_values(q_) +
-                        "); the logarithm exists only for q != -1");
-    }
-    return Tangent::Zero();
-  }
-  // atan2(n, η)/n is accurate for every angle; near the identity use its series.
-  double factor;
-  if (eta > 0.0 && n < 1e-4 * eta) {
-    const double x2 = (n / eta) * (n / eta);
-    factor = (1.0 - x2 / 3.0 + x2 * x2 / 5.0) / eta;
-  } else {
-    factor = std::atan2(n, eta) / n;
-  }
-  return factor * e;
-}
-
 S3::AmbientMatrix S3::left_matrix(const Ambient& a) {
   AmbientMatrix m;
   m.topLeftCorner<3, 3>() = a(3) * Eigen::Matrix3d::Identity() + skew(a.head<3>());
@@ -93,28 +61,13 @@ S3::AmbientMatrix S3::right_matrix(const Ambient& a) {
   return m;
 }
 
-S3::TangentMatrix S3::exp_jacobian(const Tangent& phi) {
-  // S = Σ_k (2φ^×)^k/(k+1)! = 1 + sin²θ/θ² φ^× + (1 − sin 2θ/(2θ))/θ² φ^×², θ = |φ|.
-  const double theta = phi.norm();
-  const double s = detail::sinc(theta);
-  const double c1 = s * s;
-  const double c2 = 4.0 * detail::x_minus_sin_over_x3(2.0 * theta);
-  const Eigen::Matrix3d k = skew(phi);
-  return Eigen::Matrix3d::Identity() + c1 * k + c2 * k * k;
+void S3::throw_non_finite_exp(const Tangent& phi) {
+  throw InvalidArgument("S3::exp: tangent vector " + format_values(phi) + " has a non-finite coordinate");
 }
 
-S3::TangentMatrix S3::exp_jacobian_inverse(const Tangent& phi) {
-  // S⁻¹ = 1 − φ^× + (1 − θ cot θ)/θ² φ^×²; infinite at θ = π (S is singular there).
-  const double c2 = detail::one_minus_x_cot_x_over_x2(phi.norm());
-  const Eigen::Matrix3d k = skew(phi);
-  return Eigen::Matrix3d::Identity() - k + c2 * k * k;
-}
-
-Eigen::Matrix3d S3::rotation_matrix() const {
-  const Eigen::Vector3d e = q_.head<3>();
-  const double eta = q_(3);
-  return (eta * eta - e.squaredNorm()) * Eigen::Matrix3d::Identity() +
-         2.0 * e * e.transpose() + 2.0 * eta * skew(e);
+void S3::throw_log_undefined(const Ambient& q) {
+  throw DomainError("S3::log: undefined at q = -1 (coefficients " + format_values(q) +
+                    "); the logarithm exists only for q != -1");
 }
 
 double S3::rotation_angle() const {

@@ -83,6 +83,18 @@ concept LieGroup = requires(const G g, const typename G::Tangent v, const typena
   { g.adjoint() } -> std::convertible_to<typename G::TangentMatrix>;
 };
 
+/// exp(φ) and its left-chart Jacobian S(φ) together: the group's fused G::exp_with_jacobian if it
+/// has one (S3: one sin and one cos for both), otherwise G::exp and G::exp_jacobian.
+template <LieGroup G>
+G exp_with_jacobian(const typename G::Tangent& phi, typename G::TangentMatrix& jacobian) {
+  if constexpr (requires { G::exp_with_jacobian(phi, jacobian); }) {
+    return G::exp_with_jacobian(phi, jacobian);
+  } else {
+    jacobian = G::exp_jacobian(phi);
+    return G::exp(phi);
+  }
+}
+
 /// Type aliases every group model declares, given its ambient and tangent dimensions.
 template <int AmbientDim, int Dof>
 struct LieGroupTypes {

@@ -21,6 +21,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "ctopt/core/format.hpp"
+#include "ctopt/lie/detail/trig_series.hpp"
 #include "ctopt/lie/lie_group.hpp"
 #include "ctopt/lie/skew.hpp"
 
@@ -105,6 +107,8 @@ class S3 : public LieGroupTypes<4, 3> {
   /// S(φ), the left-chart Jacobian of exp (Eq. 39 with the left-chart sign, see lie_group.hpp):
   /// S = 1 + sin²|φ|/|φ|² φ^× + (1 - sin(2|φ|)/(2|φ|))/|φ|² φ^×φ^×; series near 0.
   static TangentMatrix exp_jacobian(const Tangent& phi);
+  /// exp(φ) and S(φ) = exp_jacobian(φ) together (one sin and one cos); throws like exp.
+  static S3 exp_with_jacobian(const Tangent& phi, TangentMatrix& jacobian);
   /// S(φ)⁻¹ in closed form: 1 - φ^× + (1 - |φ| cot|φ|)/|φ|² φ^×φ^× (cf. Eq. 40).
   static TangentMatrix exp_jacobian_inverse(const Tangent& phi);
   /// L(q) = S(log q)⁻¹ (Eq. 40 with the left-chart sign); throws ctopt::DomainError at q = -1.
@@ -128,8 +132,94 @@ class S3 : public LieGroupTypes<4, 3> {
  private:
   struct Unchecked {};
   S3(const Ambient& q, Unchecked) : q_(q) {}
+  [[noreturn]] static void throw_non_finite_exp(const Tangent& phi);
+  [[noreturn]] static void throw_log_undefined(const Ambient& q);
   Ambient q_;
 };
+
+// The hot maps are defined inline: the spline kernels call them O times per evaluation.
+
+inline S3 S3::exp(const Tangent& phi) {
+  if (!all_finite(phi)) throw_non_finite_exp(phi);
+  const double theta = phi.norm();
+  const double sinc = detail::sinc(theta);
+  return S3(Ambient(sinc * phi(0), sinc * phi(1), sinc * phi(2), std::cos(theta)), Unchecked{});
+}
+
+inline S3::Tangent S3::log() const {
+  const Eigen::Vector3d e = q_.head<3>();
+  const double n = e.norm();
+  const double eta = q_(3);
+  if (n == 0.0) {
+    if (eta < 0.0) throw_log_undefined(q_);
+    return Tangent::Zero();
+  }
+  // atan2(n, η)/n is accurate for every angle; near the identity use its series.
+  double factor;
+  if (eta > 0.0 && n < 1e-4 * eta) {
+    const double x2 = (n / eta) * (n / eta);
+    factor = (1.0 - x2 / 3.0 + x2 * x2 / 5.0) / eta;
+  } else {
+    factor = std::atan2(n, eta) / n;
+  }
+  return factor * e;
+}
+
+namespace detail {
+/// c0 1 + c1 φ^× + c2 φ^×φ^× written out (φ^×φ^× = φφᵀ − |φ|² 1).
+inline Eigen::Matrix3d s3_skew_polynomial(const Eigen::Vector3d& p, double c0, double c1, double c2) {
+  const double d = c0 - c2 * p.squaredNorm();
+  const double x = p(0), y = p(1), z = p(2);
+  Eigen::Matrix3d m;
+  m << d + c2 * x * x, c2 * x * y - c1 * z, c2 * x * z + c1 * y,  //
+      c2 * x * y + c1 * z, d + c2 * y * y, c2 * y * z - c1 * x,   //
+      c2 * x * z - c1 * y, c2 * y * z + c1 * x, d + c2 * z * z;
+  return m;
+}
+}  // namespace detail
+
+inline S3::TangentMatrix S3::exp_jacobian(const Tangent& phi) {
+  // S = Σ_k (2φ^×)^k/(k+1)! = 1 + sin²θ/θ² φ^× + (1 − sin 2θ/(2θ))/θ² φ^×², θ = |φ|.
+  const double theta = phi.norm();
+  const double s = detail::sinc(theta);
+  return detail::s3_skew_polynomial(phi, 1.0, s * s, 4.0 * detail::x_minus_sin_over_x3(2.0 * theta));
+}
+
+inline S3 S3::exp_with_jacobian(const Tangent& phi, TangentMatrix& jacobian) {
+  if (!all_finite(phi)) throw_non_finite_exp(phi);
+  // One sin and one cos for both: sin 2θ = 2 sin θ cos θ.
+  const double theta = phi.norm();
+  double sinc, c2;
+  const double c = std::cos(theta);
+  if (theta < 0.5) {
+    sinc = detail::sinc(theta);
+    c2 = 4.0 * detail::x_minus_sin_over_x3(2.0 * theta);
+  } else {
+    const double s = std::sin(theta);
+    sinc = s / theta;
+    c2 = (2.0 * theta - 2.0 * s * c) / (2.0 * theta * theta * theta);  // 4 (x − sin x)/x³ at x = 2θ
+  }
+  jacobian = detail::s3_skew_polynomial(phi, 1.0, sinc * sinc, c2);
+  return S3(Ambient(sinc * phi(0), sinc * phi(1), sinc * phi(2), c), Unchecked{});
+}
+
+inline S3::TangentMatrix S3::exp_jacobian_inverse(const Tangent& phi) {
+  // S⁻¹ = 1 − φ^× + (1 − θ cot θ)/θ² φ^×²; infinite at θ = π (S is singular there).
+  return detail::s3_skew_polynomial(phi, 1.0, -1.0, detail::one_minus_x_cot_x_over_x2(phi.norm()));
+}
+
+inline Eigen::Matrix3d S3::rotation_matrix() const {
+  // (η² − |ε|²) 1 + 2 εεᵀ + 2η ε^× (Eq. 32), written out.
+  const double x = q_(0), y = q_(1), z = q_(2), w = q_(3);
+  const double xx = x * x, yy = y * y, zz = z * z, ww = w * w;
+  const double xy = 2.0 * x * y, xz = 2.0 * x * z, yz = 2.0 * y * z;
+  const double wx = 2.0 * w * x, wy = 2.0 * w * y, wz = 2.0 * w * z;
+  Eigen::Matrix3d r;
+  r << ww + xx - yy - zz, xy - wz, xz + wy,  //
+      xy + wz, ww - xx + yy - zz, yz - wx,   //
+      xz - wy, yz + wx, ww - xx - yy + zz;
+  return r;
+}
 
 /// Angle in radians between the rotations of a and b (invariant under a → -a, b → -b).
 double rotation_angle_between(const S3& a, const S3& b);

@@ -35,6 +35,11 @@
 /// Cost: forward O(O) group products (plus O(O) exp/log Jacobians when Jacobians are requested),
 /// backward O(O) products of R × Dof by Dof × Dof matrices. No heap allocation.
 ///
+/// Per-segment caching: φ_j and M_j depend only on the vertices, not on t. The second compute()
+/// overload takes them from a ctopt::SegmentCache (segment_cache.hpp), computed once per solver
+/// evaluation pass for the whole spline, and reads only g_0; the results are bit-identical. What
+/// is left per time is exp(β_j φ_j) with its Jacobian, Ad(P_{j−1}) and the products.
+///
 /// Errors: compute() throws ctopt::DomainError if some g_{j−1}⁻¹ g_j has no logarithm (S3: −1) and
 /// ctopt::InvalidArgument for a level outside 0 … 3; every accessor throws ctopt::InvalidArgument
 /// before a successful compute() (a compute() that threw leaves the kernel in that state);
@@ -49,6 +54,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/lie/lie_group.hpp"
+#include "ctopt/spline/segment_cache.hpp"
 
 namespace ctopt {
 
@@ -84,46 +90,16 @@ class SegmentKernel {
   /// Evaluates from the active vertices g[0 … O−1] and the cumulative basis (beta(j, k) = d^k β_j/dt^k,
   /// row 0 unused) up to `level`, storing what backward() needs if `jacobians`.
   void compute(const std::array<G, O>& g, const Basis& beta, SegmentLevel level, bool jacobians) {
-    const int lv = static_cast<int>(level);
-    if (lv < 0 || lv > 3) {
-      throw InvalidArgument("SegmentKernel::compute: level " + std::to_string(lv) + " is invalid, expected 0..3");
-    }
-    level_ = -1;  // until this compute() has succeeded (log may throw below)
-    jacobians_ = false;
-    beta_ = beta;
-    G P = g[0];
-    for (int j = 1; j < O; ++j) {
-      const G d = g[j - 1].inverse() * g[j];
-      const Tangent phi = d.log();
-      const Tangent v = beta(j, 0) * phi;
-      if (lv >= 1 || jacobians) AdP_[j] = P.adjoint();
-      if (jacobians) {
-        M_[j] = G::exp_jacobian_inverse(phi) * g[j - 1].inverse().adjoint();  // L(d_j) = S(φ_j)⁻¹
-        T_[j] = (beta(j, 0) * AdP_[j]) * G::exp_jacobian(v);
-      }
-      if (lv >= 1) a_[j] = AdP_[j] * phi;
-      P = P * G::exp(v);
-    }
-    value_ = P;
-    w_.setZero();
-    w_dot_.setZero();
-    w_ddot_.setZero();
-    for (int j = 1; j < O && lv >= 1; ++j) {
-      w_prefix_[j] = w_;
-      w_dot_prefix_[j] = w_dot_;
-      if (jacobians) ad_a_[j] = G::ad(a_[j]);
-      if (lv >= 2) {
-        const Tangent ad_w_a = G::ad(w_) * a_[j];
-        if (lv >= 3) {
-          w_ddot_ += beta(j, 3) * a_[j] + (2.0 * beta(j, 2)) * ad_w_a +
-                     beta(j, 1) * (G::ad(w_dot_) * a_[j] + G::ad(w_) * ad_w_a);
-        }
-        w_dot_ += beta(j, 2) * a_[j] + beta(j, 1) * ad_w_a;
-      }
-      w_ += beta(j, 1) * a_[j];
-    }
-    level_ = lv;
-    jacobians_ = jacobians;
+    compute_impl(g[0], &g, nullptr, beta, level, jacobians);
+  }
+  /// The same from g_0 and the increments φ_j, M_j of the pairs (j − 1, j), j = 1 … O−1, at
+  /// increments[j − 1] (ctopt::SegmentCache::lookup) instead of recomputing them from g_1 … g_{O−1};
+  /// the results are bit-identical to compute() on the vertices the increments were made from.
+  /// `increments` must not be null (it must hold M_j if `jacobians`).
+  void compute(const G& g0, const SegmentIncrement<G>* increments, const Basis& beta, SegmentLevel level,
+               bool jacobians) {
+    if (increments == nullptr) throw InvalidArgument("SegmentKernel::compute: null increments");
+    compute_impl(g0, nullptr, increments, beta, level, jacobians);
   }
 
   /// The level of the last successful compute() (throws if there was none).
@@ -249,6 +225,63 @@ class SegmentKernel {
   }
 
  private:
+  // compute() from g0 and either the vertices g (increments == nullptr) or the cached increments.
+  void compute_impl(const G& g0, const std::array<G, O>* g, const SegmentIncrement<G>* increments, const Basis& beta,
+                    SegmentLevel level, bool jacobians) {
+    const int lv = static_cast<int>(level);
+    if (lv < 0 || lv > 3) {
+      throw InvalidArgument("SegmentKernel::compute: level " + std::to_string(lv) + " is invalid, expected 0..3");
+    }
+    level_ = -1;  // until this compute() has succeeded (log may throw below)
+    jacobians_ = false;
+    beta_ = beta;
+    G P = g0;
+    for (int j = 1; j < O; ++j) {
+      // φ_j and M_j depend only on the vertices: from the cache if given (segment_cache.hpp).
+      Tangent phi;
+      if (increments != nullptr) {
+        phi = increments[j - 1].phi;
+        if (jacobians) M_[j] = increments[j - 1].M;
+      } else {
+        const std::array<G, O>& gv = *g;
+        const G d = gv[j - 1].inverse() * gv[j];
+        phi = d.log();
+        if (jacobians) M_[j] = G::exp_jacobian_inverse(phi) * gv[j - 1].inverse().adjoint();  // L(d_j) = S(φ_j)⁻¹
+      }
+      const Tangent v = beta(j, 0) * phi;
+      if (lv >= 1 || jacobians) AdP_[j] = P.adjoint();
+      if (lv >= 1) a_[j] = AdP_[j] * phi;
+      if (jacobians) {
+        TangentMatrix S;
+        const G r = exp_with_jacobian<G>(v, S);
+        T_[j].noalias() = (beta(j, 0) * AdP_[j]) * S;
+        P = P * r;
+      } else {
+        P = P * G::exp(v);
+      }
+    }
+    value_ = P;
+    w_.setZero();
+    w_dot_.setZero();
+    w_ddot_.setZero();
+    for (int j = 1; j < O && lv >= 1; ++j) {
+      w_prefix_[j] = w_;
+      w_dot_prefix_[j] = w_dot_;
+      if (jacobians) ad_a_[j] = G::ad(a_[j]);
+      if (lv >= 2) {
+        const Tangent ad_w_a = G::ad(w_) * a_[j];
+        if (lv >= 3) {
+          w_ddot_ += beta(j, 3) * a_[j] + (2.0 * beta(j, 2)) * ad_w_a +
+                     beta(j, 1) * (G::ad(w_dot_) * a_[j] + G::ad(w_) * ad_w_a);
+        }
+        w_dot_ += beta(j, 2) * a_[j] + beta(j, 1) * ad_w_a;
+      }
+      w_ += beta(j, 1) * a_[j];
+    }
+    level_ = lv;
+    jacobians_ = jacobians;
+  }
+
   template <class T>
   const T& checked(const T& x, int needed, const char* what) const {
     if (level_ < 0) {

@@ -25,31 +25,42 @@ inline double sinc(double x) {
   return std::sin(x) / x;
 }
 
+/// The Taylor coefficients used below, as constants (Horner evaluation, no division at run time).
+struct TrigSeriesCoefficients {
+  double x_minus_sin[10];       // (−1)^k / (2k+3)!,           k = 0 … 9
+  double sin_minus_x_cos[10];   // (−1)^k (2k+2) / (2k+3)!,    k = 0 … 9 (the x^{2k} coefficient)
+};
+constexpr TrigSeriesCoefficients make_trig_series_coefficients() {
+  TrigSeriesCoefficients c{};
+  double f = 6.0;  // (2k+3)! for k = 0
+  for (int k = 0; k < 10; ++k) {
+    const double sign = (k % 2 == 0) ? 1.0 : -1.0;
+    c.x_minus_sin[k] = sign / f;
+    c.sin_minus_x_cos[k] = sign * (2.0 * k + 2.0) / f;
+    f *= (2.0 * k + 4.0) * (2.0 * k + 5.0);
+  }
+  return c;
+}
+inline constexpr TrigSeriesCoefficients kTrigSeries = make_trig_series_coefficients();
+
+/// Σ_k c[k] y^k for k = 0 … 9 by Horner's rule.
+inline double horner10(const double (&c)[10], double y) {
+  double sum = c[9];
+  for (int k = 8; k >= 0; --k) sum = sum * y + c[k];
+  return sum;
+}
+
 /// (x − sin x)/x³ = Σ_k (−1)^k x^{2k}/(2k+3)!, equal to 1/6 at x = 0.
 inline double x_minus_sin_over_x3(double x) {
   const double x2 = x * x;
-  if (x2 < 1.0) {
-    double term = 1.0 / 6.0, sum = 0.0;
-    for (int k = 0; k < 10; ++k) {  // |last term| < 1/23! < 4e-23
-      sum += term;
-      term *= -x2 / ((2.0 * k + 4.0) * (2.0 * k + 5.0));
-    }
-    return sum;
-  }
+  if (x2 < 1.0) return horner10(kTrigSeries.x_minus_sin, x2);  // |next term| < 1/23! < 4e-23
   return (x - std::sin(x)) / (x2 * x);
 }
 
 /// (sin x − x cos x)/x³ = Σ_{k≥1} (−1)^{k+1} 2k x^{2k−2}/(2k+1)!, equal to 1/3 at x = 0.
 inline double sin_minus_x_cos_over_x3(double x) {
   const double x2 = x * x;
-  if (x2 < 1.0) {
-    double term = 1.0 / 3.0, sum = 0.0;
-    for (int k = 1; k <= 10; ++k) {  // |last term| < 20/21! < 4e-19
-      sum += term;
-      term *= -x2 / (2.0 * k * (2.0 * k + 3.0));
-    }
-    return sum;
-  }
+  if (x2 < 1.0) return horner10(kTrigSeries.sin_minus_x_cos, x2);  // |next term| < 22/23! < 9e-22
   return (std::sin(x) - x * std::cos(x)) / (x2 * x);
 }
 
