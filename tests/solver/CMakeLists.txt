@@ -6,6 +6,7 @@ ctopt_add_test(solver_robust_loss_test SOURCES robust_loss_test.cc DEPS ctopt::s
 ctopt_add_test(solver_determinism_test SOURCES determinism_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_covariance_test SOURCES covariance_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_allocation_test SOURCES allocation_test.cc DEPS ctopt::solver)
+ctopt_add_test(solver_evaluation_callback_test SOURCES evaluation_callback_test.cc DEPS ctopt::solver)
 if(CTOPT_WITH_CHOLMOD)
   target_compile_definitions(solver_allocation_test PRIVATE CTOPT_TEST_CHOLMOD_MALLOC)
 endif()

@@ -188,7 +188,13 @@ void Problem::check_parameters_finite() const {
   }
 }
 
+void Problem::add_evaluation_callback(std::shared_ptr<EvaluationCallback> callback) {
+  if (callback == nullptr) throw InvalidArgument("Problem::add_evaluation_callback: null callback");
+  callbacks_.push_back(std::move(callback));
+}
+
 std::optional<double> Problem::evaluate_cost() const {
+  prepare_for_evaluation(false);
   double cost = 0.0;
   std::vector<const double*> params;
   Eigen::VectorXd r;

@@ -53,6 +53,19 @@ std::vector<int> fill_reducing_block_order(const Problem& problem, const std::ve
   return order;
 }
 
+/// s if m = s · 1 exactly (s != 0), 0 for an empty m, NaN otherwise (see information_scale_).
+double scaled_identity_factor(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return 0.0;
+  const double s = m(0, 0);
+  if (s == 0.0) return std::nan("");
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+      if (m(r, c) != (r == c ? s : 0.0)) return std::nan("");
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 Program::Program(const Problem& problem) : problem_(&problem) {
@@ -109,6 +122,7 @@ Program::Program(const Problem& problem) : problem_(&problem) {
       }
     }
     max_scratch_ = std::max(max_scratch_, lay.dim * std::max(1, max_t));
+    information_scale_.push_back(scaled_identity_factor(problem.residual_block_sqrt_information(rid)));
   }
   num_chunks_ = std::max(1, (nr + kResidualsPerChunk - 1) / kResidualsPerChunk);
 }
@@ -149,8 +163,19 @@ void Program::evaluate_residual(int r, EvaluationBuffer& buffer, bool with_jacob
     }
   }
   // Weighting by S: r ← S r, J ← S J (coefficient-based products, no allocation).
-  const Eigen::MatrixXd& s_info = problem_->residual_block_sqrt_information(rid);
-  if (s_info.size() != 0) {
+  const double scale = information_scale_[static_cast<std::size_t>(r)];
+  if (scale != 0.0 && !std::isnan(scale)) {
+    // S = s · 1: the same values as the product below (the zero terms add exactly nothing).
+    for (int i = 0; i < m; ++i) res[i] *= scale;
+    if (with_jacobians) {
+      for (int k = 0; k < lay.num_blocks; ++k) {
+        if (!jac[k]) continue;
+        const std::int64_t n = static_cast<std::int64_t>(m) * block_tangent_[static_cast<std::size_t>(lay.first + k)];
+        for (std::int64_t e = 0; e < n; ++e) jac[k][e] *= scale;
+      }
+    }
+  } else if (std::isnan(scale)) {
+    const Eigen::MatrixXd& s_info = problem_->residual_block_sqrt_information(rid);
     Eigen::Map<Eigen::VectorXd> rv(res, m);
     Eigen::Map<Eigen::VectorXd> tmp(scratch, m);
     tmp = rv;
@@ -197,6 +222,7 @@ EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians
     scratch_.assign(static_cast<std::size_t>(pool.num_threads()),
                     std::vector<double>(static_cast<std::size_t>(std::max(1, max_scratch_))));
   }
+  problem_->prepare_for_evaluation(with_jacobians);  // EvaluationCallback: per-state work, this thread
   const int nr = num_residual_blocks();
   pool.parallel_for(num_chunks_, [&](int chunk, int thread) {
     const int begin = chunk * kResidualsPerChunk;

@@ -105,6 +105,9 @@ class Program {
   std::vector<int> block_var_;
   std::vector<int> block_tangent_;
   std::vector<std::int64_t> jacobian_offset_;
+  // Per residual block: s if its sqrt-information is s · 1 (applied as a scale, bit-identical to the
+  // product), 0 if it is empty (identity), NaN for a general matrix (applied as a product).
+  std::vector<double> information_scale_;
   std::int64_t residual_storage_ = 0;
   std::int64_t jacobian_storage_ = 0;
   int max_scratch_ = 0;

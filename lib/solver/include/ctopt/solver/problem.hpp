@@ -42,6 +42,7 @@
 
 #include <Eigen/Core>
 
+#include "ctopt/solver/evaluation_callback.hpp"
 #include "ctopt/solver/loss_function.hpp"
 #include "ctopt/solver/manifold.hpp"
 #include "ctopt/solver/residual_function.hpp"
@@ -148,6 +149,17 @@ class Problem {
   /// ρ of the block, or nullptr for the trivial loss.
   const LossFunction* residual_block_loss(ResidualBlockId id) const { return residual(id).loss.get(); }
 
+  /// Registers work done once before each pass over all residual blocks (see
+  /// ctopt/solver/evaluation_callback.hpp); callbacks run in the order added. Throws
+  /// ctopt::InvalidArgument for a null callback.
+  void add_evaluation_callback(std::shared_ptr<EvaluationCallback> callback);
+  /// The registered evaluation callbacks.
+  const std::vector<std::shared_ptr<EvaluationCallback>>& evaluation_callbacks() const { return callbacks_; }
+  /// Calls prepare_for_evaluation(jacobians) of every registered callback, in order.
+  void prepare_for_evaluation(bool jacobians) const {
+    for (const std::shared_ptr<EvaluationCallback>& c : callbacks_) c->prepare_for_evaluation(jacobians);
+  }
+
   /// F(x) = ½ Σ ρ(|S r|²) at the current parameter values (single-threaded), or std::nullopt if
   /// some residual block cannot be evaluated or is not finite.
   std::optional<double> evaluate_cost() const;
@@ -183,6 +195,7 @@ class Problem {
   std::vector<ParameterBlockId> block_ids_;  // flattened parameter lists of all residuals
   std::unordered_map<const double*, int> index_of_pointer_;
   std::int64_t num_residuals_ = 0;
+  std::vector<std::shared_ptr<EvaluationCallback>> callbacks_;
 };
 
 }  // namespace ctopt
