@@ -294,7 +294,7 @@ TEST(Residuals, ReadLikeTheEquations) {
   EXPECT_NE(expr::to_string(gyro_error(p.attitude_variables(), p.bias_variables(), r.gyro[3])).find("omega_body q(t=3)"),
             std::string::npos);
   const std::string d = expr::to_string(dynamics_error(p.attitude_variables(), SpacecraftModel{}, 2.5));
-  EXPECT_NE(d.find("alpha_body q(t=2.5)"), std::string::npos) << d;
+  EXPECT_NE(d.find("tail<3>(rates)"), std::string::npos) << d;
   EXPECT_NE(d.find("cross(w, "), std::string::npos) << d;
   EXPECT_NE(expr::to_string(attitude_prior_error(p.attitude_variables(), 0.0, S3::identity())).find("mu_A^-1"),
             std::string::npos);

@@ -68,6 +68,9 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
     Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = in.initial_bias;
   }
 
+  // The attitude spline's vertex increments once per evaluation pass (ctopt/spline/segment_cache.hpp).
+  q_.cache_segments(problem_);
+
   // J_ω (Eq. 47, 48) at every sample.
   const Eigen::MatrixXd Sg = isotropic_sqrt_information(3, in.gyro_sigma);
   for (const ImuSample& x : samples) {

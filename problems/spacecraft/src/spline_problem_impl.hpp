@@ -88,6 +88,9 @@ SplineAttitudeProblem<O>::SplineAttitudeProblem(const SensorReadings& readings, 
     Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
     Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = settings.prior_bias_mean;
   }
+  // The increments log(q_{k−1}⁻¹ q_k) and their Jacobian factors once per solver evaluation pass,
+  // shared by every reading and quadrature node of the segments around them.
+  if (settings.cache_segments) q_.cache_segments(problem_);
   add_terms(readings, settings);
 }
 

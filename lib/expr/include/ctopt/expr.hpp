@@ -11,6 +11,7 @@
 #include "ctopt/expr/linearize.hpp"
 #include "ctopt/expr/node.hpp"
 #include "ctopt/expr/print.hpp"
+#include "ctopt/expr/segment.hpp"
 #include "ctopt/expr/shared.hpp"
 #include "ctopt/expr/variable.hpp"
 #include "ctopt/expr/vector_functions.hpp"

@@ -8,7 +8,8 @@
 ///     q.body_rate_derivative<K>(t)        ẇ (K = 1), ẅ (K = 2)
 ///     rotation splines (S3 with q = q_BI, or SO3 with R = C_BI = C(q_BI)):  q.angular_velocity_body(t) ω_b
 ///     (Eq. 36), q.angular_velocity_inertial(t) ω_a (Eq. 35), q.angular_acceleration_body(t) α_b (Eq. 37),
-///     q.angular_jerk_body(t) dα_b/dt. With w the body rate, ω_b = −2 w for S3 and ω_b = −w for SO3
+///     q.angular_jerk_body(t) dα_b/dt, q.angular_velocity_and_acceleration_body(t) [ω_b; α_b] from one
+///     kernel (with share() and head/tail, ctopt/expr/segment.hpp). With w the body rate, ω_b = −2 w for S3 and ω_b = −w for SO3
 ///     (Ṙ Rᵀ = −ω_b^×); ω_a = C(g)ᵀ ω_b.
 ///     VectorSplineVariables<3, 4> b(knots, vertex_pointers, "b");   an Rⁿ B-spline (Eq. 10), e.g. a gyro bias:
 ///     b.value(t), b.derivative<K>(t) for K = 0 … 3.
@@ -27,6 +28,7 @@
 
 #include <array>
 #include <concepts>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -35,11 +37,14 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/expr/node.hpp"
+#include "ctopt/expr/segment_cache_refresh.hpp"
 #include "ctopt/expr/variable.hpp"
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/lie/so3.hpp"
+#include "ctopt/solver/problem.hpp"
 #include "ctopt/spline/basis.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
+#include "ctopt/spline/segment_cache.hpp"
 #include "ctopt/spline/segment_kernel.hpp"
 
 namespace ctopt::expr {
@@ -56,7 +61,8 @@ enum class SplineQuantity {
   kOmegaBody,             ///< rotation splines: ω_b = c w (c = −2 for S3, −1 for SO3)
   kOmegaInertial,         ///< rotation splines: ω_a = C(g)ᵀ ω_b
   kAlphaBody,             ///< rotation splines: α_b = c ẇ
-  kJerkBody               ///< rotation splines: dα_b/dt = c ẅ
+  kJerkBody,              ///< rotation splines: dα_b/dt = c ẅ
+  kOmegaAlphaBody         ///< rotation splines: [ω_b; α_b] (6-vector) from one kernel
 };
 
 namespace detail {
@@ -101,7 +107,8 @@ constexpr SegmentLevel level_of(SplineQuantity q) {
     case SplineQuantity::kOmegaInertial: return SegmentLevel::kRate;
     case SplineQuantity::kDerivative2:
     case SplineQuantity::kBodyRateDerivative1:
-    case SplineQuantity::kAlphaBody: return SegmentLevel::kRateDerivative;
+    case SplineQuantity::kAlphaBody:
+    case SplineQuantity::kOmegaAlphaBody: return SegmentLevel::kRateDerivative;
     default: return SegmentLevel::kRateSecondDerivative;
   }
 }
@@ -118,7 +125,8 @@ constexpr int ambient_derivative_order(SplineQuantity q) {
 template <LieGroup G, int O, SplineQuantity Q>
 class GroupSplineAt : public ExpressionTag {
   static constexpr bool kRotationOnly = Q == SplineQuantity::kOmegaBody || Q == SplineQuantity::kOmegaInertial ||
-                                  Q == SplineQuantity::kAlphaBody || Q == SplineQuantity::kJerkBody;
+                                        Q == SplineQuantity::kAlphaBody || Q == SplineQuantity::kJerkBody ||
+                                        Q == SplineQuantity::kOmegaAlphaBody;
   static_assert(!kRotationOnly || detail::is_rotation_group_v<G>,
                 "ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline");
   static constexpr double kRateScale = detail::angular_rate_scale_v<G>;
@@ -128,8 +136,10 @@ class GroupSplineAt : public ExpressionTag {
 
  public:
   /// The type of the value this node produces: G, ambient coordinates or a tangent/3-vector.
-  using Value = std::conditional_t<Q == SplineQuantity::kValue, G,
-                                   std::conditional_t<(kAmbientOrder > 0), typename G::Ambient, typename G::Tangent>>;
+  using Value = std::conditional_t<
+      Q == SplineQuantity::kValue, G,
+      std::conditional_t<(kAmbientOrder > 0), typename G::Ambient,
+                         std::conditional_t<Q == SplineQuantity::kOmegaAlphaBody, Mat<2 * G::kDof, 1>, typename G::Tangent>>>;
   /// Dimension of the value's tangent space (columns of the adjoint).
   static constexpr int kTangentDim = ValueTraits<Value>::kTangentDim;
   /// True if the subtree uses a design variable (otherwise backward() is skipped).
@@ -139,15 +149,35 @@ class GroupSplineAt : public ExpressionTag {
     SegmentKernel<G, O> kernel;  ///< the spline at t and its reverse sweep
   };
 
-  /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t.
-  GroupSplineAt(std::array<VariableSlot, O> slots, Mat<O, 4> beta, double t, int first_vertex, std::string name)
-      : slots_(slots), beta_(beta), t_(t), first_vertex_(first_vertex), name_(std::move(name)) {}
+  /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t;
+  /// with a `segment_cache` (of the whole spline) the vertex-pair increments are looked up there.
+  GroupSplineAt(std::array<VariableSlot, O> slots, Mat<O, 4> beta, double t, int first_vertex, std::string name,
+                std::shared_ptr<const SegmentCache<G>> segment_cache = nullptr)
+      : slots_(slots),
+        beta_(beta),
+        t_(t),
+        first_vertex_(first_vertex),
+        name_(std::move(name)),
+        segment_cache_(std::move(segment_cache)) {}
 
   /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
-    std::array<G, O> g;
-    for (int j = 0; j < O; ++j) g[j] = G::from_coeffs(Eigen::Map<const typename G::Ambient>(ctx.read(slots_[j])));
-    c.kernel.compute(g, beta_, kLevel, ctx.want_jacobians);
+    std::array<const double*, O> values;
+    for (int j = 0; j < O; ++j) values[static_cast<std::size_t>(j)] = ctx.read(slots_[j]);
+    // The increments from the spline's SegmentCache if it was made from exactly these values
+    // (bit-identical results), otherwise computed here.
+    const SegmentIncrement<G>* increments =
+        segment_cache_ ? segment_cache_->template lookup<O>(first_vertex_, values, ctx.want_jacobians) : nullptr;
+    if (increments != nullptr) {
+      c.kernel.compute(G::from_coeffs(Eigen::Map<const typename G::Ambient>(values[0])), increments, beta_, kLevel,
+                       ctx.want_jacobians);
+    } else {
+      std::array<G, O> g;
+      for (int j = 0; j < O; ++j) {
+        g[static_cast<std::size_t>(j)] = G::from_coeffs(Eigen::Map<const typename G::Ambient>(values[static_cast<std::size_t>(j)]));
+      }
+      c.kernel.compute(g, beta_, kLevel, ctx.want_jacobians);
+    }
     const SegmentKernel<G, O>& k = c.kernel;
     if constexpr (Q == SplineQuantity::kValue) {
       return k.value();
@@ -165,6 +195,10 @@ class GroupSplineAt : public ExpressionTag {
       return kRateScale * (k.value().rotation_matrix().transpose() * k.rate());
     } else if constexpr (Q == SplineQuantity::kAlphaBody) {
       return kRateScale * k.rate_derivative();
+    } else if constexpr (Q == SplineQuantity::kOmegaAlphaBody) {
+      Value v;
+      v << kRateScale * k.rate(), kRateScale * k.rate_derivative();
+      return v;
     } else {
       return kRateScale * k.rate_second_derivative();
     }
@@ -193,6 +227,9 @@ class GroupSplineAt : public ExpressionTag {
       seeds.value.noalias() = seeds.rate * G::ad(k.rate());
     } else if constexpr (Q == SplineQuantity::kAlphaBody) {
       seeds.rate_derivative = kRateScale * adj;
+    } else if constexpr (Q == SplineQuantity::kOmegaAlphaBody) {
+      seeds.rate = kRateScale * adj.template leftCols<D>();
+      seeds.rate_derivative = kRateScale * adj.template rightCols<D>();
     } else {
       seeds.rate_second_derivative = kRateScale * adj;
     }
@@ -215,11 +252,13 @@ class GroupSplineAt : public ExpressionTag {
   void print(std::ostream& os) const {
     constexpr const char* kPrefix[] = {"",         "d1 ",         "d2 ",          "d3 ",
                                        "w ",       "d1 w ",       "d2 w ",        "omega_body ",
-                                       "omega_inertial ", "alpha_body ", "jerk_body "};
+                                       "omega_inertial ", "alpha_body ", "jerk_body ", "omega_alpha_body "};
     os << kPrefix[static_cast<int>(Q)] << name_ << "(t=" << format_double(t_) << ")";
   }
   /// Index of the first active control vertex.
   int first_vertex() const { return first_vertex_; }
+  /// True if the leaf looks its increments up in a SegmentCache.
+  bool uses_segment_cache() const { return segment_cache_ != nullptr; }
 
  private:
   std::array<VariableSlot, O> slots_;
@@ -227,6 +266,7 @@ class GroupSplineAt : public ExpressionTag {
   double t_;
   int first_vertex_;
   std::string name_;
+  std::shared_ptr<const SegmentCache<G>> segment_cache_;
 };
 
 /// A G-valued spline of order O whose K control vertices are design variables (see header).
@@ -247,6 +287,21 @@ class GroupSplineVariables {
   const KnotSequence& knots() const { return knots_; }
   /// The ambient memory of each control vertex (not owned).
   const std::vector<double*>& vertices() const { return vertices_; }
+
+  /// Per-segment caching (ctopt/spline/segment_cache.hpp): creates the spline's SegmentCache (once;
+  /// copies of this object share it) and registers its refresh with `problem`
+  /// (ctopt/expr/segment_cache_refresh.hpp), so that before each evaluation pass of that problem's
+  /// solver the increments log(g_{k−1}⁻¹ g_k) and their Jacobian factors are computed once for all
+  /// residuals. Leaves built AFTER this call use the cache; results are bit-identical to uncached
+  /// evaluation, which every leaf falls back to when the vertex values differ from the cache's.
+  /// Call it once per problem the leaves are added to.
+  void cache_segments(Problem& problem) {
+    if (segment_cache_ == nullptr) segment_cache_ = std::make_shared<SegmentCache<G>>(static_cast<int>(vertices_.size()));
+    problem.add_evaluation_callback(std::make_shared<SegmentCacheRefresh<G>>(
+        segment_cache_, std::vector<const double*>(vertices_.begin(), vertices_.end())));
+  }
+  /// The spline's SegmentCache (nullptr before cache_segments()).
+  std::shared_ptr<const SegmentCache<G>> segment_cache() const { return segment_cache_; }
 
   /// g(t) (Eq. 12).
   auto value(double t) const { return make<SplineQuantity::kValue>(t); }
@@ -280,6 +335,12 @@ class GroupSplineVariables {
   auto angular_acceleration_body(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kAlphaBody>(t);
   }
+  /// Rotation splines: [ω_b; α_b] stacked (6-vector) from ONE kernel evaluation and one reverse sweep;
+  /// with share() and head<3>/tail<3> (ctopt/expr/segment.hpp) a residual using both rates (the
+  /// Euler dynamics, Eq. 54) pays for one spline evaluation instead of two.
+  auto angular_velocity_and_acceleration_body(double t) const requires detail::is_rotation_group_v<G> {
+    return make<SplineQuantity::kOmegaAlphaBody>(t);
+  }
   /// Rotation splines: the body angular jerk dα_b/dt (Eq. 37 differentiated once more).
   auto angular_jerk_body(double t) const requires detail::is_rotation_group_v<G> {
     return make<SplineQuantity::kJerkBody>(t);
@@ -294,11 +355,12 @@ class GroupSplineVariables {
       slots[j] = VariableSlot{vertices_[static_cast<std::size_t>(basis.first_vertex + j)], G::kAmbientDim, G::kDof,
                               &group_left_plus<G>, G::kName.data(), -1};
     }
-    return GroupSplineAt<G, O, Q>(slots, basis.beta, t, basis.first_vertex, name_);
+    return GroupSplineAt<G, O, Q>(slots, basis.beta, t, basis.first_vertex, name_, segment_cache_);
   }
   KnotSequence knots_;
   std::vector<double*> vertices_;
   std::string name_;
+  std::shared_ptr<SegmentCache<G>> segment_cache_;
 };
 
 /// The K-th time derivative of an Rⁿ B-spline at a fixed t: Σ_j b_j^(K)(t) c_{s+j} (Eq. 10).

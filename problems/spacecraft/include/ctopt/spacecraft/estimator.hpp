@@ -85,6 +85,10 @@ struct EstimatorSettings {
   /// Scale c of the robust loss, in units of the sensor σ on the residual norm;
   /// finite and > 0 (used only when loss != kNone).
   double loss_scale = 5.0;
+  /// Per-segment caching of the attitude spline's vertex increments in the spline problems
+  /// (expr::GroupSplineVariables::cache_segments, ctopt/spline/segment_cache.hpp). Results are
+  /// bit-identical either way; false only to measure what the cache saves (bench/).
+  bool cache_segments = true;
 };
 
 /// What an estimator returns.

@@ -80,12 +80,14 @@ auto bias_rate_error(const expr::VectorSplineVariables<3, O>& b, double t) {
   return b.template derivative<1>(t);
 }
 
-/// e_d(t) = I ω̇ + ω × I ω − u(t), the Euler-dynamics error (Eq. 54), ω = ω_b shared by its two uses.
+/// e_d(t) = I ω̇ + ω × I ω − u(t), the Euler-dynamics error (Eq. 54). ω = ω_b and ω̇ = α_b come from
+/// one shared spline evaluation ([ω_b; α_b], split by head/tail), so its three uses cost one kernel.
 template <int O>
 auto dynamics_error(const expr::GroupSplineVariables<S3, O>& q, const SpacecraftModel& model, double t) {
   const Eigen::Matrix3d& I = model.inertia;
-  const auto w = expr::share(q.angular_velocity_body(t), "w");
-  return I * q.angular_acceleration_body(t) + expr::cross(w, I * w) - model.torque(t);
+  const auto rates = expr::share(q.angular_velocity_and_acceleration_body(t), "rates");
+  const auto w = expr::share(expr::head<3>(rates), "w");
+  return I * expr::tail<3>(rates) + expr::cross(w, I * w) - model.torque(t);
 }
 
 /// e_A = 2 log(q(t0) μ⁻¹): the rotation vector (angle in rad) of the attitude error in the left
