@@ -1,7 +1,19 @@
 #!/usr/bin/env bash
 # Installs, with apt-get, every Debian package ctopt needs to build and test.
 # Does nothing when all are present, so it is cheap to call before every build.
+#
+#   bash scripts/install-deps.sh           # build and test dependencies
+#   bash scripts/install-deps.sh --bench   # also what bench/run needs: Ceres (ceres_bench) and perf
 set -euo pipefail
+
+bench=0
+for arg in "$@"; do
+  case "$arg" in
+    --bench) bench=1 ;;
+    -h|--help) echo "usage: bash scripts/install-deps.sh [--bench]  (--bench: also libceres-dev and linux-perf)"; exit 0 ;;
+    *) echo "install-deps: unknown argument '$arg', expected --bench or --help" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   g++ cmake make pkg-config
@@ -16,6 +28,13 @@ packages=(
   doxygen              # API reference and its documentation check (scripts/api-docs.sh)
   clang libclang-rt-14-dev  # libFuzzer and clang's sanitizer runtimes (scripts/fuzz.sh, tests/fuzz)
 )
+
+if ((bench)); then
+  packages+=(
+    libceres-dev       # Ceres Solver 2.1, the peer of bench/ceres_bench
+    linux-perf         # perf record / perf stat for profiling the benchmarks
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do
