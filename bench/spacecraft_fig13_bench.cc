@@ -10,8 +10,12 @@
 //
 // Each of the 5 benchmark iterations builds the problem from the same q-method initialization (not
 // timed) and runs 10 LM iterations (bench/spacecraft/fixed_iteration_solve.hpp); the manual time is the
-// solver's total time / iterations, so the reported Time is the time per iteration, and the counters
-// split it into evaluation, assembly and linear solver (bench/spacecraft/solve_counters.hpp).
+// solver's time for iterations 1 … 10 / 10 (iteration 0, the one-time set-up, is the setup_ms
+// counter), so the reported Time is the time per iteration, and the counters split it into
+// evaluation, assembly and linear solver (bench/spacecraft/solve_counters.hpp).
+// BM_Fig13NoSegmentCache/<order>/<segments>: the same with per-segment caching off
+// (EstimatorSettings::cache_segments = false), for orders 4, 6, 9 at 2 s and 24 s: what the cache
+// saves per iteration (the results are bit-identical).
 #include <benchmark/benchmark.h>
 
 #include "spacecraft/fixed_iteration_solve.hpp"
@@ -42,10 +46,13 @@ const PreparedCase& fig13_data() {
   return data;
 }
 
-void BM_Fig13(benchmark::State& state) {
+/// BM_Fig13 (cached = true) and BM_Fig13NoSegmentCache (the same problem with
+/// EstimatorSettings::cache_segments = false: what per-segment caching saves per iteration).
+void fig13(benchmark::State& state, bool cached) {
   const BenchCase c = fig13_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   PreparedCase data = fig13_data();
   data.knot_spacing = c.knot_spacing;
+  data.settings.cache_segments = cached;
   SolveCounters counters;
   for (auto _ : state) {
     const SolveMeasurement m = solve_fixed_iterations(c, data, 1);
@@ -63,8 +70,17 @@ void fig13_args(benchmark::internal::Benchmark* b) {
   }
   b->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 }
+void BM_Fig13(benchmark::State& state) { fig13(state, true); }
+void BM_Fig13NoSegmentCache(benchmark::State& state) { fig13(state, false); }
+
 // Two registrations of 90 each (Google Benchmark warns about families of more than 100).
 BENCHMARK(BM_Fig13)->Apply(fig13_args<2, 7>);
 BENCHMARK(BM_Fig13)->Apply(fig13_args<8, 13>);
+// Without the cache: orders 4, 6, 9 at 2 s and 24 s.
+BENCHMARK(BM_Fig13NoSegmentCache)
+    ->ArgsProduct({{4, 6, 9}, {360, 30}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace

@@ -4,7 +4,8 @@
 # a Release build (tests and benchmarks compiled, tests run) and an AddressSanitizer +
 # UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
 # keep the template-heavy test build short; tests run). Between the two, scripts/consumer-check.sh
-# builds and runs tests/consumer against the installed Release build and an installed Eigen-only build.
+# builds and runs tests/consumer against the installed Release build and an installed Eigen-only build,
+# after the short variant of the benchmarks (bench/run --quick on the Release build, about a minute).
 # Last, scripts/fuzz.sh runs every libFuzzer target for 30 s (clang, ASan/UBSan; CTOPT_FUZZ_SECONDS
 # changes the time, 0 skips the step); the seed corpora and the regression inputs are also replayed
 # by both test builds (ctest -R fuzz_replay).
@@ -28,6 +29,9 @@ echo "== Release build =="
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+echo "== Benchmarks, short variant (bench/run --quick on the Release build) =="
+bench/run --quick --no-install --build-dir build/release --out build/release/bench-quick
 
 echo "== Installed package in a consumer project (CHOLMOD and Eigen-only) =="
 bash scripts/consumer-check.sh build/release
