@@ -11,5 +11,6 @@ add_executable(spacecraft_bench
   ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/problem_storage.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/process_memory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/solve_counters.cc)
-target_include_directories(spacecraft_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# problem_storage.cc builds the solver's internal structures (lib/solver/src) to measure them.
+target_include_directories(spacecraft_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/solver/src)
 target_link_libraries(spacecraft_bench PRIVATE ctopt::spacecraft benchmark::benchmark_main)

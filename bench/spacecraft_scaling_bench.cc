@@ -15,13 +15,12 @@
 //   heap_*_MB                 the heap bytes in use at the same points (exact, see process_memory.hpp),
 //   heap_build_MB = heap after build − before build, heap_setup_MB = after iteration 0 − after build
 //   truth_MB                  the 10 Hz ground truth the simulator kept (dropped before the build)
-//   *_B_per_block             counted per-residual-block storage (bench/spacecraft/problem_storage.hpp):
-//                             jac (two evaluation buffers' Jacobian blocks), buf (their residuals,
-//                             costs, status, pointers), layout (solver tables), names, record
-//                             (Problem's record, id lists, sqrt information), scatter (the normal
-//                             equations' per-residual lists), triplets (the transient triplet list
-//                             of the solver's fill-reducing ordering) and the measured
-//                             build heap per block (heap_build_B_per_block).
+//   *_B_per_block             per-residual-block storage (bench/spacecraft/problem_storage.hpp):
+//                             layout (the solver's tables, measured), normal (H, g, the chunk
+//                             partials and reduction lists, measured), names, record (Problem's
+//                             record, id lists, sqrt information) and the measured heap deltas per
+//                             block of the build (heap_build_B_per_block) and of the solver's set-up
+//                             (heap_setup_B_per_block).
 #include <algorithm>
 
 #include <benchmark/benchmark.h>
@@ -73,22 +72,16 @@ void BM_Scaling(benchmark::State& state) {
   k["truth_MB"] = data.truth_bytes / kMB;
   const ProblemStorage& s = m.storage;
   const double blocks = std::max<double>(1.0, static_cast<double>(s.residual_blocks));
-  k["jac_B_per_block"] = 2.0 * s.jacobian_bytes_per_buffer / blocks;
-  k["buf_B_per_block"] = 2.0 * s.other_buffer_bytes / blocks;
   k["layout_B_per_block"] = s.program_layout_bytes / blocks;
+  k["normal_B_per_block"] = s.normal_equations_bytes / blocks;
   k["names_B_per_block"] = s.name_heap_bytes / blocks;
   k["record_B_per_block"] = s.problem_record_bytes / blocks;
   k["heap_build_B_per_block"] = (m.after_build.heap_bytes - m.before_build.heap_bytes) / blocks;
   k["heap_setup_B_per_block"] = (m.after_setup.heap_bytes - m.after_build.heap_bytes) / blocks;
-  k["scatter_B_per_block"] = s.normal_scatter_bytes / blocks;
-  k["triplets_B_per_block"] = s.ordering_triplet_bytes / blocks;
-  k["scatter_MB"] = s.normal_scatter_bytes / kMB;
-  k["triplets_MB"] = s.ordering_triplet_bytes / kMB;
-  k["pattern_lists_MB"] = s.pattern_list_bytes / kMB;
-  k["solver_buffers_MB"] = s.solver_buffer_bytes() / kMB;
+  k["layout_MB"] = s.program_layout_bytes / kMB;
+  k["normal_MB"] = s.normal_equations_bytes / kMB;
   k["names_MB"] = s.name_heap_bytes / kMB;
   k["record_MB"] = s.problem_record_bytes / kMB;
-  k["layout_MB"] = s.program_layout_bytes / kMB;
 }
 
 void scaling_args(benchmark::internal::Benchmark* b) {

@@ -6,6 +6,10 @@
 
 #include <Eigen/Core>
 
+#include "normal_equations.hpp"  // lib/solver/src
+#include "program.hpp"           // lib/solver/src
+#include "thread_pool.hpp"       // lib/solver/src
+
 namespace ctopt::bench {
 
 namespace {
@@ -14,19 +18,6 @@ namespace {
 /// sqrt-information matrix object, the name string and three ints, padded to 8 bytes.
 constexpr std::int64_t kResidualInfoBytes =
     2 * sizeof(std::shared_ptr<const void>) + sizeof(Eigen::MatrixXd) + sizeof(std::string) + 16;
-/// detail::Program per residual block (ResidualLayout: dim, first, num_blocks, int64 offset) and per
-/// (residual, parameter block): parameter pointer, variable index, tangent size, Jacobian offset.
-constexpr std::int64_t kLayoutPerBlock = 24;
-constexpr std::int64_t kLayoutPerReference = sizeof(const double*) + 4 + 4 + 8;
-/// EvaluationBuffer per residual block (cost, status) and per reference (Jacobian pointer).
-constexpr std::int64_t kBufferPerBlock = sizeof(double) + 1;
-constexpr std::int64_t kBufferPerReference = sizeof(double*);
-/// NormalEquations: Contribution {int64, int64, int} and GradientTerm {int64, int64, int}, padded.
-constexpr std::int64_t kContributionBytes = 24;
-constexpr std::int64_t kGradientTermBytes = 24;
-/// Program's ordering: Eigen::Triplet<double, int> {int, int, double}; the pattern's row lists: int.
-constexpr std::int64_t kTripletBytes = 16;
-constexpr std::int64_t kPatternEntryBytes = 4;
 /// The capacity libstdc++ keeps inside std::string (no heap below it).
 constexpr std::size_t kSmallString = 15;
 
@@ -38,29 +29,22 @@ ProblemStorage problem_storage(const Problem& problem) {
   s.parameter_blocks = problem.num_parameter_blocks();
   for (int r = 0; r < problem.num_residual_blocks(); ++r) {
     const ResidualBlockId id{r};
-    const std::int64_t dim = problem.residual_block_dim(id);
-    std::int64_t tangent = 0, variables = 0;
-    const auto blocks = problem.residual_block_parameters(id);
-    for (const ParameterBlockId p : blocks) {
-      if (!problem.is_parameter_block_constant(p)) {
-        tangent += problem.parameter_block_tangent_size(p);
-        ++variables;
-      }
-    }
-    const std::int64_t pairs = variables * (variables + 1) / 2;
-    s.normal_scatter_bytes += pairs * kContributionBytes + variables * kGradientTermBytes;
-    s.ordering_triplet_bytes += variables * variables * kTripletBytes;
-    s.pattern_list_bytes += pairs * kPatternEntryBytes;
-    const auto refs = static_cast<std::int64_t>(blocks.size());
+    const auto refs = static_cast<std::int64_t>(problem.residual_block_parameters(id).size());
     s.block_references += refs;
-    s.jacobian_bytes_per_buffer += dim * tangent * static_cast<std::int64_t>(sizeof(double));
-    s.other_buffer_bytes += dim * static_cast<std::int64_t>(sizeof(double)) + kBufferPerBlock + refs * kBufferPerReference;
-    s.program_layout_bytes += kLayoutPerBlock + refs * kLayoutPerReference;
     const std::string& name = problem.residual_block_name(id);
     if (name.capacity() > kSmallString) s.name_heap_bytes += static_cast<std::int64_t>(name.capacity()) + 1;
     s.problem_record_bytes += kResidualInfoBytes + refs * static_cast<std::int64_t>(sizeof(ParameterBlockId)) +
                               problem.residual_block_sqrt_information(id).size() * static_cast<std::int64_t>(sizeof(double));
   }
+  // The solver's structures, as solve() builds them (one thread's scratch: after an evaluation).
+  detail::Program program(problem);
+  detail::ThreadPool pool(1);
+  if (program.num_variables() > 0) {
+    detail::NormalEquations normal(program);
+    (void)program.evaluate(nullptr, pool);
+    s.normal_equations_bytes = normal.storage_bytes();
+  }
+  s.program_layout_bytes = program.storage_bytes();
   return s;
 }
 

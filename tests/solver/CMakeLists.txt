@@ -16,3 +16,6 @@ target_include_directories(solver_failure_modes_test PRIVATE ${PROJECT_SOURCE_DI
 if(CTOPT_WITH_CHOLMOD)
   target_compile_definitions(solver_failure_modes_test PRIVATE CTOPT_HAVE_CHOLMOD)
 endif()
+# The streamed normal equations and the candidate evaluation policy; reaches lib/solver/src.
+ctopt_add_test(solver_streaming_assembly_test SOURCES streaming_assembly_test.cc DEPS ctopt::solver GTest::gmock)
+target_include_directories(solver_streaming_assembly_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/solver/src)

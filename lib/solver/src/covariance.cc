@@ -53,12 +53,10 @@ Covariance compute_covariance(const Problem& problem, const std::vector<Paramete
     offsets.push_back(offsets.back() + tangent);
   }
   detail::ThreadPool pool(options.num_threads);
-  detail::EvaluationBuffer buffer;
-  program.init_buffer(buffer);
-  const detail::EvaluationResult eval = program.evaluate(buffer, true, pool);
-  if (!eval.ok) throw DomainError("compute_covariance: " + eval.failure + " at the current parameters");
   detail::NormalEquations normal(program);
-  normal.assemble(buffer, pool);
+  const detail::EvaluationResult eval = program.evaluate(&normal, pool);
+  if (!eval.ok) throw DomainError("compute_covariance: " + eval.failure + " at the current parameters");
+  normal.reduce(pool);
   std::unique_ptr<LinearSolver> solver = make_linear_solver(options.linear_solver);
   std::string message;
   if (solver->analyze(normal.matrix(), &message) != FactorizationStatus::kSuccess) {

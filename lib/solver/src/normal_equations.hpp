@@ -1,11 +1,26 @@
-// Internal: the block-sparse normal equations H = Σ J̃ᵀ J̃, g = Σ J̃ᵀ r̃ of a Program.
+// Internal: the block-sparse normal equations H = Σ J̃ᵀ J̃, g = Σ J̃ᵀ r̃ of a Program, assembled
+// in a stream from the evaluation, with nothing stored per residual block.
 //
-// Built once per solve: the block pattern (pairs of variable blocks i ≤ j sharing a residual),
-// the upper-triangular CSC arrays of H (SymmetricCscMatrix, rows sorted, diagonal last), and for
-// every stored block (i, j) the list of contributions (residual r, offsets of J̃_ri and J̃_rj) in
-// increasing residual order. assemble() recomputes every stored value from scratch as the sum of
-// its contributions in that fixed order, in parallel over block columns; no value is touched by
-// two threads and the bits never depend on the thread count. No allocation in assemble().
+// Built once per solve:
+//  * the block pattern of H (pairs of variable blocks i ≤ j sharing a residual) and its
+//    upper-triangular CSC arrays (SymmetricCscMatrix, rows sorted, diagonal last);
+//  * for every evaluation chunk of the Program (fixed runs of residual blocks, see program.hpp)
+//    its "slots": the distinct pairs (i, j), i ≤ j, of the chunk's variable blocks that one of its
+//    residual blocks touches together, each with a partial block (t_i × t_j doubles) and a partial
+//    gradient (t doubles) per variable block of the chunk;
+//  * for every stored block of H and every entry of g, the list of the partials that add up to
+//    it, in chunk order.
+// Program::evaluate calls accumulate_chunk() for each chunk right after evaluating it, on the
+// same thread, while its Jacobians are in that thread's scratch: the chunk's partials are set to
+// Σ over its residual blocks, in residual order, of J̃_riᵀ J̃_rj and J̃_riᵀ r̃_r. reduce() then sets
+// every stored value of H and g to the sum of its partials in chunk order, in parallel over block
+// columns. No value is written by two threads and no sum's order depends on the thread count, so
+// the bits are the same for any number of threads. No allocation in accumulate_chunk() or reduce().
+//
+// The partials are per chunk, not per residual block: for the banded problems of continuous-time
+// estimation a chunk of 256 consecutive residual blocks touches a few dozen variable blocks, so
+// they cost a few doubles per residual block, against m × Σt doubles of Jacobian per block and 24
+// bytes per pair of a block's variables that storing the Jacobians and scatter lists would cost.
 #pragma once
 
 #include <cstdint>
@@ -21,32 +36,31 @@ class NormalEquations {
  public:
   explicit NormalEquations(const Program& program);
 
-  /// Fills matrix values (undamped) and gradient g = J̃ᵀ r̃ from buffer.
-  void assemble(const EvaluationBuffer& buffer, ThreadPool& pool);
+  /// Sets chunk c's partials from the residuals and Jacobians Program::evaluate left in scratch
+  /// (thread-safe for distinct chunks; called by Program::evaluate).
+  void accumulate_chunk(int c, ChunkScratch& scratch);
+  /// Fills the matrix values (undamped), the gradient g = J̃ᵀ r̃ and diag(H) from the partials of
+  /// the last evaluation with Jacobians.
+  void reduce(ThreadPool& pool);
 
   SymmetricCscMatrix& matrix() { return matrix_; }
   const SymmetricCscMatrix& matrix() const { return matrix_; }
   const std::vector<double>& gradient() const { return gradient_; }
-  /// Undamped diagonal of H (after assemble()).
+  /// Undamped diagonal of H (after reduce()).
   const std::vector<double>& diagonal() const { return diagonal_; }
   /// Writes diag(H) + λ·D into the matrix (D given per column).
   void set_damped_diagonal(const std::vector<double>& damping);
   /// Index in matrix().values of the diagonal entry of column c.
   std::int64_t diagonal_position(int c) const { return matrix_.col_ptr[static_cast<std::size_t>(c) + 1] - 1; }
 
+  /// Bytes held: H's arrays, g, the slots, the partials and the reduction lists.
+  std::int64_t storage_bytes() const;
+
  private:
-  struct Contribution {
-    std::int64_t ji;  // offset of J̃_ri (row block)
-    std::int64_t jj;  // offset of J̃_rj (column block)
-    int m;
-  };
-  struct GradientTerm {
-    std::int64_t j;   // offset of J̃_ri
-    std::int64_t r;   // offset of r̃
-    int m;
-  };
-  void assemble_column(int j, const EvaluationBuffer& buffer);
-  /// Blocks up to this many entries (ti · tj) are accumulated on the stack.
+  /// Offset in partials_ of the slot (local_i, local_j) of chunk c (local_i ≤ local_j).
+  std::int64_t slot_offset(int c, int local_i, int local_j) const;
+  void reduce_column(int j);
+  /// Blocks up to this many entries (ti · tj) are summed on the stack in reduce().
   static constexpr int kMaxLocalBlock = 1024;
 
   const Program* program_;
@@ -54,13 +68,22 @@ class NormalEquations {
   std::vector<int> column_entry_ptr_;   // per variable block column j: its entries
   std::vector<int> entry_row_block_;    // row variable block of entry e
   std::vector<int> entry_row_prefix_;   // row position of that block within the column
-  std::vector<int> contribution_ptr_;   // per entry
-  std::vector<Contribution> contributions_;
-  std::vector<int> gradient_ptr_;       // per variable block
-  std::vector<GradientTerm> gradient_terms_;
+  // Slots: per chunk variable (flat over all chunks, Program::chunk_var_base) the range of its row
+  // of slots; per slot the local column and the partial's offset.
+  std::vector<std::int64_t> row_slot_ptr_;
+  std::vector<int> slot_local_column_;
+  std::vector<std::int64_t> slot_partial_;
+  std::vector<std::int64_t> chunk_gradient_partial_;  // per chunk variable
+  std::vector<std::int64_t> chunk_partial_ptr_;       // per chunk + 1: its range of partials_
+  std::vector<double> partials_;
+  // Reduction lists, in chunk order.
+  std::vector<std::int64_t> entry_partial_ptr_;       // per entry + 1
+  std::vector<std::int64_t> entry_partials_;
+  std::vector<std::int64_t> gradient_partial_ptr_;    // per variable block + 1
+  std::vector<std::int64_t> gradient_partials_;
   std::vector<double> gradient_;
   std::vector<double> diagonal_;
-  int num_chunks_ = 1;
+  int num_column_chunks_ = 1;
   int columns_per_chunk_ = 1;
 };
 

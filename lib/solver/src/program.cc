@@ -1,6 +1,8 @@
 #include "program.hpp"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -10,47 +12,19 @@
 
 #include "ctopt/core/format.hpp"
 #include "ctopt/solver/robust_correction.hpp"
+#include "normal_equations.hpp"
 
 namespace ctopt::detail {
 namespace {
 
 using RowMajorMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-constexpr int kResidualsPerChunk = 256;
+using Clock = std::chrono::steady_clock;
 
 bool finite_range(const double* p, std::int64_t n) {
   for (std::int64_t i = 0; i < n; ++i) {
     if (!std::isfinite(p[i])) return false;
   }
   return true;
-}
-
-/// AMD ordering of the variable blocks (deterministic); returns the old variable index of each
-/// new position.
-std::vector<int> fill_reducing_block_order(const Problem& problem, const std::vector<int>& var_of_param, int nv) {
-  std::vector<int> order(static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v) order[static_cast<std::size_t>(v)] = v;
-  if (nv <= 2) return order;
-  std::vector<Eigen::Triplet<double, int>> entries;
-  std::vector<int> vars;
-  for (int r = 0; r < problem.num_residual_blocks(); ++r) {
-    vars.clear();
-    for (const ParameterBlockId b : problem.residual_block_parameters(ResidualBlockId{r})) {
-      const int v = var_of_param[static_cast<std::size_t>(b.index)];
-      if (v >= 0) vars.push_back(v);
-    }
-    for (const int a : vars) {
-      for (const int c : vars) entries.emplace_back(a, c, 1.0);
-    }
-  }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nv, nv);
-  pattern.setFromTriplets(entries.begin(), entries.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
-  Eigen::AMDOrdering<int> amd;
-  amd(pattern, perm);
-  // Eigen's orderings return P⁻¹ (SimplicialCholesky factorizes A(P⁻¹, P⁻¹)): perm.indices()(k) is
-  // the old index of the variable placed at position k.
-  for (int k = 0; k < nv; ++k) order[static_cast<std::size_t>(k)] = perm.indices()(k);
-  return order;
 }
 
 /// s if m = s · 1 exactly (s != 0), 0 for an empty m, NaN otherwise (see information_scale_).
@@ -66,12 +40,50 @@ double scaled_identity_factor(const Eigen::MatrixXd& m) {
   return s;
 }
 
+template <class T>
+std::int64_t bytes_of(const std::vector<T>& v) {
+  return static_cast<std::int64_t>(v.capacity() * sizeof(T));
+}
+
 }  // namespace
+
+void Program::build_chunks() {
+  const Problem& problem = *problem_;
+  block_local_var_.assign(static_cast<std::size_t>(first_.back()), -1);
+  chunk_var_ptr_.assign(1, 0);
+  chunk_var_ptr_.reserve(static_cast<std::size_t>(num_chunks_) + 1);
+  chunk_vars_.clear();
+  std::vector<int> vars;
+  for (int c = 0; c < num_chunks_; ++c) {
+    vars.clear();
+    for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+      for (const ParameterBlockId b : problem.residual_block_parameters(ResidualBlockId{chunk_residual(q)})) {
+        const int v = var_of_param_[static_cast<std::size_t>(b.index)];
+        if (v >= 0) vars.push_back(v);
+      }
+    }
+    std::sort(vars.begin(), vars.end());
+    vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+    chunk_vars_.insert(chunk_vars_.end(), vars.begin(), vars.end());
+    chunk_var_ptr_.push_back(static_cast<int>(chunk_vars_.size()));
+    for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+      const int r = chunk_residual(q);
+      const auto blocks = problem.residual_block_parameters(ResidualBlockId{r});
+      for (std::size_t k = 0; k < blocks.size(); ++k) {
+        const int v = var_of_param_[static_cast<std::size_t>(blocks[k].index)];
+        if (v < 0) continue;
+        block_local_var_[static_cast<std::size_t>(first_[static_cast<std::size_t>(r)]) + k] =
+            static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin());
+      }
+    }
+  }
+  chunk_vars_.shrink_to_fit();
+}
 
 Program::Program(const Problem& problem) : problem_(&problem) {
   const int np = problem.num_parameter_blocks();
   var_of_param_.assign(static_cast<std::size_t>(np), -1);
-  // 1. The variable blocks, first in parameter order.
+  // 1. The variable blocks ("candidates"), first in parameter order.
   std::vector<int> candidates;
   for (int p = 0; p < np; ++p) {
     const ParameterBlockId id{p};
@@ -79,10 +91,67 @@ Program::Program(const Problem& problem) : problem_(&problem) {
     var_of_param_[static_cast<std::size_t>(p)] = static_cast<int>(candidates.size());
     candidates.push_back(p);
   }
-  // 2. Fill-reducing order of the variable blocks: AMD on the block graph (blocks adjacent if a
+  const int nv = static_cast<int>(candidates.size());
+
+  // 2. The references and the chunks' variable lists (in candidate numbering for now).
+  const int nr = problem.num_residual_blocks();
+  num_chunks_ = std::max(1, (nr + kResidualsPerChunk - 1) / kResidualsPerChunk);
+  first_.reserve(static_cast<std::size_t>(nr) + 1);
+  first_.push_back(0);
+  for (int r = 0; r < nr; ++r) {
+    const int nb = static_cast<int>(problem.residual_block_parameters(ResidualBlockId{r}).size());
+    first_.push_back(first_.back() + nb);
+    max_blocks_ = std::max(max_blocks_, nb);
+  }
+  order_.resize(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) order_[static_cast<std::size_t>(r)] = r;
+  build_chunks();  // in residual order and candidate numbering, for the ordering below
+
+  // 3. Fill-reducing order of the variable blocks: AMD on the block graph (blocks adjacent if a
   //    residual touches both). H is laid out in this order, so the linear solver can use the
-  //    natural ordering and factorize the assembled arrays in place without a permuted copy.
-  const std::vector<int> order = fill_reducing_block_order(problem, var_of_param_, static_cast<int>(candidates.size()));
+  //    natural ordering and factorize the assembled arrays in place without a permuted copy. The
+  //    graph is collected per chunk without repeats (consecutive residual blocks on the same
+  //    variables add nothing), so its size is that of H's block pattern, not Σ k² over residuals.
+  std::vector<int> order(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) order[static_cast<std::size_t>(v)] = v;
+  if (nv > 2) {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    std::vector<std::int64_t> keys;
+    std::vector<int> tuple, previous;
+    for (int c = 0; c < num_chunks_; ++c) {
+      const std::int64_t nvc = chunk_num_vars(c);
+      keys.clear();
+      previous.clear();
+      for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+        const int r = chunk_residual(q);
+        tuple.clear();
+        for (int k = 0; k < residual_num_blocks(r); ++k) {
+          if (block_local_var(r, k) >= 0) tuple.push_back(block_local_var(r, k));
+        }
+        if (tuple == previous) continue;
+        for (const int a : tuple) {
+          for (const int b : tuple) keys.push_back(a * nvc + b);
+        }
+        previous.swap(tuple);
+      }
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      for (const std::int64_t key : keys) {
+        entries.emplace_back(chunk_var(c, static_cast<int>(key / nvc)), chunk_var(c, static_cast<int>(key % nvc)), 1.0);
+      }
+    }
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nv, nv);
+    pattern.setFromTriplets(entries.begin(), entries.end());
+    std::vector<Eigen::Triplet<double, int>>().swap(entries);
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+    Eigen::AMDOrdering<int> amd;
+    amd(pattern, perm);
+    // Eigen's orderings return P⁻¹ (SimplicialCholesky factorizes A(P⁻¹, P⁻¹)): perm.indices()(k)
+    // is the old index of the variable placed at position k.
+    for (int k = 0; k < nv; ++k) order[static_cast<std::size_t>(k)] = perm.indices()(k);
+  }
+  std::vector<int> new_of_old(static_cast<std::size_t>(nv));
+  for (int k = 0; k < nv; ++k) new_of_old[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = k;
   var_tangent_offset_.push_back(0);
   var_ambient_offset_.push_back(0);
   for (const int old_var : order) {
@@ -95,71 +164,67 @@ Program::Program(const Problem& problem) : problem_(&problem) {
   for (std::size_t v = 0; v < param_of_var_.size(); ++v) var_of_param_[static_cast<std::size_t>(param_of_var_[v])] = static_cast<int>(v);
   num_tangent_ = var_tangent_offset_.back();
 
-  const int nr = problem.num_residual_blocks();
-  residuals_.resize(static_cast<std::size_t>(nr));
-  for (int r = 0; r < nr; ++r) {
-    const ResidualBlockId rid{r};
-    ResidualLayout& lay = residuals_[static_cast<std::size_t>(r)];
-    lay.dim = problem.residual_block_dim(rid);
-    lay.first = static_cast<int>(parameter_pointers_.size());
-    const auto blocks = problem.residual_block_parameters(rid);
-    lay.num_blocks = static_cast<int>(blocks.size());
-    lay.residual_offset = residual_storage_;
-    residual_storage_ += lay.dim;
-    int max_t = 0;
-    for (const ParameterBlockId b : blocks) {
-      parameter_pointers_.push_back(problem.parameter_block_values(b));
-      const int v = var_of_param_[static_cast<std::size_t>(b.index)];
-      const int t = problem.parameter_block_tangent_size(b);
-      block_var_.push_back(v);
-      block_tangent_.push_back(t);
-      max_t = std::max(max_t, t);
-      if (v >= 0) {
-        jacobian_offset_.push_back(jacobian_storage_);
-        jacobian_storage_ += static_cast<std::int64_t>(lay.dim) * t;
-      } else {
-        jacobian_offset_.push_back(-1);
+  // 4. The evaluation order: residual blocks sorted by the first variable block they touch (in
+  //    the order of H, ties in residual order), so that a chunk holds the residual blocks of all
+  //    sensors near one stretch of the band, not of one sensor over a stretch several times as
+  //    long: its partials of H then cover few variable blocks, and its spline segments are shared.
+  {
+    // Key: (first variable block, number of blocks, index); the middle term keeps blocks of one
+    // kind together, which mostly share their variables (accumulate_chunk skips the slot look-up).
+    std::vector<std::array<int, 3>> keyed(static_cast<std::size_t>(nr));
+    for (int r = 0; r < nr; ++r) {
+      int key = nv;
+      for (const ParameterBlockId b : problem.residual_block_parameters(ResidualBlockId{r})) {
+        const int v = var_of_param_[static_cast<std::size_t>(b.index)];
+        if (v >= 0) key = std::min(key, v);
       }
+      keyed[static_cast<std::size_t>(r)] = {key, residual_num_blocks(r), r};
     }
-    max_scratch_ = std::max(max_scratch_, lay.dim * std::max(1, max_t));
-    information_scale_.push_back(scaled_identity_factor(problem.residual_block_sqrt_information(rid)));
+    std::sort(keyed.begin(), keyed.end());
+    for (int q = 0; q < nr; ++q) order_[static_cast<std::size_t>(q)] = keyed[static_cast<std::size_t>(q)][2];
   }
-  num_chunks_ = std::max(1, (nr + kResidualsPerChunk - 1) / kResidualsPerChunk);
-}
+  build_chunks();
 
-void Program::init_buffer(EvaluationBuffer& buffer) const {
-  buffer.residuals.assign(static_cast<std::size_t>(residual_storage_), 0.0);
-  buffer.jacobians.assign(static_cast<std::size_t>(jacobian_storage_), 0.0);
-  buffer.cost.assign(residuals_.size(), 0.0);
-  buffer.status.assign(residuals_.size(), EvalStatus::kOk);
-  buffer.jacobian_pointers.assign(jacobian_offset_.size(), nullptr);
-  for (std::size_t k = 0; k < jacobian_offset_.size(); ++k) {
-    if (jacobian_offset_[k] >= 0) buffer.jacobian_pointers[k] = buffer.jacobians.data() + jacobian_offset_[k];
-  }
-}
-
-void Program::evaluate_residual(int r, EvaluationBuffer& buffer, bool with_jacobians, double* scratch) const {
-  const ResidualLayout& lay = residuals_[static_cast<std::size_t>(r)];
-  const ResidualBlockId rid{r};
-  const int m = lay.dim;
-  double* res = buffer.residuals.data() + lay.residual_offset;
-  double* const* jac = with_jacobians ? buffer.jacobian_pointers.data() + lay.first : nullptr;
-  EvalStatus& status = buffer.status[static_cast<std::size_t>(r)];
-  buffer.cost[static_cast<std::size_t>(r)] = 0.0;
-  if (!problem_->residual_block_function(rid).evaluate(parameter_pointers_.data() + lay.first, res, jac)) {
-    status = EvalStatus::kReturnedFalse;
-    return;
-  }
-  if (!finite_range(res, m)) {
-    status = EvalStatus::kNonFiniteResidual;
-    return;
-  }
-  if (with_jacobians) {
-    for (int k = 0; k < lay.num_blocks; ++k) {
-      if (jac[k] && !finite_range(jac[k], static_cast<std::int64_t>(m) * block_tangent_[static_cast<std::size_t>(lay.first + k)])) {
-        status = EvalStatus::kNonFiniteJacobian;
-        return;
+  // 5. Scratch sizes and the sqrt-information kinds.
+  information_scale_.assign(static_cast<std::size_t>(nr), 0.0);
+  for (int c = 0; c < num_chunks_; ++c) {
+    std::int64_t res = 0, jac = 0;
+    for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+      const int r = chunk_residual(q);
+      const ResidualBlockId rid{r};
+      const int m = problem.residual_block_dim(rid);
+      res += m;
+      int max_t = 0;
+      for (int k = 0; k < residual_num_blocks(r); ++k) {
+        const int local = block_local_var(r, k);
+        if (local < 0) continue;
+        const int v = chunk_var(c, local);
+        jac += static_cast<std::int64_t>(m) * var_tangent_size(v);
+        max_t = std::max(max_t, var_tangent_size(v));
       }
+      max_product_ = std::max(max_product_, m * std::max(1, max_t));
+      information_scale_[static_cast<std::size_t>(r)] = scaled_identity_factor(problem.residual_block_sqrt_information(rid));
+    }
+    const std::int64_t nvc = chunk_num_vars(c);
+    if (nvc <= kDenseSlotTableVars) max_slot_table_ = std::max(max_slot_table_, nvc * nvc);
+    max_chunk_residuals_ = std::max(max_chunk_residuals_, res);
+    max_chunk_jacobians_ = std::max(max_chunk_jacobians_, jac);
+  }
+  outcomes_.resize(static_cast<std::size_t>(num_chunks_));
+}
+
+Program::Status Program::evaluate_residual(int r, double* res, double* const* jac, ChunkScratch& scratch,
+                                           double& cost) const {
+  const ResidualBlockId rid{r};
+  const int m = problem_->residual_block_dim(rid);
+  const int nb = residual_num_blocks(r);
+  const int* tangents = scratch.tangents.data();
+  cost = 0.0;
+  if (!problem_->residual_block_function(rid).evaluate(scratch.parameters.data(), res, jac)) return Status::kReturnedFalse;
+  if (!finite_range(res, m)) return Status::kNonFiniteResidual;
+  if (jac) {
+    for (int k = 0; k < nb; ++k) {
+      if (jac[k] && !finite_range(jac[k], static_cast<std::int64_t>(m) * tangents[k])) return Status::kNonFiniteJacobian;
     }
   }
   // Weighting by S: r ← S r, J ← S J (coefficient-based products, no allocation).
@@ -167,25 +232,24 @@ void Program::evaluate_residual(int r, EvaluationBuffer& buffer, bool with_jacob
   if (scale != 0.0 && !std::isnan(scale)) {
     // S = s · 1: the same values as the product below (the zero terms add exactly nothing).
     for (int i = 0; i < m; ++i) res[i] *= scale;
-    if (with_jacobians) {
-      for (int k = 0; k < lay.num_blocks; ++k) {
+    if (jac) {
+      for (int k = 0; k < nb; ++k) {
         if (!jac[k]) continue;
-        const std::int64_t n = static_cast<std::int64_t>(m) * block_tangent_[static_cast<std::size_t>(lay.first + k)];
+        const std::int64_t n = static_cast<std::int64_t>(m) * tangents[k];
         for (std::int64_t e = 0; e < n; ++e) jac[k][e] *= scale;
       }
     }
   } else if (std::isnan(scale)) {
     const Eigen::MatrixXd& s_info = problem_->residual_block_sqrt_information(rid);
     Eigen::Map<Eigen::VectorXd> rv(res, m);
-    Eigen::Map<Eigen::VectorXd> tmp(scratch, m);
+    Eigen::Map<Eigen::VectorXd> tmp(scratch.product.data(), m);
     tmp = rv;
     rv = s_info.lazyProduct(tmp);
-    if (with_jacobians) {
-      for (int k = 0; k < lay.num_blocks; ++k) {
+    if (jac) {
+      for (int k = 0; k < nb; ++k) {
         if (!jac[k]) continue;
-        const int t = block_tangent_[static_cast<std::size_t>(lay.first + k)];
-        RowMajorMap jm(jac[k], m, t);
-        RowMajorMap jt(scratch, m, t);
+        RowMajorMap jm(jac[k], m, tangents[k]);
+        RowMajorMap jt(scratch.product.data(), m, tangents[k]);
         jt = jm;
         jm = s_info.lazyProduct(jt);
       }
@@ -193,22 +257,99 @@ void Program::evaluate_residual(int r, EvaluationBuffer& buffer, bool with_jacob
   }
   double sq = 0.0;
   for (int i = 0; i < m; ++i) sq += res[i] * res[i];
-  const LossFunction* loss = problem_->residual_block_loss(rid);
-  if (loss) {
+  if (const LossFunction* loss = problem_->residual_block_loss(rid)) {
     double rho[3];
     loss->evaluate(sq, rho);
     const RobustCorrection corr(sq, rho);
-    if (with_jacobians) {
-      for (int k = 0; k < lay.num_blocks; ++k) {
-        if (jac[k]) corr.correct_jacobian(m, block_tangent_[static_cast<std::size_t>(lay.first + k)], res, jac[k]);
+    if (jac) {
+      for (int k = 0; k < nb; ++k) {
+        if (jac[k]) corr.correct_jacobian(m, tangents[k], res, jac[k]);
       }
     }
     corr.correct_residual(m, res);
-    buffer.cost[static_cast<std::size_t>(r)] = 0.5 * rho[0];
+    cost = 0.5 * rho[0];
   } else {
-    buffer.cost[static_cast<std::size_t>(r)] = 0.5 * sq;
+    cost = 0.5 * sq;
   }
-  status = std::isfinite(buffer.cost[static_cast<std::size_t>(r)]) ? EvalStatus::kOk : EvalStatus::kNonFiniteCost;
+  return std::isfinite(cost) ? Status::kOk : Status::kNonFiniteCost;
+}
+
+std::string Program::describe_failure(int r, Status status, const double* res, double* const* jac, double cost) const {
+  const ResidualBlockId rid{r};
+  const int m = problem_->residual_block_dim(rid);
+  std::string what = problem_->describe_residual_block(rid);
+  switch (status) {
+    case Status::kReturnedFalse: what += ": evaluate() returned false"; break;
+    case Status::kNonFiniteResidual: {
+      int i = 0;
+      while (i < m && std::isfinite(res[i])) ++i;
+      what += ": residual[" + std::to_string(i) + "] = " + format_double(res[i]) + " is not finite";
+      break;
+    }
+    case Status::kNonFiniteJacobian: {
+      what += ": non-finite Jacobian";
+      const auto blocks = problem_->residual_block_parameters(rid);
+      for (std::size_t k = 0; k < blocks.size(); ++k) {
+        if (!jac[k]) continue;
+        const std::int64_t n = static_cast<std::int64_t>(m) * problem_->parameter_block_tangent_size(blocks[k]);
+        const std::int64_t e = std::find_if(jac[k], jac[k] + n, [](double x) { return !std::isfinite(x); }) - jac[k];
+        if (e < n) {
+          what += " (block " + std::to_string(k) + ", entry " + std::to_string(e) + " = " + format_double(jac[k][e]) + ")";
+          break;
+        }
+      }
+      break;
+    }
+    case Status::kNonFiniteCost: what += ": robust cost " + format_double(2.0 * cost) + " is not finite"; break;
+    case Status::kOk: break;
+  }
+  return what;
+}
+
+void Program::evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scratch, ChunkOutcome& outcome) const {
+  const auto t0 = Clock::now();
+  outcome.cost = 0.0;
+  outcome.failed_residual = -1;
+  outcome.accumulation_seconds = 0.0;
+  double* res = scratch.residuals.data();
+  double* jac = scratch.jacobians.data();
+  for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+    const int r = chunk_residual(q);
+    const ResidualBlockId rid{r};
+    const int m = problem_->residual_block_dim(rid);
+    const auto blocks = problem_->residual_block_parameters(rid);
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      scratch.parameters[k] = problem_->parameter_block_values(blocks[k]);
+      const int local = block_local_var(r, static_cast<int>(k));
+      const int t = local < 0 ? 0 : var_tangent_size(chunk_var(c, local));
+      scratch.tangents[k] = t;
+      if (normal && t > 0) {
+        scratch.jacobian_pointers[k] = jac;
+        jac += static_cast<std::int64_t>(m) * t;
+      } else {
+        scratch.jacobian_pointers[k] = nullptr;
+      }
+    }
+    double* const* jp = normal ? scratch.jacobian_pointers.data() : nullptr;
+    double cost = 0.0;
+    const Status status = evaluate_residual(r, res, jp, scratch, cost);
+    if (status != Status::kOk) {
+      // The chunk is not in index order: go on to find its failing block of lowest index.
+      if (outcome.failed_residual < 0 || r < outcome.failed_residual) {
+        outcome.failed_residual = r;
+        outcome.failure = describe_failure(r, status, res, jp, cost);
+      }
+    } else {
+      outcome.cost += cost;
+    }
+    res += m;
+  }
+  const auto t1 = Clock::now();
+  outcome.evaluation_seconds = std::chrono::duration<double>(t1 - t0).count();
+  if (normal && outcome.failed_residual < 0) {
+    normal->accumulate_chunk(c, scratch);
+    outcome.accumulation_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  }
 }
 
 std::string at_iteration(int iteration) {
@@ -217,67 +358,57 @@ std::string at_iteration(int iteration) {
   return " at iteration " + std::to_string(iteration);
 }
 
-EvaluationResult Program::evaluate(EvaluationBuffer& buffer, bool with_jacobians, ThreadPool& pool, int iteration) {
+EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, int iteration) {
   if (static_cast<int>(scratch_.size()) < pool.num_threads()) {
-    scratch_.assign(static_cast<std::size_t>(pool.num_threads()),
-                    std::vector<double>(static_cast<std::size_t>(std::max(1, max_scratch_))));
+    scratch_.resize(static_cast<std::size_t>(pool.num_threads()));
+    for (ChunkScratch& s : scratch_) {
+      s.residuals.resize(static_cast<std::size_t>(std::max<std::int64_t>(1, max_chunk_residuals_)));
+      s.jacobians.resize(static_cast<std::size_t>(std::max<std::int64_t>(1, max_chunk_jacobians_)));
+      s.parameters.resize(static_cast<std::size_t>(max_blocks_));
+      s.jacobian_pointers.resize(static_cast<std::size_t>(max_blocks_));
+      s.tangents.resize(static_cast<std::size_t>(max_blocks_));
+      s.product.resize(static_cast<std::size_t>(max_product_));
+      s.pair_slots.resize(static_cast<std::size_t>(max_blocks_) * static_cast<std::size_t>(max_blocks_));
+      s.pair_locals.resize(static_cast<std::size_t>(max_blocks_));
+      s.slot_table.resize(static_cast<std::size_t>(max_slot_table_));
+    }
   }
-  problem_->prepare_for_evaluation(with_jacobians);  // EvaluationCallback: per-state work, this thread
-  const int nr = num_residual_blocks();
+  problem_->prepare_for_evaluation(normal != nullptr);  // EvaluationCallback: per-state work, this thread
   pool.parallel_for(num_chunks_, [&](int chunk, int thread) {
-    const int begin = chunk * kResidualsPerChunk;
-    const int end = std::min(nr, begin + kResidualsPerChunk);
-    double* scratch = scratch_[static_cast<std::size_t>(thread)].data();
-    for (int r = begin; r < end; ++r) evaluate_residual(r, buffer, with_jacobians, scratch);
+    evaluate_chunk(chunk, normal, scratch_[static_cast<std::size_t>(thread)], outcomes_[static_cast<std::size_t>(chunk)]);
   });
   EvaluationResult result;
-  for (int r = 0; r < nr; ++r) {
-    if (buffer.status[static_cast<std::size_t>(r)] != EvalStatus::kOk) {
-      result.ok = false;
-      result.failed_residual = r;
-      const ResidualLayout& lay = residuals_[static_cast<std::size_t>(r)];
-      const double* res = buffer.residuals.data() + lay.residual_offset;
-      std::string what = problem_->describe_residual_block(ResidualBlockId{r});
-      switch (buffer.status[static_cast<std::size_t>(r)]) {
-        case EvalStatus::kReturnedFalse: what += ": evaluate() returned false"; break;
-        case EvalStatus::kNonFiniteResidual: {
-          int i = 0;
-          while (i < lay.dim && std::isfinite(res[i])) ++i;
-          what += ": residual[" + std::to_string(i) + "] = " + format_double(res[i]) + " is not finite";
-          break;
-        }
-        case EvalStatus::kNonFiniteJacobian: {
-          what += ": non-finite Jacobian";
-          for (int k = 0; k < lay.num_blocks; ++k) {
-            const double* j = buffer.jacobian_pointers[static_cast<std::size_t>(lay.first + k)];
-            const std::int64_t n = static_cast<std::int64_t>(lay.dim) * block_tangent_[static_cast<std::size_t>(lay.first + k)];
-            if (!j) continue;
-            for (std::int64_t e = 0; e < n; ++e) {
-              if (!std::isfinite(j[e])) {
-                what += " (block " + std::to_string(k) + ", entry " + std::to_string(e) + " = " +
-                        format_double(j[e]) + ")";
-                k = lay.num_blocks;
-                break;
-              }
-            }
-          }
-          break;
-        }
-        case EvalStatus::kNonFiniteCost:
-          what += ": robust cost " + format_double(2.0 * buffer.cost[static_cast<std::size_t>(r)]) + " is not finite";
-          break;
-        case EvalStatus::kOk: break;
-      }
-      result.failure = what + at_iteration(iteration);
-      return result;
-    }
-    result.cost += buffer.cost[static_cast<std::size_t>(r)];
+  const ChunkOutcome* failed = nullptr;  // the failing block of lowest index
+  for (const ChunkOutcome& o : outcomes_) {
+    result.evaluation_cpu_seconds += o.evaluation_seconds;
+    result.accumulation_cpu_seconds += o.accumulation_seconds;
+    if (o.failed_residual >= 0 && (!failed || o.failed_residual < failed->failed_residual)) failed = &o;
+    result.cost += o.cost;
+  }
+  if (failed) {
+    result.ok = false;
+    result.failed_residual = failed->failed_residual;
+    result.failure = failed->failure + at_iteration(iteration);
+    return result;
   }
   if (!std::isfinite(result.cost)) {
     result.ok = false;
     result.failure = "total cost " + format_double(result.cost) + " is not finite (overflow)" + at_iteration(iteration);
   }
   return result;
+}
+
+std::int64_t Program::storage_bytes() const {
+  std::int64_t bytes = bytes_of(var_of_param_) + bytes_of(param_of_var_) + bytes_of(var_tangent_offset_) +
+                       bytes_of(var_ambient_offset_) + bytes_of(first_) + bytes_of(order_) + bytes_of(block_local_var_) +
+                       bytes_of(chunk_var_ptr_) + bytes_of(chunk_vars_) + bytes_of(information_scale_) +
+                       bytes_of(outcomes_) + bytes_of(scratch_);
+  for (const ChunkScratch& s : scratch_) {
+    bytes += bytes_of(s.residuals) + bytes_of(s.jacobians) + bytes_of(s.parameters) + bytes_of(s.jacobian_pointers) +
+             bytes_of(s.tangents) + bytes_of(s.product) + bytes_of(s.pair_slots) + bytes_of(s.pair_locals) +
+             bytes_of(s.slot_table);
+  }
+  return bytes;
 }
 
 void Program::save_state(std::vector<double>& backup) const {

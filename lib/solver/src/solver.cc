@@ -200,14 +200,23 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   std::unique_ptr<LinearSolver> linear_solver = detail::make_solve_linear_solver(options.linear_solver);
   summary.linear_solver = linear_solver->name();
 
-  detail::EvaluationBuffer buffers[2];
-  program.init_buffer(buffers[0]);
-  program.init_buffer(buffers[1]);
-  int current = 0;
-
+  // The evaluation streams into the normal equations (normal_equations.hpp): each pass with
+  // Jacobians leaves per-chunk partials, which reduce() sums into H and g. Its time is split into
+  // evaluation and assembly by the CPU time of the two parts of the fused pass.
+  auto account = [&](const detail::EvaluationResult& e, double wall) {
+    const double total = e.evaluation_cpu_seconds + e.accumulation_cpu_seconds;
+    const double share = total > 0.0 ? e.accumulation_cpu_seconds / total : 0.0;
+    summary.evaluation_time_seconds += wall * (1.0 - share);
+    summary.assembly_time_seconds += wall * share;
+  };
   auto t0 = Clock::now();
-  detail::EvaluationResult eval = program.evaluate(buffers[current], true, pool, 0);
-  summary.evaluation_time_seconds += seconds_since(t0);
+  std::unique_ptr<detail::NormalEquations> normal_storage;
+  if (program.num_variables() > 0) normal_storage = std::make_unique<detail::NormalEquations>(program);
+  summary.assembly_time_seconds += seconds_since(t0);
+
+  t0 = Clock::now();
+  detail::EvaluationResult eval = program.evaluate(normal_storage.get(), pool, 0);
+  account(eval, seconds_since(t0));
   if (!eval.ok) return finish(TerminationReason::kInvalidInitialPoint, "Cannot start: " + eval.failure);
   double cost = eval.cost;
   summary.initial_cost = summary.final_cost = cost;
@@ -223,9 +232,9 @@ Summary solve(Problem& problem, const SolverOptions& options) {
     return finish(TerminationReason::kNoVariables, "No variable parameter block is touched by a residual block");
   }
 
+  detail::NormalEquations& normal = *normal_storage;
   t0 = Clock::now();
-  detail::NormalEquations normal(program);
-  normal.assemble(buffers[current], pool);
+  normal.reduce(pool);
   summary.assembly_time_seconds += seconds_since(t0);
   summary.hessian_nonzeros = static_cast<long long>(normal.matrix().values.size());
 
@@ -288,6 +297,12 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   };
   double lambda = options.initial_lambda;
   double nu = 2.0;
+  // How a candidate is evaluated. After an accepted step the next candidate is evaluated with its
+  // Jacobians, streamed into the chunk partials (one pass if it is accepted too: the common case
+  // while converging). After a rejected step — the steps LM rejects come in runs, near a minimum or
+  // while λ grows — it is evaluated for its cost only, as Ceres does, and the Jacobians are
+  // evaluated in a second pass only if it is accepted.
+  bool speculate_jacobians = true;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     const auto t_iter = Clock::now();
     summary.iterations = iteration;
@@ -372,10 +387,9 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       }
       program.save_state(backup);
       program.apply_step(delta.data());
-      const int candidate = 1 - current;
       t0 = Clock::now();
-      detail::EvaluationResult cand = program.evaluate(buffers[candidate], true, pool, iteration);
-      summary.evaluation_time_seconds += seconds_since(t0);
+      detail::EvaluationResult cand = program.evaluate(speculate_jacobians ? &normal : nullptr, pool, iteration);
+      account(cand, seconds_since(t0));
       double model = 0.0;  // L(0) - L(δ) = ½ δᵀ(λDδ − g), g at the accepted point
       if (cand.ok) {
         it.cost_change = cost - cand.cost;
@@ -387,19 +401,39 @@ Summary solve(Problem& problem, const SolverOptions& options) {
         model *= 0.5;
         it.relative_decrease = model > 0.0 ? it.cost_change / model : 0.0;
         accepted = !lm || (model > 0.0 && it.cost_change > 0.0 && it.relative_decrease > options.min_relative_decrease);
-        if (accepted) {
+        if (accepted && !speculate_jacobians) {
+          // Evaluated for its cost only: now its Jacobians. They can still fail to be finite, which
+          // rejects the candidate like a non-finite residual (H and g are untouched until reduce()).
           t0 = Clock::now();
-          normal.assemble(buffers[candidate], pool);
+          detail::EvaluationResult with_jacobians = program.evaluate(&normal, pool, iteration);
+          account(with_jacobians, seconds_since(t0));
+          if (!with_jacobians.ok) {
+            cand = std::move(with_jacobians);
+            accepted = false;
+          } else {
+            cand.cost = with_jacobians.cost;  // the pass H and g come from
+          }
+        }
+        if (accepted) {
+          // H and g of the candidate from the partials its evaluation left (a rejected candidate's
+          // partials are never reduced: H and g stay those of the accepted point).
+          t0 = Clock::now();
+          normal.reduce(pool);
           summary.assembly_time_seconds += seconds_since(t0);
           // Finite residuals and Jacobians can still overflow in H = J^T J or g = J^T r: such a
-          // candidate is rejected like a non-finite one, and H, g of the accepted point (still in
-          // buffers[current]) are assembled again.
+          // candidate is rejected like a non-finite one, and H, g of the accepted point are
+          // evaluated and assembled again there (bit for bit those before: the state is restored
+          // bit for bit and the evaluation is deterministic).
           if (std::string overflow = normal_equations_overflow(program, normal); !overflow.empty()) {
             cand.ok = false;
             cand.failure = std::move(overflow) + detail::at_iteration(iteration);
             accepted = false;
+            program.restore_state(backup);
             t0 = Clock::now();
-            normal.assemble(buffers[current], pool);
+            const detail::EvaluationResult again = program.evaluate(&normal, pool, iteration);
+            account(again, seconds_since(t0));
+            t0 = Clock::now();
+            normal.reduce(pool);
             summary.assembly_time_seconds += seconds_since(t0);
           }
         }
@@ -417,7 +451,6 @@ Summary solve(Problem& problem, const SolverOptions& options) {
                             "; the previous state was restored");
         }
       } else if (accepted) {
-        current = candidate;  // H and g were assembled from this evaluation above
         const double old_cost = cost;
         cost = cand.cost;
         ++summary.successful_iterations;
@@ -451,6 +484,7 @@ Summary solve(Problem& problem, const SolverOptions& options) {
         program.restore_state(backup);
       }
     }
+    speculate_jacobians = accepted;
     if (!accepted) {
       // LM: rejected step (not PD, non-finite candidate, or no decrease). State already restored.
       lambda *= nu;

@@ -3,16 +3,21 @@
 ///
 /// One solve:
 ///  1. Structure (once per solve): the variable blocks (not constant, touched by some residual)
-///     are put in a fill-reducing order (AMD on the block graph) and get dense tangent offsets; per-residual storage for the weighted residual and its Jacobian
-///     blocks is allocated; the block pattern of H = Σ J̃ᵀ J̃ and the map from every (residual,
-///     block pair) to its place in the CSC arrays are computed; the linear solver's symbolic
-///     analysis (cholmod_analyze) runs once.
-///  2. Each iteration: evaluate all residual blocks (in parallel over fixed chunks, each into its
-///     own storage) and apply S and the loss; assemble H and g = J̃ᵀ r̃ in place (each H block
-///     column summed in a fixed order, so the bits do not depend on the thread count); factorize
-///     (numeric only) and solve (H + λD) δ = −g; update each variable block with its Manifold
-///     (left chart for groups); accept or reject (LM restores the copied ambient values bit for bit).
-///     No allocation happens per iteration after the first (CHOLMOD backend).
+///     are put in a fill-reducing order (AMD on the block graph) and get dense tangent offsets; the
+///     residual blocks are split into fixed chunks of 256, in band order (sorted by the first
+///     variable block they touch); the block pattern of H = Σ J̃ᵀ J̃, its CSC arrays and, per
+///     chunk, the partial blocks of H its residuals add to are laid out; the linear solver's
+///     symbolic analysis (cholmod_analyze) runs once. Nothing is stored per residual block but its
+///     variable indices and the kind of its sqrt-information.
+///  2. Each iteration: factorize (numeric only) and solve (H + λD) δ = −g; update each variable
+///     block with its Manifold (left chart for groups); evaluate the candidate, in parallel over
+///     the chunks, applying S and the loss. After an accepted step the candidate's Jacobians are
+///     evaluated in the same pass and streamed, chunk by chunk while they are in the thread's
+///     scratch, into the chunk's partial blocks of H and g; after a rejected step the candidate is
+///     evaluated for its cost first and its Jacobians only if it is accepted. An accepted
+///     candidate's partials are summed into H and g in chunk order (the bits do not depend on the
+///     thread count); a rejected one's are dropped. LM restores the copied ambient values bit for
+///     bit. No allocation happens per iteration after the first (CHOLMOD backend).
 ///  3. Failures never leave NaN in the parameter blocks: a non-finite or failed evaluation at a
 ///     candidate point rejects the step (LM) or stops (GN, previous state restored); at the initial
 ///     point the solve stops with kInvalidInitialPoint naming the residual block; a factorization

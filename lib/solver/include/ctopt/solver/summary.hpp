@@ -9,8 +9,9 @@
 ///    such a candidate, restores the state bit for bit and raises λ (counted in
 ///    num_non_finite_steps, the last message in last_non_finite_message); Gauss–Newton ends with
 ///    kNonFiniteStep. A candidate whose residuals and Jacobians are finite but whose H or g
-///    overflows is treated the same way. Candidates are evaluated with Jacobians before they are
-///    accepted, so the returned state is always the last accepted one and always finite.
+///    overflows is treated the same way. A candidate's Jacobians are evaluated before it is
+///    accepted (in the same pass, or in a second one after its cost was found lower), so the
+///    returned state is always the last accepted one and always finite.
 ///  * a singular or indefinite damped system: LM raises λ; Gauss–Newton (λ = 0) ends with
 ///    kLinearSolverFailure naming the parameter block and tangent coordinate of the first failing pivot.
 ///  * a backend failure (CHOLMOD out of memory, integer overflow, invalid input): both algorithms
@@ -68,8 +69,10 @@ struct Summary {
   std::string linear_solver;      ///< backend name
   int num_threads = 1;             ///< threads used for evaluation and assembly
 
-  double evaluation_time_seconds = 0.0;     ///< residual + Jacobian evaluation
-  double assembly_time_seconds = 0.0;       ///< forming H and g
+  /// Residual + Jacobian evaluation. The evaluation and the assembly of H and g run fused, chunk
+  /// by chunk; the wall time of that pass is split between the two by their CPU times.
+  double evaluation_time_seconds = 0.0;
+  double assembly_time_seconds = 0.0;       ///< forming H and g (its share of the fused pass, the reduction, the set-up)
   double linear_solver_time_seconds = 0.0;  ///< analysis + factorization + solve
   double symbolic_analysis_time_seconds = 0.0;  ///< the one-time analysis (part of the above)
   double total_time_seconds = 0.0;              ///< wall time of the whole solve

@@ -1,0 +1,307 @@
+// The streamed normal equations (lib/solver/src/normal_equations.hpp) and how candidates are
+// evaluated (lib/solver/src/solver.cc):
+//  * H and g are reduced from per-chunk partials: on a problem whose chunks touch many scattered
+//    variable blocks (the binary-search slot look-up) and on one whose chunks touch few (the dense
+//    table), one Gauss–Newton step of a linear least-squares problem equals the solution of the
+//    dense normal equations, bit-identically for 1 and 2 threads;
+//  * after an accepted step a candidate is evaluated with its Jacobians in one pass; after a
+//    rejected step it is evaluated for its cost first and its Jacobians only if it is accepted;
+//  * a non-finite Jacobian found in that second pass rejects the candidate, names the block and
+//    entry, and the state stays the last accepted one.
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "ctopt/solver/solver.hpp"
+#include "program.hpp"  // lib/solver/src: to check which look-up path the chunks take
+#include "test_residuals.hpp"
+
+namespace ctopt {
+namespace {
+
+using test::LambdaResidual;
+using test::LinearResidual;
+using testing::HasSubstr;
+
+/// A random linear least-squares problem: `num_blocks` blocks of size 1 or 3, a prior on each, then
+/// `num_measurements` residuals of dimension 2 or 3 on `per_residual` distinct random blocks,
+/// anywhere (scattered: chunks on many blocks) or within a window of 8 (banded: chunks on few);
+/// every 7th block constant.
+struct LinearProblem {
+  std::vector<std::vector<double>> values;
+  std::vector<int> sizes;
+  std::vector<bool> constant;
+  struct Term {
+    std::vector<int> blocks;
+    std::vector<Eigen::MatrixXd> a;
+    Eigen::VectorXd b;
+  };
+  std::vector<Term> terms;
+
+  LinearProblem(int num_blocks, int num_measurements, int per_residual, bool scattered, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> normal;
+    std::uniform_int_distribution<int> pick(0, num_blocks - 1);
+    for (int i = 0; i < num_blocks; ++i) {
+      sizes.push_back(i % 4 == 0 ? 3 : 1);
+      values.emplace_back(static_cast<std::size_t>(sizes.back()));
+      for (double& v : values.back()) v = normal(rng);
+      constant.push_back(i % 7 == 3);
+    }
+    auto random = [&](int rows, int cols) {
+      Eigen::MatrixXd m(rows, cols);
+      for (Eigen::Index k = 0; k < m.size(); ++k) m.data()[k] = normal(rng);
+      return m;
+    };
+    for (int i = 0; i < num_blocks; ++i) {
+      const int s = sizes[static_cast<std::size_t>(i)];
+      terms.push_back({{i}, {Eigen::MatrixXd::Identity(s, s) + 0.1 * random(s, s)}, random(s, 1)});
+    }
+    for (int k = 0; k < num_measurements; ++k) {
+      Term t;
+      const int m = 2 + k % 2;
+      const int window = pick(rng) % (num_blocks - 8);
+      while (static_cast<int>(t.blocks.size()) < per_residual) {
+        const int b = scattered ? pick(rng) : window + pick(rng) % 8;
+        if (std::find(t.blocks.begin(), t.blocks.end(), b) == t.blocks.end()) t.blocks.push_back(b);
+      }
+      for (const int b : t.blocks) t.a.push_back(random(m, sizes[static_cast<std::size_t>(b)]));
+      t.b = random(m, 1);
+      terms.push_back(std::move(t));
+    }
+  }
+
+  Problem problem() {
+    Problem p;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const ParameterBlockId id = p.add_parameter_block(values[i].data(), sizes[i]);
+      if (constant[i]) p.set_parameter_block_constant(id);
+    }
+    for (const Term& t : terms) {
+      std::vector<ParameterBlockId> ids;
+      for (const int b : t.blocks) ids.push_back(ParameterBlockId{b});
+      p.add_residual_block(std::make_shared<LinearResidual>(t.a, t.b), ids);
+    }
+    return p;
+  }
+
+  /// The minimizer from the dense normal equations (variable blocks only).
+  std::vector<std::vector<double>> dense_solution() const {
+    std::vector<int> column(values.size(), -1);
+    int n = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (!constant[i]) {
+        column[i] = n;
+        n += sizes[i];
+      }
+    }
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+    for (const Term& t : terms) {
+      Eigen::VectorXd r = -t.b;
+      for (std::size_t k = 0; k < t.blocks.size(); ++k) {
+        const auto b = static_cast<std::size_t>(t.blocks[k]);
+        r += t.a[k] * Eigen::Map<const Eigen::VectorXd>(values[b].data(), sizes[b]);
+      }
+      for (std::size_t k = 0; k < t.blocks.size(); ++k) {
+        const auto bk = static_cast<std::size_t>(t.blocks[k]);
+        if (column[bk] < 0) continue;
+        g.segment(column[bk], sizes[bk]) += t.a[k].transpose() * r;
+        for (std::size_t l = 0; l < t.blocks.size(); ++l) {
+          const auto bl = static_cast<std::size_t>(t.blocks[l]);
+          if (column[bl] >= 0) h.block(column[bk], column[bl], sizes[bk], sizes[bl]) += t.a[k].transpose() * t.a[l];
+        }
+      }
+    }
+    const Eigen::VectorXd delta = h.ldlt().solve(-g);
+    std::vector<std::vector<double>> x = values;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      for (int a = 0; column[i] >= 0 && a < sizes[i]; ++a) x[i][static_cast<std::size_t>(a)] += delta(column[i] + a);
+    }
+    return x;
+  }
+};
+
+void expect_one_step_solves_the_dense_normal_equations(bool scattered) {
+  LinearProblem original(scattered ? 800 : 600, 1500, scattered ? 14 : 5, scattered, 17);
+  const std::vector<std::vector<double>> expected = original.dense_solution();
+  {
+    // Banded: every chunk looks its slots up in the dense table; scattered: most chunks touch
+    // more than kDenseSlotTableVars blocks (the binary search).
+    LinearProblem copy = original;
+    const Problem p = copy.problem();
+    const detail::Program program(p);
+    int dense = 0, sparse = 0;
+    for (int c = 0; c < program.num_chunks(); ++c) {
+      (program.chunk_num_vars(c) <= detail::kDenseSlotTableVars ? dense : sparse) += 1;
+    }
+    EXPECT_GE(scattered ? sparse : dense, 4);
+    if (!scattered) {
+      EXPECT_EQ(sparse, 0);
+    }
+  }
+  std::vector<std::vector<double>> one_thread;
+  for (const int threads : {1, 2}) {
+    LinearProblem lp = original;
+    Problem p = lp.problem();
+    SolverOptions o;
+    o.algorithm = Algorithm::kGaussNewton;
+    o.max_iterations = 1;
+    o.num_threads = threads;
+    const Summary s = solve(p, o);
+    ASSERT_EQ(s.iterations, 1) << s.full_report();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < lp.values.size(); ++i) {
+      for (std::size_t a = 0; a < lp.values[i].size(); ++a) {
+        worst = std::max(worst, std::abs(lp.values[i][a] - expected[i][a]));
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << threads << " threads";
+    if (threads == 1) {
+      one_thread = lp.values;
+    } else {
+      for (std::size_t i = 0; i < lp.values.size(); ++i) {
+        EXPECT_EQ(std::memcmp(lp.values[i].data(), one_thread[i].data(), sizeof(double) * lp.values[i].size()), 0)
+            << "block " << i;
+      }
+    }
+  }
+}
+
+TEST(StreamingAssembly, OneGaussNewtonStepSolvesTheDenseNormalEquationsOnScatteredChunks) {
+  expect_one_step_solves_the_dense_normal_equations(true);
+}
+
+TEST(StreamingAssembly, OneGaussNewtonStepSolvesTheDenseNormalEquationsOnBandedChunks) {
+  expect_one_step_solves_the_dense_normal_equations(false);
+}
+
+TEST(StreamingAssembly, TheFirstFailingBlockOfLowestIndexIsNamedAlthoughChunksAreInBandOrder) {
+  // Blocks 0 … 599; residual k touches block 599 − k (so the evaluation order, by block, is the
+  // reverse of the index order); residuals 100 and 400 are NaN at the start.
+  std::vector<double> x(600, 1.0);
+  Problem p;
+  for (double& v : x) p.add_parameter_block(&v, 1);
+  for (int k = 0; k < 600; ++k) {
+    const bool bad = k == 100 || k == 400;
+    p.add_residual_block(std::make_shared<LambdaResidual>(1, 1,
+                                                          [bad](const double* v, double* r, double* j) {
+                                                            r[0] = bad ? std::nan("") : v[0] - 2.0;
+                                                            if (j) j[0] = 1.0;
+                                                            return true;
+                                                          }),
+                         {ParameterBlockId{599 - k}}, {}, nullptr, "reading " + std::to_string(k));
+  }
+  const Summary s = solve(p);
+  EXPECT_EQ(s.termination_reason, TerminationReason::kInvalidInitialPoint);
+  EXPECT_THAT(s.message, HasSubstr("residual block 100 ('reading 100'): residual[0] = nan is not finite at the initial "
+                                   "point (iteration 0)"));
+}
+
+/// r = sqrt(x) − 1 + 0.2 x (NaN for x < 0); the Jacobian is NaN where jacobian_nan(x). Every
+/// evaluation is logged: the state and whether Jacobians were asked for.
+struct LoggedSqrtProblem {
+  double x[1] = {9.0};
+  struct Call {
+    double x;
+    bool jacobians;
+  };
+  std::vector<Call> calls;
+  Problem problem(std::function<bool(double)> jacobian_nan) {
+    Problem p;
+    const ParameterBlockId id = p.add_parameter_block(x, 1);
+    p.add_residual_block(std::make_shared<LambdaResidual>(1, 1,
+                                                          [this, jacobian_nan](const double* v, double* r, double* j) {
+                                                            calls.push_back({v[0], j != nullptr});
+                                                            r[0] = std::sqrt(v[0]) - 1.0 + 0.2 * v[0];
+                                                            if (j) {
+                                                              j[0] = jacobian_nan(v[0]) ? std::nan("")
+                                                                                        : 0.5 / std::sqrt(v[0]) + 0.2;
+                                                            }
+                                                            return true;
+                                                          }),
+                         {id}, {}, nullptr, "sqrt reading at t = 3 s");
+    return p;
+  }
+};
+
+TEST(CandidateEvaluation, AfterARejectedStepTheCandidateIsEvaluatedForItsCostFirst) {
+  LoggedSqrtProblem lp;
+  Problem p = lp.problem([](double) { return false; });
+  SolverOptions o;
+  o.initial_lambda = 1e-8;  // the first full step goes to x < 0: rejected
+  o.function_tolerance = o.gradient_tolerance = o.parameter_tolerance = 0.0;
+  o.max_iterations = 40;    // on past the minimum, where steps are rejected too
+  const Summary s = solve(p, o);
+  ASSERT_GE(s.iteration_log.size(), 4u);
+  int rejected = 0, accepted_after_rejection = 0;
+  std::size_t call = 0;
+  ASSERT_GE(lp.calls.size(), 1u);
+  EXPECT_TRUE(lp.calls[call++].jacobians);  // iteration 0
+  for (std::size_t i = 1; i < s.iteration_log.size(); ++i) {
+    const IterationSummary& it = s.iteration_log[i];
+    const bool last = i + 1 == s.iteration_log.size();
+    if (last && s.termination_reason == TerminationReason::kParameterTolerance) break;  // no evaluation
+    const bool after_accepted = i == 1 || s.iteration_log[i - 1].step_is_successful;
+    ASSERT_LT(call, lp.calls.size()) << "iteration " << i;
+    if (after_accepted) {
+      EXPECT_TRUE(lp.calls[call++].jacobians) << "iteration " << i;
+    } else {
+      EXPECT_FALSE(lp.calls[call++].jacobians) << "iteration " << i;
+      if (it.step_is_successful) {
+        ++accepted_after_rejection;
+        ASSERT_LT(call, lp.calls.size());
+        EXPECT_TRUE(lp.calls[call].jacobians) << "iteration " << i;
+        EXPECT_EQ(lp.calls[call].x, lp.calls[call - 1].x);  // the same candidate
+        ++call;
+      }
+    }
+    rejected += it.step_is_successful ? 0 : 1;
+  }
+  EXPECT_EQ(call, lp.calls.size());
+  EXPECT_GE(rejected, 2);
+  EXPECT_GE(accepted_after_rejection, 1);
+  EXPECT_NEAR(std::sqrt(lp.x[0]) - 1.0 + 0.2 * lp.x[0], 0.0, 1e-12);
+}
+
+TEST(CandidateEvaluation, ANonFiniteJacobianAtACandidateAcceptedOnItsCostRejectsIt) {
+  // The Jacobian is NaN below x = 3: every step towards the root (x ≈ 0.698) that lowers the cost
+  // is found out only in the second pass.
+  LoggedSqrtProblem lp;
+  Problem p = lp.problem([](double x) { return x < 3.0; });
+  SolverOptions o;
+  o.initial_lambda = 1e-8;
+  o.max_iterations = 12;
+  std::vector<double> accepted_states{lp.x[0]};
+  o.callbacks.push_back([&](const IterationSummary& it) {
+    if (it.iteration > 0 && it.step_is_successful) accepted_states.push_back(lp.x[0]);
+    return CallbackReturn::kContinue;
+  });
+  const Summary s = solve(p, o);
+  EXPECT_GE(s.num_non_finite_steps, 2);
+  EXPECT_THAT(s.last_non_finite_message,
+              HasSubstr("residual block 0 ('sqrt reading at t = 3 s'): non-finite Jacobian (block 0, entry 0 = nan) "
+                        "at iteration "));
+  bool cost_then_jacobians_at_nan = false;
+  for (std::size_t k = 1; k < lp.calls.size(); ++k) {
+    cost_then_jacobians_at_nan = cost_then_jacobians_at_nan ||
+                                 (!lp.calls[k - 1].jacobians && lp.calls[k].jacobians && lp.calls[k].x == lp.calls[k - 1].x &&
+                                  lp.calls[k].x >= 0.0 && lp.calls[k].x < 3.0);
+  }
+  EXPECT_TRUE(cost_then_jacobians_at_nan);
+  // Never accepted below 3; the returned state is bit for bit the last accepted one.
+  EXPECT_GE(lp.x[0], 3.0);
+  EXPECT_EQ(std::memcmp(&lp.x[0], &accepted_states.back(), sizeof(double)), 0);
+  EXPECT_TRUE(std::isfinite(s.final_cost));
+}
+
+}  // namespace
+}  // namespace ctopt
