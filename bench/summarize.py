@@ -89,8 +89,8 @@ def scaling_check(benchmarks):
             points[(int(m.group(1)), int(m.group(2)))] = b
     if not points:
         return
-    rows = [["T_h", "rate_Hz", "iter_ms", "lin.extrap_ms", "ratio", "steady_ms", "ratio_steady", "peakRSS_MB",
-             "RSS_ok"]]
+    rows = [["T_h", "rate_Hz", "iter_ms", "lin.extrap_ms", "ratio", "steady_ms", "ratio_steady", "accepted_ms",
+             "ratio_accepted", "peakRSS_MB", "RSS_ok"]]
     for (seconds, rate), b in sorted(points.items(), key=lambda kv: (kv[0][1], kv[0][0])):
         ref = points.get((3600, rate))
         it = b["iter_ms"]
@@ -104,11 +104,16 @@ def scaling_check(benchmarks):
             ratio = f"{it / extrap:.2f}"
             ratio_s = f"{steady / (ref_steady * seconds / 3600.0):.2f}"
             extrap_s = f"{extrap:.1f}"
+            if "accepted_iter_ms" in b and "accepted_iter_ms" in ref:
+                ratio_a = f"{b['accepted_iter_ms'] / (ref['accepted_iter_ms'] * seconds / 3600.0):.2f}"
+            else:
+                ratio_a = "-"
         else:
-            ratio = ratio_s = extrap_s = "-"
+            ratio = ratio_s = extrap_s = ratio_a = "-"
+        accepted = f"{b['accepted_iter_ms']:.1f}" if "accepted_iter_ms" in b else "-"
         rss = b.get("peak_rss_MB", 0.0)
         rows.append([f"{seconds / 3600:g}", str(rate), f"{it:.1f}", extrap_s, ratio, f"{steady:.1f}", ratio_s,
-                     f"{rss:.0f}", "yes" if rss < TARGET_RSS_MB else "NO"])
+                     accepted, ratio_a, f"{rss:.0f}", "yes" if rss < TARGET_RSS_MB else "NO"])
     print(f"\n== scaling targets: time per iteration within {TARGET_EXTRAPOLATION}x of the linear extrapolation "
           f"from 1 h; peak RSS < {TARGET_RSS_MB:.0f} MB ==")
     table(rows)

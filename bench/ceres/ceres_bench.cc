@@ -37,21 +37,25 @@
 //  3. a table of the per-evaluation, per-solve and per-iteration times and the ratios ceres/ctopt.
 // The exit status is 1 if the correctness check fails (see check_case).
 //
-// Definitions: ctopt eval = Summary::evaluation_time_seconds / (iterations + 1) (it evaluates
-// residuals and Jacobians at the start and at every candidate); ctopt solve = (assembly_time_seconds
-// + linear_solver_time_seconds) / iterations (assembly of H and g including the one-time build of
-// its structure and the initial assembly, the one-time symbolic analysis, factorization and solve); Ceres eval = jacobian_evaluation_time / num_jacobian_evaluations
-// (residuals + Jacobians; Ceres evaluates the Jacobian at the start and at every accepted point, and
-// residuals alone at every candidate: residual_evaluation_time, counter res_ms); Ceres solve =
-// linear_solver_time / iterations (forming JᵀJ, its symbolic analysis in the first solve,
-// factorization, solve). steady = the same without the one-time parts, from the difference of an
-// N-iteration and a 1-iteration run. iter = the mean wall time of the accepted iterations among
-// 1 … N of each solver's iteration log, rej that of the rejected ones (ctopt: factorization, solve,
-// residual + Jacobian evaluation at the candidate, assembly if accepted; Ceres: forming JᵀJ,
-// factorization, solve, residual evaluation at the candidate, Jacobian evaluation if accepted). From
-// the q-method start the default problems reach their cost floor in 3 (order 2: 4) iterations; the
-// remaining iterations of N = 5 are rejected steps at round-off level, which Ceres does without a
-// Jacobian evaluation and ctopt with one — hence the two columns. cpu = the process CPU time per
+// Definitions: ctopt eval = Summary::evaluation_time_seconds / (iterations + 1) (the evaluation
+// part of its passes over the residual blocks: residuals and Jacobians at the start and at every
+// candidate after an accepted step; after a rejected step residuals alone, then Jacobians in a
+// second pass if the candidate is accepted); ctopt solve = (assembly_time_seconds +
+// linear_solver_time_seconds) / iterations (assembly of H and g: the accumulation of each chunk's
+// JᵀJ into its partials, fused with the evaluation, their reduction, the one-time build of the
+// structure; the one-time symbolic analysis, factorization and solve); Ceres eval =
+// jacobian_evaluation_time / num_jacobian_evaluations (residuals + Jacobians; Ceres evaluates the
+// Jacobian at the start and at every accepted point, and residuals alone at every candidate:
+// residual_evaluation_time, counter res_ms); Ceres solve = linear_solver_time / iterations (forming
+// JᵀJ, its symbolic analysis in the first solve, factorization, solve). steady = the same without
+// the one-time parts, from the difference of an N-iteration and a 1-iteration run. iter = the mean
+// wall time of the accepted iterations among 1 … N of each solver's iteration log, rej that of the
+// rejected ones (ctopt: factorization, solve, the candidate's evaluation as above, the reduction
+// of H and g if accepted; Ceres: forming JᵀJ, factorization, solve, residual evaluation at the
+// candidate, Jacobian evaluation if accepted). From the q-method start the default problems reach
+// their cost floor in 3 (order 2: 4) iterations; the remaining iterations of N = 5 are rejected
+// steps at round-off level, which Ceres does without a Jacobian evaluation, and ctopt too from the
+// second rejection in a row on — hence the two columns. cpu = the process CPU time per
 // iteration without the one-time costs, (cpu(N) − cpu(1)) / (N − 1) of whole solves: the measure
 // that does not grow when other processes share the cores (every wall time above does).
 // With --ceres_bench_start=prior both start from the prior mean (120° off): more iterations do work.

@@ -25,6 +25,11 @@ void SolveCounters::add(const SolveMeasurement& m) {
   build_ += m.build_seconds;
   cpu_ += m.solve_cpu_seconds;
   if (!s.iteration_log.empty()) setup_ += s.iteration_log.front().iteration_time_seconds;
+  for (std::size_t i = 1; i < s.iteration_log.size(); ++i) {
+    const IterationSummary& it = s.iteration_log[i];
+    (it.step_is_successful ? accepted_time_ : rejected_time_) += it.iteration_time_seconds;
+    (it.step_is_successful ? accepted_count_ : rejected_count_) += 1;
+  }
   last_ = m;
 }
 
@@ -51,6 +56,8 @@ void SolveCounters::publish(benchmark::State& state) const {
   c["build_ms"] = 1e3 * build_ / solves_;
   c["lm_iterations"] = iterations_ / solves_;
   c["lm_accepted"] = accepted_ / solves_;
+  if (accepted_count_ > 0) c["accepted_iter_ms"] = 1e3 * accepted_time_ / accepted_count_;
+  if (rejected_count_ > 0) c["rejected_iter_ms"] = 1e3 * rejected_time_ / rejected_count_;
   c["residual_blocks"] = last_.summary.num_residual_blocks;
   c["vertices"] = last_.control_vertices;
   c["tangent"] = last_.summary.num_tangent_variables;

@@ -15,7 +15,10 @@
 // setup_ms (the wall time of iteration 0: the solver's layout, the first evaluation and assembly,
 // the symbolic analysis; part of the total), symbolic_ms (the one-time analysis, part of linear_ms
 // and of setup_ms), build_ms (the problem constructor), lm_iterations and lm_accepted (LM
-// iterations, accepted steps). Sizes: residual_blocks, vertices (attitude control vertices), tangent
+// iterations, accepted steps), accepted_iter_ms and rejected_iter_ms (the mean wall time of the
+// accepted and of the rejected iterations among 1 … N, from the iteration log: an accepted
+// iteration evaluates the Jacobians and assembles H, a rejected one after a rejection only the
+// cost, so these two compare sizes whose solves accept different numbers of steps). Sizes: residual_blocks, vertices (attitude control vertices), tangent
 // (unknowns), h_nonzeros; final_cost of the last solve.
 #pragma once
 
@@ -39,6 +42,7 @@ class SolveCounters {
   int solves_ = 0;
   double iterations_ = 0, accepted_ = 0, total_ = 0, eval_ = 0, assembly_ = 0, linear_ = 0;
   double symbolic_ = 0, setup_ = 0, build_ = 0, cpu_ = 0;
+  double accepted_time_ = 0, accepted_count_ = 0, rejected_time_ = 0, rejected_count_ = 0;
   SolveMeasurement last_;
 };
 
