@@ -8,11 +8,6 @@
 namespace ctopt::detail {
 namespace {
 
-template <class T>
-std::int64_t bytes_of(const std::vector<T>& v) {
-  return static_cast<std::int64_t>(v.capacity() * sizeof(T));
-}
-
 /// block (ti × tj, column-major) += Jiᵀ Jj for row-major m × ti and m × tj Jacobians. The sum
 /// order of every element is fixed (rows in order, then added to the block), so results do not
 /// depend on threads.
@@ -58,31 +53,13 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
   const int nv = program.num_variables();
   const int nc = program.num_chunks();
   // 1. The slots of every chunk: its distinct pairs (local i ≤ local j) of variable blocks shared
-  //    by a residual block, sorted (so every chunk variable's row of slots is sorted by column).
-  //    Consecutive residual blocks on the same variables are skipped: they add no pair.
+  //    by a residual block (Program::chunk_pairs), sorted, so every chunk variable's row of slots
+  //    is sorted by column.
   row_slot_ptr_.assign(static_cast<std::size_t>(program.total_chunk_vars()) + 1, 0);
   std::vector<std::int64_t> keys;
-  std::vector<int> tuple, previous;
   for (int c = 0; c < nc; ++c) {
     const std::int64_t nvc = program.chunk_num_vars(c);
-    keys.clear();
-    previous.clear();
-    for (int q = program.chunk_begin(c); q < program.chunk_end(c); ++q) {
-      const int r = program.chunk_residual(q);
-      tuple.clear();
-      for (int k = 0; k < program.residual_num_blocks(r); ++k) {
-        if (program.block_local_var(r, k) >= 0) tuple.push_back(program.block_local_var(r, k));
-      }
-      if (tuple == previous) continue;
-      for (const int a : tuple) {
-        for (const int b : tuple) {
-          if (a <= b) keys.push_back(a * nvc + b);
-        }
-      }
-      previous.swap(tuple);
-    }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    program.chunk_pairs(c, keys);
     const int base = program.chunk_var_base(c);
     for (const std::int64_t key : keys) {
       ++row_slot_ptr_[static_cast<std::size_t>(base + key / nvc) + 1];
@@ -253,7 +230,7 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   const double* res = scratch.residuals.data();
   double* jac = scratch.jacobians.data();
   double** jk = scratch.jacobian_pointers.data();  // reused: this residual's Jacobian blocks
-  int* locals = scratch.tangents.data();           // reused: this residual's local variables
+  int* locals = scratch.locals.data();
   int* cached = scratch.pair_locals.data();
   std::int64_t* slots = scratch.pair_slots.data();
   int cached_nb = -1;
@@ -374,11 +351,12 @@ void NormalEquations::set_damped_diagonal(const std::vector<double>& damping) {
 }
 
 std::int64_t NormalEquations::storage_bytes() const {
-  return bytes_of(matrix_.col_ptr) + bytes_of(matrix_.row_index) + bytes_of(matrix_.values) + bytes_of(column_entry_ptr_) +
-         bytes_of(entry_row_block_) + bytes_of(entry_row_prefix_) + bytes_of(row_slot_ptr_) +
-         bytes_of(slot_local_column_) + bytes_of(slot_partial_) + bytes_of(chunk_gradient_partial_) +
-         bytes_of(chunk_partial_ptr_) + bytes_of(partials_) + bytes_of(entry_partial_ptr_) + bytes_of(entry_partials_) +
-         bytes_of(gradient_partial_ptr_) + bytes_of(gradient_partials_) + bytes_of(gradient_) + bytes_of(diagonal_);
+  return capacity_bytes(matrix_.col_ptr) + capacity_bytes(matrix_.row_index) + capacity_bytes(matrix_.values) +
+         capacity_bytes(column_entry_ptr_) + capacity_bytes(entry_row_block_) + capacity_bytes(entry_row_prefix_) +
+         capacity_bytes(row_slot_ptr_) + capacity_bytes(slot_local_column_) + capacity_bytes(slot_partial_) +
+         capacity_bytes(chunk_gradient_partial_) + capacity_bytes(chunk_partial_ptr_) + capacity_bytes(partials_) +
+         capacity_bytes(entry_partial_ptr_) + capacity_bytes(entry_partials_) + capacity_bytes(gradient_partial_ptr_) +
+         capacity_bytes(gradient_partials_) + capacity_bytes(gradient_) + capacity_bytes(diagonal_);
 }
 
 }  // namespace ctopt::detail

@@ -40,12 +40,29 @@ double scaled_identity_factor(const Eigen::MatrixXd& m) {
   return s;
 }
 
-template <class T>
-std::int64_t bytes_of(const std::vector<T>& v) {
-  return static_cast<std::int64_t>(v.capacity() * sizeof(T));
-}
-
 }  // namespace
+
+void Program::chunk_pairs(int c, std::vector<std::int64_t>& keys) const {
+  const std::int64_t nvc = chunk_num_vars(c);
+  keys.clear();
+  std::vector<int> tuple, previous;  // set-up only: allocating here is fine
+  for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
+    const int r = chunk_residual(q);
+    tuple.clear();
+    for (int k = 0; k < residual_num_blocks(r); ++k) {
+      if (block_local_var(r, k) >= 0) tuple.push_back(block_local_var(r, k));
+    }
+    if (tuple == previous) continue;  // consecutive blocks on the same variables add no pair
+    for (const int a : tuple) {
+      for (const int b : tuple) {
+        if (a <= b) keys.push_back(a * nvc + b);
+      }
+    }
+    previous.swap(tuple);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
 
 void Program::build_chunks() {
   const Problem& problem = *problem_;
@@ -117,27 +134,13 @@ Program::Program(const Problem& problem) : problem_(&problem) {
   if (nv > 2) {
     std::vector<Eigen::Triplet<double, int>> entries;
     std::vector<std::int64_t> keys;
-    std::vector<int> tuple, previous;
     for (int c = 0; c < num_chunks_; ++c) {
       const std::int64_t nvc = chunk_num_vars(c);
-      keys.clear();
-      previous.clear();
-      for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
-        const int r = chunk_residual(q);
-        tuple.clear();
-        for (int k = 0; k < residual_num_blocks(r); ++k) {
-          if (block_local_var(r, k) >= 0) tuple.push_back(block_local_var(r, k));
-        }
-        if (tuple == previous) continue;
-        for (const int a : tuple) {
-          for (const int b : tuple) keys.push_back(a * nvc + b);
-        }
-        previous.swap(tuple);
-      }
-      std::sort(keys.begin(), keys.end());
-      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      chunk_pairs(c, keys);
       for (const std::int64_t key : keys) {
-        entries.emplace_back(chunk_var(c, static_cast<int>(key / nvc)), chunk_var(c, static_cast<int>(key % nvc)), 1.0);
+        const int a = chunk_var(c, static_cast<int>(key / nvc)), b = chunk_var(c, static_cast<int>(key % nvc));
+        entries.emplace_back(a, b, 1.0);
+        if (a != b) entries.emplace_back(b, a, 1.0);
       }
     }
     Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nv, nv);
@@ -370,6 +373,7 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
       s.product.resize(static_cast<std::size_t>(max_product_));
       s.pair_slots.resize(static_cast<std::size_t>(max_blocks_) * static_cast<std::size_t>(max_blocks_));
       s.pair_locals.resize(static_cast<std::size_t>(max_blocks_));
+      s.locals.resize(static_cast<std::size_t>(max_blocks_));
       s.slot_table.resize(static_cast<std::size_t>(max_slot_table_));
     }
   }
@@ -399,14 +403,16 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
 }
 
 std::int64_t Program::storage_bytes() const {
-  std::int64_t bytes = bytes_of(var_of_param_) + bytes_of(param_of_var_) + bytes_of(var_tangent_offset_) +
-                       bytes_of(var_ambient_offset_) + bytes_of(first_) + bytes_of(order_) + bytes_of(block_local_var_) +
-                       bytes_of(chunk_var_ptr_) + bytes_of(chunk_vars_) + bytes_of(information_scale_) +
-                       bytes_of(outcomes_) + bytes_of(scratch_);
+  std::int64_t bytes = capacity_bytes(var_of_param_) + capacity_bytes(param_of_var_) +
+                       capacity_bytes(var_tangent_offset_) + capacity_bytes(var_ambient_offset_) +
+                       capacity_bytes(first_) + capacity_bytes(order_) + capacity_bytes(block_local_var_) +
+                       capacity_bytes(chunk_var_ptr_) + capacity_bytes(chunk_vars_) +
+                       capacity_bytes(information_scale_) + capacity_bytes(outcomes_) + capacity_bytes(scratch_);
   for (const ChunkScratch& s : scratch_) {
-    bytes += bytes_of(s.residuals) + bytes_of(s.jacobians) + bytes_of(s.parameters) + bytes_of(s.jacobian_pointers) +
-             bytes_of(s.tangents) + bytes_of(s.product) + bytes_of(s.pair_slots) + bytes_of(s.pair_locals) +
-             bytes_of(s.slot_table);
+    bytes += capacity_bytes(s.residuals) + capacity_bytes(s.jacobians) + capacity_bytes(s.parameters) +
+             capacity_bytes(s.jacobian_pointers) + capacity_bytes(s.tangents) + capacity_bytes(s.locals) +
+             capacity_bytes(s.product) + capacity_bytes(s.pair_slots) + capacity_bytes(s.pair_locals) +
+             capacity_bytes(s.slot_table);
   }
   return bytes;
 }

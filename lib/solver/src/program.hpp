@@ -34,6 +34,12 @@ class NormalEquations;
 /// Residual blocks per evaluation chunk (fixed: the chunking never depends on the thread count).
 inline constexpr int kResidualsPerChunk = 256;
 
+/// Bytes held by a vector (its capacity), for the storage_bytes() reports.
+template <class T>
+std::int64_t capacity_bytes(const std::vector<T>& v) {
+  return static_cast<std::int64_t>(v.capacity() * sizeof(T));
+}
+
 /// Result of evaluating all residual blocks.
 struct EvaluationResult {
   bool ok = true;
@@ -54,6 +60,7 @@ struct ChunkScratch {
   std::vector<const double*> parameters;  // one residual's parameter pointers
   std::vector<double*> jacobian_pointers;  // one residual's Jacobian pointers
   std::vector<int> tangents;              // one residual's blocks' tangent sizes (0: constant)
+  std::vector<int> locals;                // NormalEquations: one residual's local variable indices
   std::vector<double> product;            // S·r, S·J for a general sqrt-information
   std::vector<std::int64_t> pair_slots;    // NormalEquations: slots of one residual's block pairs
   std::vector<int> pair_locals;           // NormalEquations: the local indices they were found for
@@ -100,6 +107,9 @@ class Program {
   /// Position of chunk c's first variable in the flat list of all chunks' variables.
   int chunk_var_base(int c) const { return chunk_var_ptr_[static_cast<std::size_t>(c)]; }
   int total_chunk_vars() const { return chunk_var_ptr_.back(); }
+  /// The distinct pairs (local i ≤ local j) of chunk c's variable blocks that one of its residual
+  /// blocks touches together, as sorted keys i · chunk_num_vars(c) + j (set-up only; allocates).
+  void chunk_pairs(int c, std::vector<std::int64_t>& keys) const;
   /// Residual dimension and number of parameter blocks of residual block r.
   int residual_dim(int r) const { return problem_->residual_block_dim(ResidualBlockId{r}); }
   int residual_num_blocks(int r) const { return first_[static_cast<std::size_t>(r) + 1] - first_[static_cast<std::size_t>(r)]; }
