@@ -80,9 +80,19 @@ void parse_arguments(CLI::App& app, const std::vector<std::string>& args, const 
   } catch (const CLI::ParseError& e) {
     throw UsageError(translate(app, e));
   }
-  for (const CLI::Option* option : app.get_options())
-    if (option->get_type_size() != 0 && option->get_items_expected_max() <= 1 && option->count() > 1)
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_type_size() == 0) continue;
+    // CLI11 takes the next argument as the value even if it is one of the command's options
+    // ("--dump --dry-run" would dump into a directory named --dry-run and run for real).
+    for (const std::string& value : option->results()) {
+      if (value.size() > 2 && value.compare(0, 2, "--") == 0 &&
+          app.get_option_no_throw(value.substr(0, value.find('='))) != nullptr)
+        throw UsageError("option " + option->get_name() + " needs a value, not the option '" +
+                         value.substr(0, value.find('=')) + "'");
+    }
+    if (option->get_items_expected_max() <= 1 && option->count() > 1)
       throw UsageError("option " + option->get_name() + " given twice");
+  }
   const std::vector<std::string> extras = app.remaining();
   if (!extras.empty()) {
     const std::string& first = extras.front();

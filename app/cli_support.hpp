@@ -6,7 +6,9 @@
 //     value elsewhere does not hide it);
 //   * every usage error is one line "ctopt <command>: <message>" naming the flag, the value and the
 //     valid range (the validators below write the whole message), exit code 2: unknown options
-//     ("unknown option '--x'"), a missing value ("option --x needs a value"), an option given
+//     ("unknown option '--x'"), a missing value ("option --x needs a value", also when the next
+//     argument is another of the command's options: "option --x needs a value, not the option
+//     '--y'"), an option given
 //     twice ("option --x given twice"), values out of range;
 //   * numbers are read with std::from_chars (decimal or exponent form, the whole text, finite), so
 //     "010" is ten and "0x10", "1,5", "nan" are rejected; options therefore bind to strings and are

@@ -136,6 +136,8 @@ TEST(AttitudeCommand, UsageErrorsExitTwoNamingTheFlagTheValueAndTheRange) {
       {{"--bogus=3"}, "unknown option '--bogus'"},
       {{"extra"}, "unexpected argument 'extra'"},
       {{"--seeds"}, "option --seeds needs a value"},
+      {{"--dump", "--dry-run"}, "option --dump needs a value, not the option '--dry-run'"},
+      {{"--json", "--seeds=3"}, "option --json needs a value, not the option '--seeds'"},
       {{"--seeds", "2", "--seeds", "3"}, "option --seeds given twice"},
       {{"--json", ""}, "option --json needs a non-empty value"},
       // Sweeps, shards, the test cap.
