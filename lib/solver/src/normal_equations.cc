@@ -3,47 +3,127 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "ctopt/core/error.hpp"
 
 namespace ctopt::detail {
 namespace {
 
-/// block (ti × tj, column-major) += Jiᵀ Jj for row-major m × ti and m × tj Jacobians. The sum
-/// order of every element is fixed (rows in order, then added to the block), so results do not
-/// depend on threads.
-inline void add_block_product(int m, int ti, int tj, const double* __restrict ji, const double* __restrict jj,
-                              double* __restrict block) {
+// The kernels below add the contribution of a GROUP of ng consecutive residual blocks of the same
+// dimension m on the same variable blocks: their weighted residuals lie at r, r + m, …, and their
+// Jacobians one after the other, `stride` = m · Σ t doubles apart, with the m × t row-major block
+// of a variable at the same offset in each. Every sum runs over the group's rows in order (residual
+// by residual, row by row) into a local accumulator that is then added to the partial once, so its
+// order is fixed by the chunk's contents alone, never by the thread count.
+
+/// block (ti × tj, column-major) += Σ_g J_g,iᵀ J_g,j.
+inline void add_group_product(int ng, int m, std::int64_t stride, int ti, int tj, const double* __restrict ji,
+                              const double* __restrict jj, double* __restrict block) {
   for (int c = 0; c < tj; ++c) {
     for (int r = 0; r < ti; ++r) {
       double sum = 0.0;
-      for (int row = 0; row < m; ++row) sum += ji[row * ti + r] * jj[row * tj + c];
+      for (int g = 0; g < ng; ++g) {
+        const double* a = ji + g * stride;
+        const double* b = jj + g * stride;
+        for (int row = 0; row < m; ++row) sum += a[row * ti + r] * b[row * tj + c];
+      }
       block[c * ti + r] += sum;
     }
   }
 }
 
-/// The same for 3 × 3 blocks, the sums held in registers (M > 0: m = M known at compile time).
+/// The same for 3 × 3 blocks (M > 0: m = M known at compile time). Column c of the block is
+/// Σ_rows J_i[row, 0 … 2]ᵀ · J_j[row, c]: rows 0, 1 of each column as one packed pair of sums and
+/// row 2 as a scalar sum, so a row of J costs three broadcasts and three packed and three scalar
+/// multiply-adds (left to itself the compiler gathers the operands lane by lane at twice the
+/// instructions). Every element is summed in the same order either way.
 template <int M>
-inline void add_block_product_3x3(int m, const double* __restrict ji, const double* __restrict jj,
-                                  double* __restrict block) {
+inline void add_group_product_3x3(int ng, int m, std::int64_t stride, const double* __restrict ji,
+                                  const double* __restrict jj, double* __restrict block) {
   const int rows = M > 0 ? M : m;
-  double acc[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  for (int row = 0; row < rows; ++row) {
-    const double* a = ji + 3 * row;
-    const double* b = jj + 3 * row;
-    for (int c = 0; c < 3; ++c) {
-      for (int r = 0; r < 3; ++r) acc[c * 3 + r] += a[r] * b[c];
+#if defined(__SSE2__)
+  __m128d c0 = _mm_setzero_pd(), c1 = _mm_setzero_pd(), c2 = _mm_setzero_pd();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (int g = 0; g < ng; ++g) {
+    for (int row = 0; row < rows; ++row) {
+      const __m128d a01 = _mm_loadu_pd(ji + 3 * row);
+      const double a2 = ji[3 * row + 2];
+      const double b0 = jj[3 * row], b1 = jj[3 * row + 1], b2 = jj[3 * row + 2];
+      c0 = _mm_add_pd(c0, _mm_mul_pd(a01, _mm_set1_pd(b0)));
+      c1 = _mm_add_pd(c1, _mm_mul_pd(a01, _mm_set1_pd(b1)));
+      c2 = _mm_add_pd(c2, _mm_mul_pd(a01, _mm_set1_pd(b2)));
+      s0 += a2 * b0;
+      s1 += a2 * b1;
+      s2 += a2 * b2;
     }
+    ji += stride;
+    jj += stride;
+  }
+  _mm_storeu_pd(block, _mm_add_pd(_mm_loadu_pd(block), c0));
+  block[2] += s0;
+  _mm_storeu_pd(block + 3, _mm_add_pd(_mm_loadu_pd(block + 3), c1));
+  block[5] += s1;
+  _mm_storeu_pd(block + 6, _mm_add_pd(_mm_loadu_pd(block + 6), c2));
+  block[8] += s2;
+#else
+  double acc[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int g = 0; g < ng; ++g) {
+    for (int row = 0; row < rows; ++row) {
+      for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) acc[c * 3 + r] += ji[3 * row + r] * jj[3 * row + c];
+      }
+    }
+    ji += stride;
+    jj += stride;
   }
   for (int k = 0; k < 9; ++k) block[k] += acc[k];
+#endif
 }
 
-/// g (t) += Jᵀ r for a row-major m × t Jacobian.
-inline void add_gradient(int m, int t, const double* __restrict j, const double* __restrict r, double* __restrict g) {
+/// g (3) += Σ_g J_gᵀ r_g for m × 3 blocks: three sums in registers.
+inline void add_group_gradient_3(int ng, int m, std::int64_t stride, const double* __restrict j,
+                                 const double* __restrict r, double* __restrict g) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (int k = 0; k < ng; ++k) {
+    for (int row = 0; row < m; ++row) {
+      const double rv = r[row];
+      s0 += j[3 * row] * rv;
+      s1 += j[3 * row + 1] * rv;
+      s2 += j[3 * row + 2] * rv;
+    }
+    j += stride;
+    r += m;
+  }
+  g[0] += s0;
+  g[1] += s1;
+  g[2] += s2;
+}
+
+/// g (t) += Σ_g J_gᵀ r_g.
+inline void add_group_gradient(int ng, int m, std::int64_t stride, int t, const double* __restrict j,
+                               const double* __restrict r, double* __restrict g) {
   for (int a = 0; a < t; ++a) {
     double sum = 0.0;
-    for (int row = 0; row < m; ++row) sum += j[row * t + a] * r[row];
+    for (int k = 0; k < ng; ++k) {
+      const double* jk = j + k * stride;
+      const double* rk = r + k * m;
+      for (int row = 0; row < m; ++row) sum += jk[row * t + a] * rk[row];
+    }
     g[a] += sum;
+  }
+}
+
+/// Dispatches a 3 × 3 block to the kernel with m known at compile time for m = 1, 2, 3.
+inline void add_group_product_3x3_any(int ng, int m, std::int64_t stride, const double* ji, const double* jj,
+                                      double* block) {
+  switch (m) {
+    case 1: add_group_product_3x3<1>(ng, m, stride, ji, jj, block); break;
+    case 2: add_group_product_3x3<2>(ng, m, stride, ji, jj, block); break;
+    case 3: add_group_product_3x3<3>(ng, m, stride, ji, jj, block); break;
+    default: add_group_product_3x3<0>(ng, m, stride, ji, jj, block); break;
   }
 }
 
@@ -215,7 +295,8 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   const int nvc = p.chunk_num_vars(c);
   // Slot look-up: a dense table of the chunk's slots by (local i, local j) for chunks on few
   // variable blocks (only the slots are written: no other pair is ever looked up), else a
-  // binary search, skipped while the residual blocks keep the same variables.
+  // binary search; either only once per group, and not at all while the groups keep the same
+  // variables.
   const bool dense = nvc <= kDenseSlotTableVars &&
                      chunk_partial_ptr_[static_cast<std::size_t>(c) + 1] - chunk_partial <= std::int64_t{2147483647};
   std::int32_t* const table = scratch.slot_table.data();
@@ -228,28 +309,45 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
     }
   }
   const double* res = scratch.residuals.data();
-  double* jac = scratch.jacobians.data();
-  double** jk = scratch.jacobian_pointers.data();  // reused: this residual's Jacobian blocks
-  int* locals = scratch.locals.data();
+  const double* jac = scratch.jacobians.data();
+  int* locals = scratch.locals.data();          // the group's local variable indices per block
+  int* tangents = scratch.tangents.data();      // their tangent sizes (0: constant block)
+  int* offsets = scratch.block_offsets.data();  // their column offsets within a residual's Jacobian
   int* cached = scratch.pair_locals.data();
   std::int64_t* slots = scratch.pair_slots.data();
   int cached_nb = -1;
-  for (int q = p.chunk_begin(c); q < p.chunk_end(c); ++q) {
+  const int q_begin = p.chunk_begin(c);
+  const int q_end = p.chunk_end(c);
+  const int* dims = scratch.dims.data();  // dims[q − q_begin]: residual dimension at position q
+  for (int q = q_begin; q < q_end;) {
+    // A group: this residual block and the following ones of the same dimension on the same
+    // variable blocks (band order puts the readings of one segment next to each other).
     const int r = p.chunk_residual(q);
-    const int m = p.residual_dim(r);
+    const int m = dims[q - q_begin];
     const int nb = p.residual_num_blocks(r);
+    int width = 0;
+    bool all3 = true;
     bool same = nb == cached_nb;
     for (int k = 0; k < nb; ++k) {
       const int local = p.block_local_var(r, k);
       locals[k] = local;
       same = same && cached[k] == local;
-      if (local >= 0) {
-        const int t = p.var_tangent_size(p.chunk_var(c, local));
-        jk[k] = jac;
-        jac += static_cast<std::int64_t>(m) * t;
-        add_gradient(m, t, jk[k], res, partials + chunk_gradient_partial_[static_cast<std::size_t>(base + local)]);
-      }
+      const int t = local < 0 ? 0 : p.var_tangent_size(p.chunk_var(c, local));
+      tangents[k] = t;
+      offsets[k] = width;
+      width += t;
+      all3 = all3 && (local < 0 || t == 3);
     }
+    int ng = 1;
+    while (q + ng < q_end) {
+      const int r2 = p.chunk_residual(q + ng);
+      if (p.residual_num_blocks(r2) != nb) break;
+      int k = 0;
+      while (k < nb && p.block_local_var(r2, k) == locals[k]) ++k;
+      if (k < nb || dims[q + ng - q_begin] != m) break;
+      ++ng;
+    }
+    const std::int64_t stride = static_cast<std::int64_t>(m) * width;
     if (!same) {
       for (int a = 0; a < nb; ++a) {
         cached[a] = locals[a];
@@ -266,24 +364,28 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
     }
     for (int a = 0; a < nb; ++a) {
       if (locals[a] < 0) continue;
-      const int ti = p.var_tangent_size(p.chunk_var(c, locals[a]));
+      const int ti = tangents[a];
+      const double* ja = jac + static_cast<std::int64_t>(m) * offsets[a];
+      double* const gradient = partials + chunk_gradient_partial_[static_cast<std::size_t>(base + locals[a])];
+      if (ti == 3) {
+        add_group_gradient_3(ng, m, stride, ja, res, gradient);
+      } else {
+        add_group_gradient(ng, m, stride, ti, ja, res, gradient);
+      }
       for (int b = 0; b < nb; ++b) {
         const std::int64_t s = slots[a * nb + b];
         if (s < 0) continue;
-        const int tj = p.var_tangent_size(p.chunk_var(c, locals[b]));
-        if (ti == 3 && tj == 3) {
-          switch (m) {
-            case 1: add_block_product_3x3<1>(m, jk[a], jk[b], partials + s); break;
-            case 2: add_block_product_3x3<2>(m, jk[a], jk[b], partials + s); break;
-            case 3: add_block_product_3x3<3>(m, jk[a], jk[b], partials + s); break;
-            default: add_block_product_3x3<0>(m, jk[a], jk[b], partials + s); break;
-          }
+        const double* jb = jac + static_cast<std::int64_t>(m) * offsets[b];
+        if (all3) {
+          add_group_product_3x3_any(ng, m, stride, ja, jb, partials + s);
         } else {
-          add_block_product(m, ti, tj, jk[a], jk[b], partials + s);
+          add_group_product(ng, m, stride, ti, tangents[b], ja, jb, partials + s);
         }
       }
     }
-    res += m;
+    res += static_cast<std::int64_t>(m) * ng;
+    jac += stride * ng;
+    q += ng;
   }
 }
 

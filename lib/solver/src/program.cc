@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include <Eigen/Core>
@@ -20,11 +21,19 @@ namespace {
 using RowMajorMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 using Clock = std::chrono::steady_clock;
 
+/// True if p[0 … n) are all finite. A double is not finite iff its exponent field is all ones;
+/// adding 1 to that field then carries into the sign bit, so one integer add, and, or per value
+/// (vectorized, no branch per value) tells it for the whole range.
 bool finite_range(const double* p, std::int64_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ull;
+  constexpr std::uint64_t kExponentOne = 0x0010000000000000ull;
+  std::uint64_t carry = 0;
   for (std::int64_t i = 0; i < n; ++i) {
-    if (!std::isfinite(p[i])) return false;
+    std::uint64_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    carry |= (bits & kExponent) + kExponentOne;
   }
-  return true;
+  return (carry >> 63) == 0;
 }
 
 /// s if m = s · 1 exactly (s != 0), 0 for an empty m, NaN otherwise (see information_scale_).
@@ -100,6 +109,8 @@ void Program::build_chunks() {
 Program::Program(const Problem& problem) : problem_(&problem) {
   const int np = problem.num_parameter_blocks();
   var_of_param_.assign(static_cast<std::size_t>(np), -1);
+  param_values_.resize(static_cast<std::size_t>(np));
+  for (int p = 0; p < np; ++p) param_values_[static_cast<std::size_t>(p)] = problem.parameter_block_values(ParameterBlockId{p});
   // 1. The variable blocks ("candidates"), first in parameter order.
   std::vector<int> candidates;
   for (int p = 0; p < np; ++p) {
@@ -216,10 +227,9 @@ Program::Program(const Problem& problem) : problem_(&problem) {
   outcomes_.resize(static_cast<std::size_t>(num_chunks_));
 }
 
-Program::Status Program::evaluate_residual(int r, double* res, double* const* jac, ChunkScratch& scratch,
+Program::Status Program::evaluate_residual(int r, int m, double* res, double* const* jac, ChunkScratch& scratch,
                                            double& cost) const {
   const ResidualBlockId rid{r};
-  const int m = problem_->residual_block_dim(rid);
   const int nb = residual_num_blocks(r);
   const int* tangents = scratch.tangents.data();
   cost = 0.0;
@@ -320,9 +330,10 @@ void Program::evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scrat
     const int r = chunk_residual(q);
     const ResidualBlockId rid{r};
     const int m = problem_->residual_block_dim(rid);
+    scratch.dims[static_cast<std::size_t>(q - chunk_begin(c))] = m;
     const auto blocks = problem_->residual_block_parameters(rid);
     for (std::size_t k = 0; k < blocks.size(); ++k) {
-      scratch.parameters[k] = problem_->parameter_block_values(blocks[k]);
+      scratch.parameters[k] = param_values_[static_cast<std::size_t>(blocks[k].index)];
       const int local = block_local_var(r, static_cast<int>(k));
       const int t = local < 0 ? 0 : var_tangent_size(chunk_var(c, local));
       scratch.tangents[k] = t;
@@ -335,7 +346,7 @@ void Program::evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scrat
     }
     double* const* jp = normal ? scratch.jacobian_pointers.data() : nullptr;
     double cost = 0.0;
-    const Status status = evaluate_residual(r, res, jp, scratch, cost);
+    const Status status = evaluate_residual(r, m, res, jp, scratch, cost);
     if (status != Status::kOk) {
       // The chunk is not in index order: go on to find its failing block of lowest index.
       if (outcome.failed_residual < 0 || r < outcome.failed_residual) {
@@ -374,6 +385,8 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
       s.pair_slots.resize(static_cast<std::size_t>(max_blocks_) * static_cast<std::size_t>(max_blocks_));
       s.pair_locals.resize(static_cast<std::size_t>(max_blocks_));
       s.locals.resize(static_cast<std::size_t>(max_blocks_));
+      s.block_offsets.resize(static_cast<std::size_t>(max_blocks_));
+      s.dims.resize(static_cast<std::size_t>(kResidualsPerChunk));
       s.slot_table.resize(static_cast<std::size_t>(max_slot_table_));
     }
   }
@@ -403,7 +416,7 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
 }
 
 std::int64_t Program::storage_bytes() const {
-  std::int64_t bytes = capacity_bytes(var_of_param_) + capacity_bytes(param_of_var_) +
+  std::int64_t bytes = capacity_bytes(param_values_) + capacity_bytes(var_of_param_) + capacity_bytes(param_of_var_) +
                        capacity_bytes(var_tangent_offset_) + capacity_bytes(var_ambient_offset_) +
                        capacity_bytes(first_) + capacity_bytes(order_) + capacity_bytes(block_local_var_) +
                        capacity_bytes(chunk_var_ptr_) + capacity_bytes(chunk_vars_) +
@@ -411,6 +424,7 @@ std::int64_t Program::storage_bytes() const {
   for (const ChunkScratch& s : scratch_) {
     bytes += capacity_bytes(s.residuals) + capacity_bytes(s.jacobians) + capacity_bytes(s.parameters) +
              capacity_bytes(s.jacobian_pointers) + capacity_bytes(s.tangents) + capacity_bytes(s.locals) +
+             capacity_bytes(s.block_offsets) + capacity_bytes(s.dims) +
              capacity_bytes(s.product) + capacity_bytes(s.pair_slots) + capacity_bytes(s.pair_locals) +
              capacity_bytes(s.slot_table);
   }

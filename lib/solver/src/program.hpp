@@ -61,6 +61,8 @@ struct ChunkScratch {
   std::vector<double*> jacobian_pointers;  // one residual's Jacobian pointers
   std::vector<int> tangents;              // one residual's blocks' tangent sizes (0: constant)
   std::vector<int> locals;                // NormalEquations: one residual's local variable indices
+  std::vector<int> block_offsets;         // NormalEquations: their column offsets in its Jacobian
+  std::vector<int> dims;                  // the chunk's residual dimensions, in evaluation order
   std::vector<double> product;            // S·r, S·J for a general sqrt-information
   std::vector<std::int64_t> pair_slots;    // NormalEquations: slots of one residual's block pairs
   std::vector<int> pair_locals;           // NormalEquations: the local indices they were found for
@@ -148,13 +150,14 @@ class Program {
     std::string failure;  // assigned only on failure
   };
   /// Evaluates residual r into res / jac (jac null: no Jacobians); returns the status and its cost.
-  Status evaluate_residual(int r, double* res, double* const* jac, ChunkScratch& scratch, double& cost) const;
+  Status evaluate_residual(int r, int m, double* res, double* const* jac, ChunkScratch& scratch, double& cost) const;
   std::string describe_failure(int r, Status status, const double* res, double* const* jac, double cost) const;
   void evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scratch, ChunkOutcome& outcome) const;
   /// Builds the chunks' variable lists and the local indices from order_ and var_of_param_.
   void build_chunks();
 
   const Problem* problem_;
+  std::vector<double*> param_values_;  // per parameter block: its values (Problem::parameter_block_values)
   std::vector<int> var_of_param_;
   std::vector<int> param_of_var_;
   std::vector<int> var_tangent_offset_;  // num_variables + 1
