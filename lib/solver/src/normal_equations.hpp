@@ -12,7 +12,10 @@
 //    it, in chunk order.
 // Program::evaluate calls accumulate_chunk() for each chunk right after evaluating it, on the
 // same thread, while its Jacobians are in that thread's scratch: the chunk's partials are set to
-// Σ over its residual blocks, in residual order, of J̃_riᵀ J̃_rj and J̃_riᵀ r̃_r. reduce() then sets
+// Σ over its residual blocks of J̃_riᵀ J̃_rj and J̃_riᵀ r̃_r, taken per GROUP — a run of consecutive
+// residual blocks (in the chunk's evaluation order) of the same dimension on the same variable
+// blocks, whose products are summed over all the group's rows in registers before being added to
+// the partial once (band order makes the readings of one segment such a run). reduce() then sets
 // every stored value of H and g to the sum of its partials in chunk order, in parallel over block
 // columns. No value is written by two threads and no sum's order depends on the thread count, so
 // the bits are the same for any number of threads. No allocation in accumulate_chunk() or reduce().
