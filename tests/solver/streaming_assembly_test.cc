@@ -1,9 +1,10 @@
 // The streamed normal equations (lib/solver/src/normal_equations.hpp) and how candidates are
 // evaluated (lib/solver/src/solver.cc):
 //  * H and g are reduced from per-chunk partials: on a problem whose chunks touch many scattered
-//    variable blocks (the binary-search slot look-up) and on one whose chunks touch few (the dense
-//    table), one Gauss–Newton step of a linear least-squares problem equals the solution of the
-//    dense normal equations, bit-identically for 1 and 2 threads;
+//    variable blocks (the binary-search slot look-up), on one whose chunks touch few (the dense
+//    table), and on one whose residual blocks come in runs on the same blocks (the groups of
+//    accumulate_chunk, 3-wide and general), one Gauss–Newton step of a linear least-squares problem
+//    equals the solution of the dense normal equations, bit-identically for 1 and 2 threads;
 //  * after an accepted step a candidate is evaluated with its Jacobians in one pass; after a
 //    rejected step it is evaluated for its cost first and its Jacobians only if it is accepted;
 //  * a non-finite Jacobian found in that second pass rejects the candidate, names the block and
@@ -45,6 +46,48 @@ struct LinearProblem {
     Eigen::VectorXd b;
   };
   std::vector<Term> terms;
+
+  LinearProblem() = default;
+
+  /// Readings in runs, as a spline problem has them: `num_blocks` blocks (the first half of size 3,
+  /// the rest of sizes 1, 2, 3, 4 in turn; every 7th constant), a prior on each, then for every
+  /// window of 4 consecutive blocks a run of 2 … 6 residuals on exactly those blocks, their
+  /// dimension 3 for the first half of the run and 1 … 4 after (so a run splits into groups of
+  /// equal dimension: NormalEquations::accumulate_chunk sums a group's rows per pair of blocks).
+  static LinearProblem runs(int num_blocks, unsigned seed) {
+    LinearProblem lp;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> normal;
+    for (int i = 0; i < num_blocks; ++i) {
+      lp.sizes.push_back(i < num_blocks / 2 ? 3 : 1 + i % 4);
+      lp.values.emplace_back(static_cast<std::size_t>(lp.sizes.back()));
+      for (double& v : lp.values.back()) v = normal(rng);
+      lp.constant.push_back(i % 7 == 3);
+    }
+    auto random = [&](int rows, int cols) {
+      Eigen::MatrixXd m(rows, cols);
+      for (Eigen::Index k = 0; k < m.size(); ++k) m.data()[k] = normal(rng);
+      return m;
+    };
+    for (int i = 0; i < num_blocks; ++i) {
+      const int sz = lp.sizes[static_cast<std::size_t>(i)];
+      lp.terms.push_back({{i}, {Eigen::MatrixXd::Identity(sz, sz) + 0.1 * random(sz, sz)}, random(sz, 1)});
+    }
+    for (int w = 0; w + 4 <= num_blocks; ++w) {
+      const int length = 2 + w % 5;
+      for (int k = 0; k < length; ++k) {
+        Term t;
+        const int m = k < length / 2 ? 3 : 1 + (k + w) % 4;
+        for (int b = w; b < w + 4; ++b) {
+          t.blocks.push_back(b);
+          t.a.push_back(random(m, lp.sizes[static_cast<std::size_t>(b)]));
+        }
+        t.b = random(m, 1);
+        lp.terms.push_back(std::move(t));
+      }
+    }
+    return lp;
+  }
 
   LinearProblem(int num_blocks, int num_measurements, int per_residual, bool scattered, unsigned seed) {
     std::mt19937 rng(seed);
@@ -182,6 +225,78 @@ TEST(StreamingAssembly, OneGaussNewtonStepSolvesTheDenseNormalEquationsOnScatter
 
 TEST(StreamingAssembly, OneGaussNewtonStepSolvesTheDenseNormalEquationsOnBandedChunks) {
   expect_one_step_solves_the_dense_normal_equations(false);
+}
+
+/// The groups accumulate_chunk forms (runs of consecutive residual blocks in evaluation order with
+/// the same dimension and the same local variable indices): how many have more than one block, and
+/// how many of those have only 3-wide variable blocks.
+struct GroupCount {
+  int multi = 0;
+  int multi_all3 = 0;
+};
+GroupCount count_groups(const detail::Program& program) {
+  GroupCount count;
+  for (int c = 0; c < program.num_chunks(); ++c) {
+    for (int q = program.chunk_begin(c); q < program.chunk_end(c);) {
+      const int r = program.chunk_residual(q);
+      const int nb = program.residual_num_blocks(r);
+      int ng = 1;
+      while (q + ng < program.chunk_end(c)) {
+        const int r2 = program.chunk_residual(q + ng);
+        bool same = program.residual_num_blocks(r2) == nb && program.residual_dim(r2) == program.residual_dim(r);
+        for (int k = 0; same && k < nb; ++k) same = program.block_local_var(r2, k) == program.block_local_var(r, k);
+        if (!same) break;
+        ++ng;
+      }
+      if (ng > 1) {
+        ++count.multi;
+        bool all3 = true;
+        for (int k = 0; k < nb; ++k) {
+          const int local = program.block_local_var(r, k);
+          all3 = all3 && (local < 0 || program.var_tangent_size(program.chunk_var(c, local)) == 3);
+        }
+        count.multi_all3 += all3 ? 1 : 0;
+      }
+      q += ng;
+    }
+  }
+  return count;
+}
+
+TEST(StreamingAssembly, GroupsOfResidualBlocksOnTheSameVariablesGiveTheDenseNormalEquations) {
+  const LinearProblem original = LinearProblem::runs(400, 23);
+  const std::vector<std::vector<double>> expected = original.dense_solution();
+  {
+    LinearProblem copy = original;
+    const Problem p = copy.problem();
+    const GroupCount groups = count_groups(detail::Program(p));
+    EXPECT_GE(groups.multi_all3, 100);                      // the 3 × 3 kernel, rows of several blocks
+    EXPECT_GE(groups.multi - groups.multi_all3, 100);       // the general kernel (sizes 1 … 4, constants)
+  }
+  std::vector<std::vector<double>> one_thread;
+  for (const int threads : {1, 2}) {
+    LinearProblem lp = original;
+    Problem p = lp.problem();
+    SolverOptions o;
+    o.algorithm = Algorithm::kGaussNewton;
+    o.max_iterations = 1;
+    o.num_threads = threads;
+    const Summary s = solve(p, o);
+    ASSERT_EQ(s.iterations, 1) << s.full_report();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < lp.values.size(); ++i) {
+      for (std::size_t a = 0; a < lp.values[i].size(); ++a) worst = std::max(worst, std::abs(lp.values[i][a] - expected[i][a]));
+    }
+    EXPECT_LT(worst, 1e-9) << threads << " threads";
+    if (threads == 1) {
+      one_thread = lp.values;
+    } else {
+      for (std::size_t i = 0; i < lp.values.size(); ++i) {
+        EXPECT_EQ(std::memcmp(lp.values[i].data(), one_thread[i].data(), sizeof(double) * lp.values[i].size()), 0)
+            << "block " << i;
+      }
+    }
+  }
 }
 
 TEST(StreamingAssembly, TheFirstFailingBlockOfLowestIndexIsNamedAlthoughChunksAreInBandOrder) {
