@@ -18,6 +18,7 @@
 // unless the solutions agree to 1e-10 relative. Figures: docs/PERFORMANCE.md (Fig. 13 section).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -254,7 +255,9 @@ void BM_BandFactorization(benchmark::State& state) {
     scale = std::max(scale, std::abs(x_cholmod[i]));
   }
   if (!(diff <= 1e-10 * scale)) {
-    state.SkipWithError(("the solutions differ by " + std::to_string(diff / scale) + " relative").c_str());
+    char text[96];
+    std::snprintf(text, sizeof text, "the solutions differ by %.3g relative, expected <= 1e-10", diff / scale);
+    state.SkipWithError(text);
     return;
   }
 

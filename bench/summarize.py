@@ -8,7 +8,8 @@ the time per LM iteration) and the counters that matter (time split, sizes, memo
 then for spacecraft_bench's BM_Scaling the check of docs/PERFORMANCE.md's targets: time per
 iteration against the linear extrapolation from T = 1 h at the same rate, and peak RSS against 2 GB.
 Repetition aggregates (mean/median/stddev) are shown when present. Exit code 1 if the folder holds
-no readable JSON file, 2 for bad usage.
+no readable JSON file or a benchmark reported an error (Google Benchmark's SkipWithError, e.g. a
+yardstick whose result check failed: each is also named on stderr), 2 for bad usage.
 """
 import glob
 import json
@@ -134,7 +135,11 @@ def main(argv):
     for exe, benchmarks in runs.items():
         summarize_exe(exe, benchmarks)
     scaling_check(runs.get("spacecraft_bench", []))
-    return 0
+    errors = [(exe, b) for exe, benchmarks in runs.items() for b in benchmarks if b.get("error_occurred")]
+    for exe, b in errors:
+        print(f"summarize: {exe} {short_name(b)} reported an error: {b.get('error_message', '(no message)')}",
+              file=sys.stderr)
+    return 1 if errors else 0
 
 
 if __name__ == "__main__":
