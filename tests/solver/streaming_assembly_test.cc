@@ -173,24 +173,9 @@ struct LinearProblem {
   }
 };
 
-void expect_one_step_solves_the_dense_normal_equations(bool scattered) {
-  LinearProblem original(scattered ? 800 : 600, 1500, scattered ? 14 : 5, scattered, 17);
-  const std::vector<std::vector<double>> expected = original.dense_solution();
-  {
-    // Banded: every chunk looks its slots up in the dense table; scattered: most chunks touch
-    // more than kDenseSlotTableVars blocks (the binary search).
-    LinearProblem copy = original;
-    const Problem p = copy.problem();
-    const detail::Program program(p);
-    int dense = 0, sparse = 0;
-    for (int c = 0; c < program.num_chunks(); ++c) {
-      (program.chunk_num_vars(c) <= detail::kDenseSlotTableVars ? dense : sparse) += 1;
-    }
-    EXPECT_GE(scattered ? sparse : dense, 4);
-    if (!scattered) {
-      EXPECT_EQ(sparse, 0);
-    }
-  }
+/// One Gauss–Newton step on `original`, with 1 and 2 threads, lands on `expected` (the dense
+/// normal equations' solution) to 1e-9, and both thread counts give the same bits.
+void expect_one_step_gives(const LinearProblem& original, const std::vector<std::vector<double>>& expected) {
   std::vector<std::vector<double>> one_thread;
   for (const int threads : {1, 2}) {
     LinearProblem lp = original;
@@ -217,6 +202,27 @@ void expect_one_step_solves_the_dense_normal_equations(bool scattered) {
       }
     }
   }
+}
+
+void expect_one_step_solves_the_dense_normal_equations(bool scattered) {
+  LinearProblem original(scattered ? 800 : 600, 1500, scattered ? 14 : 5, scattered, 17);
+  const std::vector<std::vector<double>> expected = original.dense_solution();
+  {
+    // Banded: every chunk looks its slots up in the dense table; scattered: most chunks touch
+    // more than kDenseSlotTableVars blocks (the binary search).
+    LinearProblem copy = original;
+    const Problem p = copy.problem();
+    const detail::Program program(p);
+    int dense = 0, sparse = 0;
+    for (int c = 0; c < program.num_chunks(); ++c) {
+      (program.chunk_num_vars(c) <= detail::kDenseSlotTableVars ? dense : sparse) += 1;
+    }
+    EXPECT_GE(scattered ? sparse : dense, 4);
+    if (!scattered) {
+      EXPECT_EQ(sparse, 0);
+    }
+  }
+  expect_one_step_gives(original, expected);
 }
 
 TEST(StreamingAssembly, OneGaussNewtonStepSolvesTheDenseNormalEquationsOnScatteredChunks) {
@@ -273,30 +279,7 @@ TEST(StreamingAssembly, GroupsOfResidualBlocksOnTheSameVariablesGiveTheDenseNorm
     EXPECT_GE(groups.multi_all3, 100);                      // the 3 × 3 kernel, rows of several blocks
     EXPECT_GE(groups.multi - groups.multi_all3, 100);       // the general kernel (sizes 1 … 4, constants)
   }
-  std::vector<std::vector<double>> one_thread;
-  for (const int threads : {1, 2}) {
-    LinearProblem lp = original;
-    Problem p = lp.problem();
-    SolverOptions o;
-    o.algorithm = Algorithm::kGaussNewton;
-    o.max_iterations = 1;
-    o.num_threads = threads;
-    const Summary s = solve(p, o);
-    ASSERT_EQ(s.iterations, 1) << s.full_report();
-    double worst = 0.0;
-    for (std::size_t i = 0; i < lp.values.size(); ++i) {
-      for (std::size_t a = 0; a < lp.values[i].size(); ++a) worst = std::max(worst, std::abs(lp.values[i][a] - expected[i][a]));
-    }
-    EXPECT_LT(worst, 1e-9) << threads << " threads";
-    if (threads == 1) {
-      one_thread = lp.values;
-    } else {
-      for (std::size_t i = 0; i < lp.values.size(); ++i) {
-        EXPECT_EQ(std::memcmp(lp.values[i].data(), one_thread[i].data(), sizeof(double) * lp.values[i].size()), 0)
-            << "block " << i;
-      }
-    }
-  }
+  expect_one_step_gives(original, expected);
 }
 
 TEST(StreamingAssembly, TheFirstFailingBlockOfLowestIndexIsNamedAlthoughChunksAreInBandOrder) {

@@ -59,7 +59,7 @@ struct ChunkScratch {
   std::vector<double> jacobians;
   std::vector<const double*> parameters;  // one residual's parameter pointers
   std::vector<double*> jacobian_pointers;  // one residual's Jacobian pointers
-  std::vector<int> tangents;              // one residual's blocks' tangent sizes (0: constant)
+  std::vector<int> tangents;              // one residual's (in accumulation: one group's) blocks' tangent sizes (0: constant)
   std::vector<int> locals;                // NormalEquations: one residual's local variable indices
   std::vector<int> block_offsets;         // NormalEquations: their column offsets in its Jacobian
   std::vector<int> dims;                  // the chunk's residual dimensions, in evaluation order
