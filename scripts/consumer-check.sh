@@ -27,12 +27,18 @@ run_consumer() {  # $1 = install prefix, $2 = label, $3 = "cholmod" or "eigen"
         -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" | grep -E "ctopt|Error" || true
   cmake --build "$work/consumer-$backend" -j "$jobs" >/dev/null
   "$work/consumer-$backend/consumer"
-  if [[ $backend == eigen ]] && ldd "$work/consumer-$backend/consumer" | grep -q cholmod; then
-    echo "FAIL: the Eigen-only consumer links libcholmod" >&2
+  # ldd's whole output first, then the match: `ldd … | grep -q` under pipefail fails at random when
+  # grep exits on the first match and ldd, still writing, dies of SIGPIPE (seen in CI on a busy host).
+  local libraries
+  libraries=$(ldd "$work/consumer-$backend/consumer")
+  if [[ $backend == eigen && $libraries == *libcholmod* ]]; then
+    echo "FAIL: the Eigen-only consumer links libcholmod:" >&2
+    grep libcholmod <<<"$libraries" >&2
     exit 1
   fi
-  if [[ $backend == cholmod ]] && ! ldd "$work/consumer-$backend/consumer" | grep -q cholmod; then
-    echo "FAIL: the CHOLMOD consumer does not link libcholmod" >&2
+  if [[ $backend == cholmod && $libraries != *libcholmod* ]]; then
+    echo "FAIL: the CHOLMOD consumer does not link libcholmod; ldd printed:" >&2
+    echo "$libraries" >&2
     exit 1
   fi
 }

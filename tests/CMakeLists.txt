@@ -10,3 +10,18 @@ if(CTOPT_BUILD_PROBLEMS)
   add_subdirectory(imu)
 endif()
 include(${PROJECT_SOURCE_DIR}/tests/fuzz/replay.cmake)
+
+# The project's shell scripts (the README's two commands, CI, bench/run) must not contain a pipeline
+# that can fail at random under pipefail (tests/scripts/no_early_exit_in_pipelines.sh says why).
+file(GLOB ctopt_shell_scripts CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/scripts/*.sh ${PROJECT_SOURCE_DIR}/tests/scripts/no_early_exit_in_pipelines.sh)
+add_test(NAME scripts.no_early_exit_in_pipelines
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/no_early_exit_in_pipelines.sh
+                 ${ctopt_shell_scripts} ${PROJECT_SOURCE_DIR}/bench/run ${PROJECT_SOURCE_DIR}/.ci/run)
+# ... and the check must find the pattern: its fixture has one such line (line 5) and one safe one.
+add_test(NAME scripts.no_early_exit_in_pipelines_finds_the_race
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/no_early_exit_in_pipelines.sh
+                 ${PROJECT_SOURCE_DIR}/tests/scripts/early_exit_fixture.sh)
+set_tests_properties(scripts.no_early_exit_in_pipelines_finds_the_race PROPERTIES
+  PASS_REGULAR_EXPRESSION "early_exit_fixture.sh:5: '\\| grep -q' ends a pipeline early"
+  FAIL_REGULAR_EXPRESSION "early_exit_fixture.sh:6:")
