@@ -2,6 +2,8 @@
 // and central finite differences through the expression, for several orders; Rⁿ splines equal a
 // direct basis sum; error paths.
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 #include "ctopt/lie/so3.hpp"
 #include "ctopt/spline/angular_velocity.hpp"
 #include "ctopt/spline/lie_spline.hpp"
+#include "common/expect_error.hpp"
 #include "expr_test_util.hpp"
 
 namespace ctopt::expr {
@@ -228,6 +231,50 @@ TEST(ExprSpline, ErrorPaths) {
   for (int i = 0; i < 4; ++i) bad[4 + i] = -bad[i];
   const GroupSplineVariables<S3, 4> qb(knots, bad.data());
   EXPECT_THROW((void)evaluate(qb.value(knots.t_min())), DomainError);
+}
+
+TEST(ExprSpline, LeavesShareTheirSplinesVertexTableAndBindOnlySlots) {
+  // A leaf keeps a pointer to its spline's vertex table and one slot per active vertex: binding
+  // gives it the same variables (memory, sizes, chart) as the spline's vertices, printing uses the
+  // spline's name, and a leaf on a table that is null or too short for its active vertices throws.
+  std::mt19937 rng(41);
+  const KnotSequence knots = random_knots(rng, 4, 6);
+  std::vector<double> data = random_s3_vertices(rng, knots.num_control_vertices());
+  std::vector<double> bias(static_cast<std::size_t>(3 * knots.num_control_vertices()), 0.1);
+  const GroupSplineVariables<S3, 4> q(knots, data.data(), "q_BI");
+  const VectorSplineVariables<3, 4> b(knots, bias.data(), "b_g");
+  const double t = 0.5 * (knots.t_min() + knots.t_max());
+  auto e = q.angular_velocity_body(t) + b.value(t) + b.derivative<1>(t);
+  const std::vector<VariableSlot> vars = bind_variables(e);
+  ASSERT_EQ(vars.size(), 8u);
+  const int first = q.value(t).first_vertex();
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(vars[static_cast<std::size_t>(j)].data, q.vertices()[static_cast<std::size_t>(first + j)]);
+    EXPECT_EQ(vars[static_cast<std::size_t>(j)].ambient_size, 4);
+    EXPECT_EQ(vars[static_cast<std::size_t>(j)].tangent_size, 3);
+    EXPECT_EQ(vars[static_cast<std::size_t>(4 + j)].data, b.vertices()[static_cast<std::size_t>(first + j)]);
+    EXPECT_EQ(vars[static_cast<std::size_t>(4 + j)].tangent_size, 3);
+  }
+  std::ostringstream os;
+  e.print(os);
+  EXPECT_NE(os.str().find("omega_body q_BI(t="), std::string::npos) << os.str();
+  EXPECT_NE(os.str().find("d1 b_g(t="), std::string::npos) << os.str();
+  expect_jacobians_match_fd(e, 1e-6);
+
+  using Leaf = GroupSplineAt<S3, 4, SplineQuantity::kValue>;
+  const auto table = std::make_shared<const detail::SplineVertexTable>(
+      detail::SplineVertexTable{std::vector<double*>(q.vertices().begin(), q.vertices().end()), "q"});
+  const int last_first = knots.num_control_vertices() - 4;
+  EXPECT_NO_THROW((void)Leaf(table, Mat<4, 4>::Zero(), t, last_first));
+  test_support::expect_throw_with<InvalidArgument>(
+      [&] { (void)Leaf(table, Mat<4, 4>::Zero(), t, last_first + 1); },
+      "GroupSplineAt: active vertices " + std::to_string(last_first + 1) + " … " + std::to_string(last_first + 4) +
+          ", expected them within the spline's " + std::to_string(knots.num_control_vertices()) + " control vertices");
+  test_support::expect_throw_with<InvalidArgument>([&] { (void)Leaf(nullptr, Mat<4, 4>::Zero(), t, 0); },
+                                                   "GroupSplineAt: the vertex table is a null pointer");
+  test_support::expect_throw_with<InvalidArgument>(
+      [&] { (void)VectorSplineAt<3, 4, 0>(table, Mat<4, 1>::Zero(), t, -1); },
+      "VectorSplineAt: active vertices -1 … 2, expected them within the spline's");
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/expr/node.hpp"
+#include "ctopt/solver/residual_function.hpp"
 
 namespace ctopt::expr {
 
@@ -67,16 +68,23 @@ value_t<E> forward_root(const E& e, const EvalContext& ctx, typename E::Cache& c
   return e.forward(ctx, cache);
 }
 
+/// Columns of the Jacobian block of a variable (its tangent size), from a bound variable or from
+/// its solver block sizes.
+inline int tangent_size_of(const VariableSlot& v) { return v.tangent_size; }
+/// Columns of the Jacobian block of a variable (its tangent size), from its solver block sizes.
+inline int tangent_size_of(const ParameterBlockSize& s) { return s.tangent; }
+
 /// Backward pass from the root with the identity adjoint (D × D, D = the root's tangent dimension)
-/// into the requested blocks (jacobians[i], i < num_variables, each D × tangent_size(i)); blocks
-/// that receive no contribution are zeroed.
-template <Expression E>
+/// into the requested blocks (jacobians[i], i < variables.size(), each D × tangent size of
+/// variables[i]: a list of VariableSlot or of ParameterBlockSize); blocks that receive no
+/// contribution are zeroed.
+template <Expression E, class VariableList>
 void backward_root(const E& e, const typename E::Cache& cache, double* const* jacobians,
-                   const std::vector<VariableSlot>& variables) {
+                   const VariableList& variables) {
   constexpr int D = E::kTangentDim;
   const std::size_t n = variables.size();
   for (std::size_t i = 64; i < n; ++i) {
-    if (jacobians[i] != nullptr) std::fill_n(jacobians[i], D * variables[i].tangent_size, 0.0);
+    if (jacobians[i] != nullptr) std::fill_n(jacobians[i], D * tangent_size_of(variables[i]), 0.0);
   }
   JacobianSink sink{jacobians};
   if constexpr (E::kDependsOnVariables) {
@@ -85,7 +93,7 @@ void backward_root(const E& e, const typename E::Cache& cache, double* const* ja
   }
   for (std::size_t i = 0; i < n && i < 64; ++i) {
     if (jacobians[i] != nullptr && (sink.written & (std::uint64_t{1} << i)) == 0) {
-      std::fill_n(jacobians[i], D * variables[i].tangent_size, 0.0);
+      std::fill_n(jacobians[i], D * tangent_size_of(variables[i]), 0.0);
     }
   }
 }

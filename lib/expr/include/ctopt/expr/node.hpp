@@ -185,10 +185,15 @@ struct JacobianSink {
   /// Adds an R × D adjoint into the block of `v` (no-op if unbound or not requested).
   template <int R, int D, class Derived>
   void add(const VariableSlot& v, const Eigen::MatrixBase<Derived>& adjoint) const {
-    if (jacobians == nullptr || v.slot < 0 || jacobians[v.slot] == nullptr) return;
-    Eigen::Map<RowMajorMat<R, D>> block(jacobians[v.slot]);
-    if (v.slot < 64) {
-      const std::uint64_t bit = std::uint64_t{1} << v.slot;
+    add<R, D>(v.slot, adjoint);
+  }
+  /// Adds an R × D adjoint into the block of slot `slot` (no-op if −1 = unbound, or not requested).
+  template <int R, int D, class Derived>
+  void add(int slot, const Eigen::MatrixBase<Derived>& adjoint) const {
+    if (jacobians == nullptr || slot < 0 || jacobians[slot] == nullptr) return;
+    Eigen::Map<RowMajorMat<R, D>> block(jacobians[slot]);
+    if (slot < 64) {
+      const std::uint64_t bit = std::uint64_t{1} << slot;
       if ((written & bit) == 0) {
         written |= bit;
         block = adjoint;

@@ -74,7 +74,11 @@ class ExpressionResidual final : public ResidualFunction {
 
  public:
   /// Copies/moves the expression and binds its design variables.
-  explicit ExpressionResidual(E e) : expr_(std::move(e)), variables_(bind_variables(expr_)) {}
+  explicit ExpressionResidual(E e) : expr_(std::move(e)) {
+    const std::vector<VariableSlot> variables = bind_variables(expr_);
+    sizes_.reserve(variables.size());
+    for (const VariableSlot& v : variables) sizes_.push_back({v.ambient_size, v.tangent_size});
+  }
 
   int residual_dim() const override { return kDim; }
 
@@ -89,7 +93,7 @@ class ExpressionResidual final : public ResidualFunction {
         Eigen::Map<Mat<kDim, 1>> out(residual);
         out = v;
       }
-      if (jacobians != nullptr) backward_root(expr_, cache, jacobians, variables_);
+      if (jacobians != nullptr) backward_root(expr_, cache, jacobians, sizes_);
       return true;
     } catch (const InvalidArgument&) {
       return false;
@@ -98,20 +102,23 @@ class ExpressionResidual final : public ResidualFunction {
     }
   }
 
-  std::vector<ParameterBlockSize> parameter_block_sizes() const override {
-    std::vector<ParameterBlockSize> sizes;
-    for (const VariableSlot& v : variables_) sizes.push_back({v.ambient_size, v.tangent_size});
-    return sizes;
-  }
+  std::vector<ParameterBlockSize> parameter_block_sizes() const override { return sizes_; }
 
-  /// The distinct design variables in parameter order.
-  const std::vector<VariableSlot>& variables() const { return variables_; }
+  /// The distinct design variables in parameter order, read from the bound expression (not stored:
+  /// a residual block keeps only their sizes, the Problem knows their memory).
+  std::vector<VariableSlot> variables() const {
+    std::vector<VariableSlot> variables(sizes_.size());
+    expr_.visit_variables([&variables](const VariableSlot& v) {
+      if (v.slot >= 0 && static_cast<std::size_t>(v.slot) < variables.size()) variables[static_cast<std::size_t>(v.slot)] = v;
+    });
+    return variables;
+  }
   /// The (bound) expression.
   const E& expression() const { return expr_; }
 
  private:
   E expr_;
-  std::vector<VariableSlot> variables_;
+  std::vector<ParameterBlockSize> sizes_;  // ambient and tangent size of each distinct variable, by slot
 };
 
 /// Everything needed to add an expression residual to a Problem.

@@ -17,6 +17,9 @@
 /// Each control vertex is one design variable (its own memory block: kAmbientDim doubles for a
 /// group vertex, N for a vector vertex); a leaf at time t knows its O active vertices s(i) … i when
 /// it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
+/// What a leaf stores is small, since a problem holds one per reading: a pointer to its spline's
+/// vertex table (shared by all leaves of the spline: vertex memory and name), its first active
+/// vertex, the O slots binding gave them, the basis and t — about 260 bytes at order 6.
 /// The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
 /// reads the vertices from the solver's parameters and runs ctopt::SegmentKernel (ctopt/spline/segment_kernel.hpp:
 /// O(O) forward, one O(O) reverse sweep per backward pass whatever the quantity) and allocates nothing.
@@ -71,6 +74,13 @@ inline std::vector<double*> contiguous_vertices(double* data, int count, int str
   for (int k = 0; k < count; ++k) v.push_back(data == nullptr ? nullptr : data + static_cast<std::ptrdiff_t>(k) * stride);
   return v;
 }
+/// What all leaves of one spline share, held once per spline instead of once per leaf: the memory
+/// of every control vertex and the spline's printed name. A leaf keeps a pointer to it, its first
+/// active vertex and, per active vertex, only the slot binding assigned (ctopt/expr/linearize.hpp).
+struct SplineVertexTable {
+  std::vector<double*> vertices;  ///< ambient memory of control vertex k (not owned)
+  std::string name;               ///< the spline's name in printed expressions
+};
 inline void check_vertices(const KnotSequence& knots, int order, const std::vector<double*>& vertices,
                            const char* where) {
   if (knots.order() != order) {
@@ -88,6 +98,73 @@ inline void check_vertices(const KnotSequence& knots, int order, const std::vect
     }
   }
 }
+/// The checked table of a spline's vertices (check_vertices) and its name.
+inline std::shared_ptr<const SplineVertexTable> make_vertex_table(const KnotSequence& knots, int order,
+                                                                  std::vector<double*> vertices, std::string name,
+                                                                  const char* where) {
+  check_vertices(knots, order, vertices, where);
+  return std::make_shared<const SplineVertexTable>(SplineVertexTable{std::move(vertices), std::move(name)});
+}
+/// Throws unless `table` holds the vertices first_vertex … first_vertex + order − 1.
+inline void check_active_vertices(const SplineVertexTable* table, int first_vertex, int order, const char* where) {
+  if (table == nullptr) throw InvalidArgument(std::string(where) + ": the vertex table is a null pointer");
+  const std::size_t size = table->vertices.size();
+  if (first_vertex < 0 || static_cast<std::size_t>(first_vertex) + static_cast<std::size_t>(order) > size) {
+    throw InvalidArgument(std::string(where) + ": active vertices " + std::to_string(first_vertex) + " … " +
+                          std::to_string(first_vertex + order - 1) + ", expected them within the spline's " +
+                          std::to_string(size) + " control vertices");
+  }
+}
+
+/// The O active vertices of a spline leaf: its spline's vertex table (shared), the first active
+/// vertex and the slot binding gave each (−1: unbound). `make(memory, slot)` turns a vertex into
+/// the leaf's VariableSlot (its sizes and chart).
+template <int O>
+class ActiveVertices {
+ public:
+  /// Vertices first … first + O − 1 of `table`; throws ctopt::InvalidArgument (naming `where`) if
+  /// the table is null or too short.
+  ActiveVertices(std::shared_ptr<const SplineVertexTable> table, int first, const char* where)
+      : table_(std::move(table)), first_(first) {
+    check_active_vertices(table_.get(), first_, O, where);
+    slots_.fill(-1);
+  }
+  /// Index of the first active vertex.
+  int first() const { return first_; }
+  /// The spline's name.
+  const std::string& name() const { return table_->name; }
+  /// The memory of active vertex j.
+  double* memory(int j) const { return table_->vertices[static_cast<std::size_t>(first_ + j)]; }
+  /// The slot of active vertex j.
+  int slot(int j) const { return slots_[static_cast<std::size_t>(j)]; }
+  /// The coordinates of active vertex j in this pass (as EvalContext::read).
+  const double* read(const EvalContext& ctx, int j) const {
+    const int s = slot(j);
+    return (ctx.parameters != nullptr && s >= 0) ? ctx.parameters[s] : memory(j);
+  }
+  /// Binding: f(VariableSlot&) for each active vertex, keeping the slot f assigns.
+  template <class Make, class F>
+  void bind(const Make& make, F&& f) {
+    for (int j = 0; j < O; ++j) {
+      VariableSlot v = make(memory(j), slot(j));
+      f(v);
+      slots_[static_cast<std::size_t>(j)] = v.slot;
+    }
+  }
+  /// f(const VariableSlot&) for each active vertex.
+  template <class Make, class F>
+  void visit(const Make& make, F&& f) const {
+    for (int j = 0; j < O; ++j) {
+      const VariableSlot v = make(memory(j), slot(j));
+      f(v);
+    }
+  }
+
+ private:
+  std::shared_ptr<const SplineVertexTable> table_;
+  std::array<int, O> slots_;
+  int first_;
+};
 
 /// Whether G is a rotation group with angular-rate leaves (S3, SO3).
 template <class G>
@@ -149,25 +226,25 @@ class GroupSplineAt : public ExpressionTag {
     SegmentKernel<G, O> kernel;  ///< the spline at t and its reverse sweep
   };
 
-  /// The leaf for active vertices `slots` (first_vertex … first_vertex + O − 1) and basis `beta` at t;
-  /// with a `segment_cache` (of the whole spline) the vertex-pair increments are looked up there.
-  GroupSplineAt(std::array<VariableSlot, O> slots, Mat<O, 4> beta, double t, int first_vertex, std::string name,
+  /// The leaf for the active vertices first_vertex … first_vertex + O − 1 of the spline whose
+  /// vertices and name are in `table` (unbound), with basis `beta` at t; with a `segment_cache` (of
+  /// the whole spline) the vertex-pair increments are looked up there. Throws ctopt::InvalidArgument
+  /// if the table is null or has fewer than first_vertex + O vertices.
+  GroupSplineAt(std::shared_ptr<const detail::SplineVertexTable> table, Mat<O, 4> beta, double t, int first_vertex,
                 std::shared_ptr<const SegmentCache<G>> segment_cache = nullptr)
-      : slots_(slots),
+      : vertices_(std::move(table), first_vertex, "GroupSplineAt"),
         beta_(beta),
         t_(t),
-        first_vertex_(first_vertex),
-        name_(std::move(name)),
         segment_cache_(std::move(segment_cache)) {}
 
   /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache& c) const {
     std::array<const double*, O> values;
-    for (int j = 0; j < O; ++j) values[static_cast<std::size_t>(j)] = ctx.read(slots_[j]);
+    for (int j = 0; j < O; ++j) values[static_cast<std::size_t>(j)] = vertices_.read(ctx, j);
     // The increments from the spline's SegmentCache if it was made from exactly these values
     // (bit-identical results), otherwise computed here.
     const SegmentIncrement<G>* increments =
-        segment_cache_ ? segment_cache_->template lookup<O>(first_vertex_, values, ctx.want_jacobians) : nullptr;
+        segment_cache_ ? segment_cache_->template lookup<O>(vertices_.first(), values, ctx.want_jacobians) : nullptr;
     if (increments != nullptr) {
       c.kernel.compute(G::from_coeffs(Eigen::Map<const typename G::Ambient>(values[0])), increments, beta_, kLevel,
                        ctx.want_jacobians);
@@ -235,37 +312,43 @@ class GroupSplineAt : public ExpressionTag {
     }
     std::array<Adjoint<R, D>, O> out;
     k.template backward<R>(seeds, out);
-    for (int j = 0; j < O; ++j) sink.template add<R, D>(slots_[j], out[j]);
+    for (int j = 0; j < O; ++j) sink.template add<R, D>(vertices_.slot(j), out[j]);
   }
 
-  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding): one per active
+  /// vertex; the slot f assigns is kept.
   template <class F>
   void visit_variables(F&& f) {
-    for (VariableSlot& s : slots_) f(s);
+    vertices_.bind(&make_variable, f);
   }
   /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
-    for (const VariableSlot& s : slots_) f(s);
+    vertices_.visit(&make_variable, f);
   }
   /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     constexpr const char* kPrefix[] = {"",         "d1 ",         "d2 ",          "d3 ",
                                        "w ",       "d1 w ",       "d2 w ",        "omega_body ",
                                        "omega_inertial ", "alpha_body ", "jerk_body ", "omega_alpha_body "};
-    os << kPrefix[static_cast<int>(Q)] << name_ << "(t=" << format_double(t_) << ")";
+    os << kPrefix[static_cast<int>(Q)] << vertices_.name() << "(t=" << format_double(t_) << ")";
   }
   /// Index of the first active control vertex.
-  int first_vertex() const { return first_vertex_; }
+  int first_vertex() const { return vertices_.first(); }
   /// True if the leaf looks its increments up in a SegmentCache.
   bool uses_segment_cache() const { return segment_cache_ != nullptr; }
+  /// The design variable of active vertex j = 0 … O − 1 (its memory, chart and bound slot).
+  VariableSlot variable(int j) const { return make_variable(vertices_.memory(j), vertices_.slot(j)); }
 
  private:
-  std::array<VariableSlot, O> slots_;
+  /// A group vertex as a design variable: G's ambient coordinates, left chart.
+  static VariableSlot make_variable(double* memory, int slot) {
+    return VariableSlot{memory, G::kAmbientDim, G::kDof, &group_left_plus<G>, G::kName.data(), slot};
+  }
+
+  detail::ActiveVertices<O> vertices_;
   Mat<O, 4> beta_;
   double t_;
-  int first_vertex_;
-  std::string name_;
   std::shared_ptr<const SegmentCache<G>> segment_cache_;
 };
 
@@ -275,9 +358,8 @@ class GroupSplineVariables {
  public:
   /// K = knots.num_control_vertices() vertices, each G::kAmbientDim doubles at vertices[k].
   GroupSplineVariables(KnotSequence knots, std::vector<double*> vertices, std::string name = "q")
-      : knots_(std::move(knots)), vertices_(std::move(vertices)), name_(std::move(name)) {
-    detail::check_vertices(knots_, O, vertices_, "GroupSplineVariables");
-  }
+      : knots_(std::move(knots)),
+        table_(detail::make_vertex_table(knots_, O, std::move(vertices), std::move(name), "GroupSplineVariables")) {}
   /// K vertices stored contiguously (K × G::kAmbientDim doubles at data).
   GroupSplineVariables(KnotSequence knots, double* data, std::string name = "q")
       : GroupSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), G::kAmbientDim),
@@ -286,7 +368,7 @@ class GroupSplineVariables {
   /// The knot sequence.
   const KnotSequence& knots() const { return knots_; }
   /// The ambient memory of each control vertex (not owned).
-  const std::vector<double*>& vertices() const { return vertices_; }
+  const std::vector<double*>& vertices() const { return table_->vertices; }
 
   /// Per-segment caching (ctopt/spline/segment_cache.hpp): creates the spline's SegmentCache (once;
   /// copies of this object share it) and registers its refresh with `problem`
@@ -296,9 +378,10 @@ class GroupSplineVariables {
   /// evaluation, which every leaf falls back to when the vertex values differ from the cache's.
   /// Call it once per problem the leaves are added to.
   void cache_segments(Problem& problem) {
-    if (segment_cache_ == nullptr) segment_cache_ = std::make_shared<SegmentCache<G>>(static_cast<int>(vertices_.size()));
-    problem.add_evaluation_callback(std::make_shared<SegmentCacheRefresh<G>>(
-        segment_cache_, std::vector<const double*>(vertices_.begin(), vertices_.end())));
+    const std::vector<double*>& v = table_->vertices;
+    if (segment_cache_ == nullptr) segment_cache_ = std::make_shared<SegmentCache<G>>(static_cast<int>(v.size()));
+    problem.add_evaluation_callback(
+        std::make_shared<SegmentCacheRefresh<G>>(segment_cache_, std::vector<const double*>(v.begin(), v.end())));
   }
   /// The spline's SegmentCache (nullptr before cache_segments()).
   std::shared_ptr<const SegmentCache<G>> segment_cache() const { return segment_cache_; }
@@ -350,16 +433,10 @@ class GroupSplineVariables {
   template <SplineQuantity Q>
   GroupSplineAt<G, O, Q> make(double t) const {
     const CumulativeBasisValues<O> basis = cumulative_basis<O>(knots_, t);
-    std::array<VariableSlot, O> slots;
-    for (int j = 0; j < O; ++j) {
-      slots[j] = VariableSlot{vertices_[static_cast<std::size_t>(basis.first_vertex + j)], G::kAmbientDim, G::kDof,
-                              &group_left_plus<G>, G::kName.data(), -1};
-    }
-    return GroupSplineAt<G, O, Q>(slots, basis.beta, t, basis.first_vertex, name_, segment_cache_);
+    return GroupSplineAt<G, O, Q>(table_, basis.beta, t, basis.first_vertex, segment_cache_);
   }
   KnotSequence knots_;
-  std::vector<double*> vertices_;
-  std::string name_;
+  std::shared_ptr<const detail::SplineVertexTable> table_;  // shared with every leaf
   std::shared_ptr<SegmentCache<G>> segment_cache_;
 };
 
@@ -373,42 +450,53 @@ class VectorSplineAt : public ExpressionTag {
   static constexpr bool kDependsOnVariables = true;
   struct Cache {};
 
-  /// The leaf for active vertices `slots` with basis weights b_j^(K)(t) `weights`, printed as `name`.
-  VectorSplineAt(std::array<VariableSlot, O> slots, Mat<O, 1> weights, double t, std::string name)
-      : slots_(slots), weights_(weights), t_(t), name_(std::move(name)) {}
+  /// The leaf for the active vertices first_vertex … first_vertex + O − 1 of the spline whose
+  /// vertices and name are in `table` (unbound), with basis weights b_j^(K)(t) `weights`. Throws
+  /// ctopt::InvalidArgument if the table is null or has fewer than first_vertex + O vertices.
+  VectorSplineAt(std::shared_ptr<const detail::SplineVertexTable> table, Mat<O, 1> weights, double t, int first_vertex)
+      : vertices_(std::move(table), first_vertex, "VectorSplineAt"), weights_(weights), t_(t) {}
 
   /// Forward pass: the node's value at the current point; fills the cache for backward().
   Value forward(const EvalContext& ctx, Cache&) const {
     Value v = Value::Zero();
-    for (int j = 0; j < O; ++j) v += weights_(j) * Eigen::Map<const Value>(ctx.read(slots_[j]));
+    for (int j = 0; j < O; ++j) v += weights_(j) * Eigen::Map<const Value>(vertices_.read(ctx, j));
     return v;
   }
   /// Backward pass: adds adj times the leaf's Jacobians into the blocks of its active vertices.
   template <int R>
   void backward(const Cache&, const Adjoint<R, N>& adj, const JacobianSink& sink) const {
-    for (int j = 0; j < O; ++j) sink.template add<R, N>(slots_[j], weights_(j) * adj);
+    for (int j = 0; j < O; ++j) sink.template add<R, N>(vertices_.slot(j), weights_(j) * adj);
   }
-  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding).
+  /// Calls f(VariableSlot&) for every design-variable use in the subtree (binding): one per active
+  /// vertex; the slot f assigns is kept.
   template <class F>
   void visit_variables(F&& f) {
-    for (VariableSlot& s : slots_) f(s);
+    vertices_.bind(&make_variable, f);
   }
   /// Calls f(const VariableSlot&) for every design-variable use in the subtree.
   template <class F>
   void visit_variables(F&& f) const {
-    for (const VariableSlot& s : slots_) f(s);
+    vertices_.visit(&make_variable, f);
   }
   /// Writes the node as infix text (ctopt/expr/print.hpp).
   void print(std::ostream& os) const {
     if (K > 0) os << "d" << K << " ";
-    os << name_ << "(t=" << format_double(t_) << ")";
+    os << vertices_.name() << "(t=" << format_double(t_) << ")";
   }
+  /// Index of the first active control vertex.
+  int first_vertex() const { return vertices_.first(); }
+  /// The design variable of active vertex j = 0 … O − 1 (its memory, chart and bound slot).
+  VariableSlot variable(int j) const { return make_variable(vertices_.memory(j), vertices_.slot(j)); }
 
  private:
-  std::array<VariableSlot, O> slots_;
+  /// A vector vertex as a design variable: N coordinates, x + δ.
+  static VariableSlot make_variable(double* memory, int slot) {
+    return VariableSlot{memory, N, N, &euclidean_plus<N>, "Rn", slot};
+  }
+
+  detail::ActiveVertices<O> vertices_;
   Mat<O, 1> weights_;
   double t_;
-  std::string name_;
 };
 
 /// An Rⁿ B-spline of order O whose K control vertices (N doubles each) are design variables.
@@ -418,9 +506,8 @@ class VectorSplineVariables {
   /// The spline on `knots` with control vertices at `vertices` (N doubles each, not owned); throws
   /// ctopt::InvalidArgument if their number is not K or one is null.
   VectorSplineVariables(KnotSequence knots, std::vector<double*> vertices, std::string name = "b")
-      : knots_(std::move(knots)), vertices_(std::move(vertices)), name_(std::move(name)) {
-    detail::check_vertices(knots_, O, vertices_, "VectorSplineVariables");
-  }
+      : knots_(std::move(knots)),
+        table_(detail::make_vertex_table(knots_, O, std::move(vertices), std::move(name), "VectorSplineVariables")) {}
   /// K vertices stored contiguously (K × N doubles at data).
   VectorSplineVariables(KnotSequence knots, double* data, std::string name = "b")
       : VectorSplineVariables(knots, detail::contiguous_vertices(data, knots.num_control_vertices(), N),
@@ -429,7 +516,7 @@ class VectorSplineVariables {
   /// The knot sequence.
   const KnotSequence& knots() const { return knots_; }
   /// The memory of each control vertex (not owned).
-  const std::vector<double*>& vertices() const { return vertices_; }
+  const std::vector<double*>& vertices() const { return table_->vertices; }
 
   /// b(t).
   auto value(double t) const { return derivative<0>(t); }
@@ -438,18 +525,12 @@ class VectorSplineVariables {
   VectorSplineAt<N, O, K> derivative(double t) const {
     static_assert(K >= 0 && K <= 3, "ctopt::expr: vector-spline derivative<K> supports K = 0 … 3");
     const BasisValues<O> basis = basis_values<O>(knots_, t);
-    std::array<VariableSlot, O> slots;
-    for (int j = 0; j < O; ++j) {
-      slots[j] = VariableSlot{vertices_[static_cast<std::size_t>(basis.first_vertex + j)], N, N, &euclidean_plus<N>,
-                              "Rn", -1};
-    }
-    return VectorSplineAt<N, O, K>(slots, basis.b.col(K), t, name_);
+    return VectorSplineAt<N, O, K>(table_, basis.b.col(K), t, basis.first_vertex);
   }
 
  private:
   KnotSequence knots_;
-  std::vector<double*> vertices_;
-  std::string name_;
+  std::shared_ptr<const detail::SplineVertexTable> table_;  // shared with every leaf
 };
 
 }  // namespace ctopt::expr
