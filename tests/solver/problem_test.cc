@@ -63,6 +63,36 @@ TEST(Problem, DenseIdsAndAccessors) {
   EXPECT_FALSE(p.is_parameter_block_constant(a));
 }
 
+TEST(Problem, ConsecutiveBlocksWithEqualSqrtInformationShareOneCopy) {
+  // A sensor's readings usually have the same S: the Problem stores it once for a run of blocks
+  // with equal S, a new copy when S changes, and an empty matrix (identity) when none is given.
+  Problem p;
+  double x[2] = {1, 2};
+  const ParameterBlockId a = p.add_parameter_block(x, 2);
+  const Eigen::Matrix3d s1 = 2.0 * Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d s2 = s1;
+  s2(0, 1) = 0.5;
+  const ResidualBlockId r0 = p.add_residual_block(linear(3, {2}), {a}, s1);
+  const ResidualBlockId r1 = p.add_residual_block(linear(3, {2}), {a}, s1);
+  const ResidualBlockId r2 = p.add_residual_block(linear(3, {2}), {a}, s2);
+  const ResidualBlockId r3 = p.add_residual_block(linear(3, {2}), {a}, s1);
+  const ResidualBlockId r4 = p.add_residual_block(linear(3, {2}), {a});
+  const ResidualBlockId r5 = p.add_residual_block(linear(2, {2}), {a}, Eigen::Matrix2d::Identity());
+  EXPECT_EQ(&p.residual_block_sqrt_information(r0), &p.residual_block_sqrt_information(r1));
+  EXPECT_NE(&p.residual_block_sqrt_information(r1), &p.residual_block_sqrt_information(r2));
+  EXPECT_NE(&p.residual_block_sqrt_information(r2), &p.residual_block_sqrt_information(r3));
+  EXPECT_EQ(p.residual_block_sqrt_information(r0), Eigen::MatrixXd(s1));
+  EXPECT_EQ(p.residual_block_sqrt_information(r2), Eigen::MatrixXd(s2));
+  EXPECT_EQ(p.residual_block_sqrt_information(r3), Eigen::MatrixXd(s1));
+  EXPECT_EQ(p.residual_block_sqrt_information(r4).size(), 0);
+  EXPECT_EQ(p.residual_block_sqrt_information(r5), Eigen::MatrixXd(Eigen::Matrix2d::Identity()));
+  // The cost uses each block's own S. r = A x with A = ones and x = (1, 2) is (3, 3, 3) or (3, 3):
+  // |S1 r|² = 108, |S2 r|² = 7.5² + 6² + 6² = 128.25, identity 27 and 18.
+  const double expected = 0.5 * (108.0 + 108.0 + 128.25 + 108.0 + 27.0 + 18.0);
+  ASSERT_TRUE(p.evaluate_cost().has_value());
+  EXPECT_NEAR(*p.evaluate_cost(), expected, 1e-12 * expected);
+}
+
 TEST(Problem, ParameterBlockValidation) {
   Problem p;
   double x[3] = {1, 2, 3};

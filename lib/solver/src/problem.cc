@@ -83,6 +83,11 @@ void Problem::set_parameter_block_constant(ParameterBlockId id) { parameter(id).
 void Problem::set_parameter_block_variable(ParameterBlockId id) { parameter(id).constant = false; }
 bool Problem::is_parameter_block_constant(ParameterBlockId id) const { return parameter(id).constant; }
 
+const Eigen::MatrixXd& Problem::identity_sqrt_information() {
+  static const Eigen::MatrixXd empty;
+  return empty;
+}
+
 ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFunction> function,
                                             std::vector<ParameterBlockId> blocks,
                                             Eigen::MatrixXd sqrt_information,
@@ -151,7 +156,17 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   ResidualInfo info;
   info.function = std::move(function);
   info.loss = std::move(loss);
-  info.sqrt_information = std::move(sqrt_information);
+  if (sqrt_information.size() != 0) {
+    // Shared with the previous block when equal: one copy per sensor instead of one per reading.
+    const std::shared_ptr<const Eigen::MatrixXd>* previous =
+        residuals_.empty() ? nullptr : &residuals_.back().sqrt_information;
+    if (previous != nullptr && *previous && (*previous)->rows() == sqrt_information.rows() &&
+        (*previous)->cols() == sqrt_information.cols() && **previous == sqrt_information) {
+      info.sqrt_information = *previous;
+    } else {
+      info.sqrt_information = std::make_shared<const Eigen::MatrixXd>(std::move(sqrt_information));
+    }
+  }
   info.name = std::move(name);
   info.dim = dim;
   info.first_block = static_cast<int>(block_ids_.size());
@@ -205,7 +220,7 @@ std::optional<double> Problem::evaluate_cost() const {
     }
     r.resize(res.dim);
     if (!res.function->evaluate(params.data(), r.data(), nullptr)) return std::nullopt;
-    if (res.sqrt_information.size() != 0) r = res.sqrt_information * r;
+    if (res.sqrt_information) r = *res.sqrt_information * r;
     const double s = r.squaredNorm();
     double rho[3] = {s, 1.0, 0.0};
     if (res.loss) res.loss->evaluate(s, rho);

@@ -142,9 +142,11 @@ class Problem {
     const ResidualInfo& r = residual(id);
     return {block_ids_.data() + r.first_block, static_cast<std::size_t>(r.num_blocks)};
   }
-  /// S of the block (empty matrix = identity).
+  /// S of the block (empty matrix = identity). Blocks added one after the other with equal S share
+  /// one stored copy (a sensor's readings usually have the same S).
   const Eigen::MatrixXd& residual_block_sqrt_information(ResidualBlockId id) const {
-    return residual(id).sqrt_information;
+    const std::shared_ptr<const Eigen::MatrixXd>& s = residual(id).sqrt_information;
+    return s ? *s : identity_sqrt_information();
   }
   /// ρ of the block, or nullptr for the trivial loss.
   const LossFunction* residual_block_loss(ResidualBlockId id) const { return residual(id).loss.get(); }
@@ -180,7 +182,7 @@ class Problem {
   struct ResidualInfo {
     std::shared_ptr<const ResidualFunction> function;
     std::shared_ptr<const LossFunction> loss;
-    Eigen::MatrixXd sqrt_information;
+    std::shared_ptr<const Eigen::MatrixXd> sqrt_information;  // null = identity
     std::string name;
     int dim = 0;
     int first_block = 0;
@@ -189,6 +191,8 @@ class Problem {
   const ParameterInfo& parameter(ParameterBlockId id) const;
   ParameterInfo& parameter(ParameterBlockId id);
   const ResidualInfo& residual(ResidualBlockId id) const;
+  /// The empty matrix standing for S = identity.
+  static const Eigen::MatrixXd& identity_sqrt_information();
 
   std::vector<ParameterInfo> parameters_;
   std::vector<ResidualInfo> residuals_;
