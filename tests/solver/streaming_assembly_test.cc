@@ -8,13 +8,15 @@
 //  * after an accepted step a candidate is evaluated with its Jacobians in one pass; after a
 //    rejected step it is evaluated for its cost first and its Jacobians only if it is accepted;
 //  * a non-finite Jacobian found in that second pass rejects the candidate, names the block and
-//    entry, and the state stays the last accepted one.
+//    entry, and the state stays the last accepted one;
+//  * a pass with Jacobians that is not reduced (a rejected candidate) leaves H and g as they were.
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -22,7 +24,9 @@
 #include <gtest/gtest.h>
 
 #include "ctopt/solver/solver.hpp"
+#include "normal_equations.hpp"  // lib/solver/src: H and g of a pass
 #include "program.hpp"  // lib/solver/src: to check which look-up path the chunks take
+#include "thread_pool.hpp"
 #include "test_residuals.hpp"
 
 namespace ctopt {
@@ -280,6 +284,103 @@ TEST(StreamingAssembly, GroupsOfResidualBlocksOnTheSameVariablesGiveTheDenseNorm
     EXPECT_GE(groups.multi - groups.multi_all3, 100);       // the general kernel (sizes 1 … 4, constants)
   }
   expect_one_step_gives(original, expected);
+}
+
+/// r = Σ_k A_k y_k − b with y_k = x_k + ½ x_k ∘ x_k: the linear residual of y, whose Jacobian
+/// J_k = A_k diag(1 + x_k) depends on x, so H does.
+class QuadraticResidual final : public ResidualFunction {
+ public:
+  QuadraticResidual(std::vector<Eigen::MatrixXd> a, Eigen::VectorXd b) : linear_(std::move(a), std::move(b)) {}
+  int residual_dim() const override { return linear_.residual_dim(); }
+  bool evaluate(const double* const* p, double* r, double* const* j) const override {
+    const std::vector<ParameterBlockSize> sizes = linear_.parameter_block_sizes();
+    std::vector<Eigen::VectorXd> y(sizes.size());
+    std::vector<const double*> py(sizes.size());
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      const Eigen::Map<const Eigen::VectorXd> x(p[k], sizes[k].tangent);
+      y[k] = x + 0.5 * x.cwiseProduct(x);
+      py[k] = y[k].data();
+    }
+    if (!linear_.evaluate(py.data(), r, j)) return false;
+    for (std::size_t k = 0; j != nullptr && k < sizes.size(); ++k) {
+      if (j[k] == nullptr) continue;
+      Eigen::Map<test::RowMatrix> jk(j[k], residual_dim(), sizes[k].tangent);
+      jk = jk * (Eigen::VectorXd::Ones(sizes[k].tangent) + Eigen::Map<const Eigen::VectorXd>(p[k], sizes[k].tangent)).asDiagonal();
+    }
+    return true;
+  }
+  std::vector<ParameterBlockSize> parameter_block_sizes() const override { return linear_.parameter_block_sizes(); }
+
+ private:
+  test::LinearResidual linear_;
+};
+
+Problem quadratic_problem(LinearProblem& lp) {
+  Problem p;
+  for (std::size_t i = 0; i < lp.values.size(); ++i) {
+    const ParameterBlockId id = p.add_parameter_block(lp.values[i].data(), lp.sizes[i]);
+    if (lp.constant[i]) p.set_parameter_block_constant(id);
+  }
+  for (const LinearProblem::Term& t : lp.terms) {
+    std::vector<ParameterBlockId> ids;
+    for (const int b : t.blocks) ids.push_back(ParameterBlockId{b});
+    p.add_residual_block(std::make_shared<QuadraticResidual>(t.a, t.b), ids);
+  }
+  return p;
+}
+
+/// H's values and g after one evaluation with Jacobians and reduce() by a fresh NormalEquations.
+std::pair<std::vector<double>, std::vector<double>> fresh_normal_equations(detail::Program& program) {
+  detail::ThreadPool pool(1);
+  detail::NormalEquations normal(program);
+  EXPECT_TRUE(program.evaluate(&normal, pool).ok);
+  normal.reduce(pool);
+  return {normal.matrix().values, normal.gradient()};
+}
+
+TEST(StreamingAssembly, APassThatIsNotReducedLeavesHAndTheNextReduceTakesTheLastPass) {
+  // A pass with Jacobians that is never reduced (a rejected candidate) must leave H and g as they
+  // were, the pass after it must give exactly what a fresh assembly gives, and a second reduce() of
+  // the same pass must change nothing. Runs of blocks over several chunks, so H has entries of one
+  // chunk and entries at chunk boundaries (summed from several chunks' partials).
+  LinearProblem lp = LinearProblem::runs(400, 29);
+  const Problem p = quadratic_problem(lp);
+  detail::Program program(p);
+  ASSERT_GE(program.num_chunks(), 4);
+  detail::ThreadPool pool(2);
+  detail::NormalEquations normal(program);
+
+  ASSERT_TRUE(program.evaluate(&normal, pool).ok);
+  normal.reduce(pool);
+  const std::vector<double> h0 = normal.matrix().values;
+  const std::vector<double> g0 = normal.gradient();
+  EXPECT_EQ(h0, fresh_normal_equations(program).first);
+
+  const std::vector<std::vector<double>> x0 = lp.values;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  for (auto& block : lp.values) {
+    for (double& v : block) v += noise(rng);
+  }
+  ASSERT_TRUE(program.evaluate(&normal, pool).ok);  // a candidate, evaluated with Jacobians, rejected
+  EXPECT_EQ(normal.matrix().values, h0);
+  EXPECT_EQ(normal.gradient(), g0);
+  lp.values = x0;  // back at the accepted point: nothing to reduce, H is still h0
+  ASSERT_TRUE(program.evaluate(nullptr, pool).ok);
+  EXPECT_EQ(normal.matrix().values, h0);
+
+  for (auto& block : lp.values) {
+    for (double& v : block) v += noise(rng);
+  }
+  ASSERT_TRUE(program.evaluate(&normal, pool).ok);  // accepted this time
+  normal.reduce(pool);
+  const auto [h1, g1] = fresh_normal_equations(program);
+  EXPECT_NE(h1, h0);
+  EXPECT_EQ(normal.matrix().values, h1);
+  EXPECT_EQ(normal.gradient(), g1);
+  normal.reduce(pool);
+  EXPECT_EQ(normal.matrix().values, h1);
+  EXPECT_EQ(normal.gradient(), g1);
 }
 
 TEST(StreamingAssembly, TheFirstFailingBlockOfLowestIndexIsNamedAlthoughChunksAreInBandOrder) {
