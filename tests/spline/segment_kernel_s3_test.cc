@@ -36,6 +36,41 @@ TYPED_TEST(SegmentKernelS3, AngularRatesMatchLieSpline) {
   }
 }
 
+TYPED_TEST(SegmentKernelS3, TheBasisColumnsALevelNeedsGiveTheSameBits) {
+  // A spline leaf keeps only the basis columns 0 … level: compute() from them must give exactly
+  // what the full four-column basis gives (values, rates and the backward pass; the leaves' tests
+  // cover the cached increments); fewer columns than the level needs is an error naming both.
+  constexpr int O = TypeParam::O;
+  std::mt19937 rng(4300 + O);
+  const LieSpline<S3, O> spline = random_spline<S3, O>(rng);
+  const double t = random_times(rng, spline.knots(), 1).front();
+  auto full = kernel_at(spline, t, SegmentLevel::kRateDerivative, true);
+  SegmentKernel<S3, O> value, rate, rate_derivative;
+  value.compute(full.vertices, Eigen::Matrix<double, O, 1>(full.basis.beta.template leftCols<1>()), SegmentLevel::kValue,
+                true);
+  rate.compute(full.vertices, Eigen::Matrix<double, O, 2>(full.basis.beta.template leftCols<2>()), SegmentLevel::kRate,
+               true);
+  rate_derivative.compute(full.vertices, Eigen::Matrix<double, O, 3>(full.basis.beta.template leftCols<3>()),
+                          SegmentLevel::kRateDerivative, true);
+  EXPECT_EQ(value.value().coeffs(), full.kernel.value().coeffs());
+  EXPECT_EQ(rate.rate(), full.kernel.rate());
+  EXPECT_EQ(rate_derivative.rate_derivative(), full.kernel.rate_derivative());
+  SegmentSeeds<3, 3> seeds;
+  seeds.value.setIdentity();
+  seeds.rate.setIdentity();
+  seeds.rate_derivative.setIdentity();
+  std::array<Eigen::Matrix3d, O> expected, got;
+  full.kernel.backward(seeds, expected);
+  rate_derivative.backward(seeds, got);
+  for (int j = 0; j < O; ++j) EXPECT_EQ(got[static_cast<std::size_t>(j)], expected[static_cast<std::size_t>(j)]) << j;
+  expect_throw_with<InvalidArgument>(
+      [&] {
+        rate.compute(full.vertices, Eigen::Matrix<double, O, 2>(full.basis.beta.template leftCols<2>()),
+                     SegmentLevel::kRateDerivative, false);
+      },
+      "SegmentKernel::compute: level 2 needs basis derivatives 0..2, expected a basis of at least 3 columns (got 2)");
+}
+
 TEST(SegmentKernel, ErrorsNameTheProblem) {
   std::mt19937 rng(4200);
   const LieSpline<S3, 4> spline = random_spline<S3, 4>(rng);

@@ -7,6 +7,7 @@
 /// `I * omega` with I an Eigen::Matrix3d. A constant can carry a name used when printing.
 #pragma once
 
+#include <memory>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -75,7 +76,8 @@ class Constant : public ConstantLeafBase {
   struct Cache {};
 
   /// A constant with an optional name (printed instead of the value when given).
-  explicit Constant(V value, std::string name = {}) : value_(std::move(value)), name_(std::move(name)) {}
+  explicit Constant(V value, std::string name = {})
+      : value_(std::move(value)), name_(name.empty() ? nullptr : std::make_shared<const std::string>(std::move(name))) {}
 
   /// The stored value.
   const V& value() const { return value_; }
@@ -86,8 +88,8 @@ class Constant : public ConstantLeafBase {
   void backward(const Cache&, const Adjoint<R, kTangentDim>&, const JacobianSink&) const {}
   /// Prints the name, or the value if unnamed.
   void print(std::ostream& os) const {
-    if (!name_.empty()) {
-      os << name_;
+    if (name_) {
+      os << *name_;
     } else {
       detail::print_value(os, value_);
     }
@@ -95,7 +97,7 @@ class Constant : public ConstantLeafBase {
 
  private:
   V value_;
-  std::string name_;
+  std::shared_ptr<const std::string> name_;  // null: unnamed (copies of a named constant share the name)
 };
 
 /// A named or unnamed constant from a plain value (double, fixed-size Eigen object, group element).

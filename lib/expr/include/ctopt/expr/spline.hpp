@@ -19,7 +19,8 @@
 /// it is built, and its backward pass delivers the O Jacobian blocks (left chart for group vertices).
 /// What a leaf stores is small, since a problem holds one per reading: a pointer to its spline's
 /// vertex table (shared by all leaves of the spline: vertex memory and name), its first active
-/// vertex, the O slots binding gave them, the basis and t — about 260 bytes at order 6.
+/// vertex, the O slots binding gave them, the basis columns its quantity needs (derivatives 0 …
+/// level) and t — 120 to 260 bytes at order 6.
 /// The basis at t is computed once when the leaf is built (t is fixed for a residual); evaluation
 /// reads the vertices from the solver's parameters and runs ctopt::SegmentKernel (ctopt/spline/segment_kernel.hpp:
 /// O(O) forward, one O(O) reverse sweep per backward pass whatever the quantity) and allocates nothing.
@@ -210,6 +211,8 @@ class GroupSplineAt : public ExpressionTag {
   static constexpr int D = G::kDof;
   static constexpr SegmentLevel kLevel = detail::level_of(Q);
   static constexpr int kAmbientOrder = detail::ambient_derivative_order(Q);
+  // The basis columns (derivatives 0 … level) the kernel reads at this leaf's level.
+  static constexpr int kBasisColumns = static_cast<int>(kLevel) + 1;
 
  public:
   /// The type of the value this node produces: G, ambient coordinates or a tangent/3-vector.
@@ -233,7 +236,7 @@ class GroupSplineAt : public ExpressionTag {
   GroupSplineAt(std::shared_ptr<const detail::SplineVertexTable> table, Mat<O, 4> beta, double t, int first_vertex,
                 std::shared_ptr<const SegmentCache<G>> segment_cache = nullptr)
       : vertices_(std::move(table), first_vertex, "GroupSplineAt"),
-        beta_(beta),
+        beta_(beta.template leftCols<kBasisColumns>()),
         t_(t),
         segment_cache_(std::move(segment_cache)) {}
 
@@ -347,7 +350,7 @@ class GroupSplineAt : public ExpressionTag {
   }
 
   detail::ActiveVertices<O> vertices_;
-  Mat<O, 4> beta_;
+  Mat<O, kBasisColumns> beta_;  // the cumulative basis at t, derivatives 0 … level
   double t_;
   std::shared_ptr<const SegmentCache<G>> segment_cache_;
 };

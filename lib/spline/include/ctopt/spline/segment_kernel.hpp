@@ -90,7 +90,16 @@ class SegmentKernel {
   /// Evaluates from the active vertices g[0 … O−1] and the cumulative basis (beta(j, k) = d^k β_j/dt^k,
   /// row 0 unused) up to `level`, storing what backward() needs if `jacobians`.
   void compute(const std::array<G, O>& g, const Basis& beta, SegmentLevel level, bool jacobians) {
-    compute_impl(g[0], &g, nullptr, beta, level, jacobians);
+    compute_impl<4, false>(g[0], &g, nullptr, beta, level, jacobians);
+  }
+  /// The same from the first C columns of the cumulative basis (derivatives 0 … C − 1), for a
+  /// caller that keeps only what its level needs (level ≤ C − 1; throws ctopt::InvalidArgument
+  /// otherwise).
+  template <int C>
+    requires(C >= 1 && C < 4)
+  void compute(const std::array<G, O>& g, const Eigen::Matrix<double, O, C>& beta, SegmentLevel level,
+               bool jacobians) {
+    compute_impl<C, false>(g[0], &g, nullptr, beta, level, jacobians);
   }
   /// The same from g_0 and the increments φ_j, M_j of the pairs (j − 1, j), j = 1 … O−1, at
   /// increments[j − 1] (ctopt::SegmentCache::lookup) instead of recomputing them from g_1 … g_{O−1};
@@ -99,7 +108,15 @@ class SegmentKernel {
   void compute(const G& g0, const SegmentIncrement<G>* increments, const Basis& beta, SegmentLevel level,
                bool jacobians) {
     if (increments == nullptr) throw InvalidArgument("SegmentKernel::compute: null increments");
-    compute_impl(g0, nullptr, increments, beta, level, jacobians);
+    compute_impl<4, true>(g0, nullptr, increments, beta, level, jacobians);
+  }
+  /// The same from the first C columns of the cumulative basis (level ≤ C − 1).
+  template <int C>
+    requires(C >= 1 && C < 4)
+  void compute(const G& g0, const SegmentIncrement<G>* increments, const Eigen::Matrix<double, O, C>& beta,
+               SegmentLevel level, bool jacobians) {
+    if (increments == nullptr) throw InvalidArgument("SegmentKernel::compute: null increments");
+    compute_impl<C, true>(g0, nullptr, increments, beta, level, jacobians);
   }
 
   /// The level of the last successful compute() (throws if there was none).
@@ -225,21 +242,29 @@ class SegmentKernel {
   }
 
  private:
-  // compute() from g0 and either the vertices g (increments == nullptr) or the cached increments.
-  void compute_impl(const G& g0, const std::array<G, O>* g, const SegmentIncrement<G>* increments, const Basis& beta,
-                    SegmentLevel level, bool jacobians) {
+  // compute() from g0 and either the vertices g (kCached false) or the cached increments (kCached
+  // true), with the basis columns 0 … C − 1 (the others are set to zero).
+  template <int C, bool kCached>
+  void compute_impl(const G& g0, const std::array<G, O>* g, const SegmentIncrement<G>* increments,
+                    const Eigen::Matrix<double, O, C>& beta, SegmentLevel level, bool jacobians) {
     const int lv = static_cast<int>(level);
     if (lv < 0 || lv > 3) {
       throw InvalidArgument("SegmentKernel::compute: level " + std::to_string(lv) + " is invalid, expected 0..3");
     }
+    if (lv >= C) {
+      throw InvalidArgument("SegmentKernel::compute: level " + std::to_string(lv) + " needs basis derivatives 0.." +
+                            std::to_string(lv) + ", expected a basis of at least " + std::to_string(lv + 1) +
+                            " columns (got " + std::to_string(C) + ")");
+    }
     level_ = -1;  // until this compute() has succeeded (log may throw below)
     jacobians_ = false;
-    beta_ = beta;
+    beta_.template leftCols<C>() = beta;
+    if constexpr (C < 4) beta_.template rightCols<4 - C>().setZero();
     G P = g0;
     for (int j = 1; j < O; ++j) {
       // φ_j and M_j depend only on the vertices: from the cache if given (segment_cache.hpp).
       Tangent phi;
-      if (increments != nullptr) {
+      if constexpr (kCached) {
         phi = increments[j - 1].phi;
         if (jacobians) M_[j] = increments[j - 1].M;
       } else {
@@ -248,13 +273,13 @@ class SegmentKernel {
         phi = d.log();
         if (jacobians) M_[j] = G::exp_jacobian_inverse(phi) * gv[j - 1].inverse().adjoint();  // L(d_j) = S(φ_j)⁻¹
       }
-      const Tangent v = beta(j, 0) * phi;
+      const Tangent v = beta_(j, 0) * phi;
       if (lv >= 1 || jacobians) AdP_[j] = P.adjoint();
       if (lv >= 1) a_[j] = AdP_[j] * phi;
       if (jacobians) {
         TangentMatrix S;
         const G r = exp_with_jacobian<G>(v, S);
-        T_[j].noalias() = (beta(j, 0) * AdP_[j]) * S;
+        T_[j].noalias() = (beta_(j, 0) * AdP_[j]) * S;
         P = P * r;
       } else {
         P = P * G::exp(v);
@@ -271,12 +296,12 @@ class SegmentKernel {
       if (lv >= 2) {
         const Tangent ad_w_a = G::ad(w_) * a_[j];
         if (lv >= 3) {
-          w_ddot_ += beta(j, 3) * a_[j] + (2.0 * beta(j, 2)) * ad_w_a +
-                     beta(j, 1) * (G::ad(w_dot_) * a_[j] + G::ad(w_) * ad_w_a);
+          w_ddot_ += beta_(j, 3) * a_[j] + (2.0 * beta_(j, 2)) * ad_w_a +
+                     beta_(j, 1) * (G::ad(w_dot_) * a_[j] + G::ad(w_) * ad_w_a);
         }
-        w_dot_ += beta(j, 2) * a_[j] + beta(j, 1) * ad_w_a;
+        w_dot_ += beta_(j, 2) * a_[j] + beta_(j, 1) * ad_w_a;
       }
-      w_ += beta(j, 1) * a_[j];
+      w_ += beta_(j, 1) * a_[j];
     }
     level_ = lv;
     jacobians_ = jacobians;
