@@ -8,8 +8,9 @@
 // (ctopt::detail::Program and ctopt::detail::NormalEquations, lib/solver/src, as solve() builds
 // them; their storage_bytes() add up the capacities of their vectors, with one thread's scratch),
 // and the residual-block names' heap strings, the parameter-id lists and the sqrt-information
-// matrices (each stored copy once: consecutive blocks with equal S share one). Estimated from the member layout of ctopt::Problem (private, so by the
-// sizes of its members' types): the per-block record itself (kResidualInfoBytes). Not counted
+// matrices (each stored copy once: consecutive blocks with equal S share one). Estimated from the
+// member layout of ctopt::Problem (private, so by the sizes of its members' types): the per-block
+// record itself (kResidualInfoBytes). Not counted
 // (what is left of a measured heap delta): the residual function objects (the expressions), the
 // shared_ptr control blocks, malloc's per-allocation overhead and the CHOLMOD factor. Units: bytes.
 #pragma once
