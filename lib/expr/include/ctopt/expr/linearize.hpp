@@ -68,7 +68,8 @@ value_t<E> forward_root(const E& e, const EvalContext& ctx, typename E::Cache& c
   return e.forward(ctx, cache);
 }
 
-/// Columns of the Jacobian block of a variable (its tangent size), from the bound variable.
+/// Columns of the Jacobian block of a variable (its tangent size), from a bound variable or from
+/// its solver block sizes.
 inline int tangent_size_of(const VariableSlot& v) { return v.tangent_size; }
 /// Columns of the Jacobian block of a variable (its tangent size), from its solver block sizes.
 inline int tangent_size_of(const ParameterBlockSize& s) { return s.tangent; }
