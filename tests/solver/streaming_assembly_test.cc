@@ -9,7 +9,10 @@
 //    rejected step it is evaluated for its cost first and its Jacobians only if it is accepted;
 //  * a non-finite Jacobian found in that second pass rejects the candidate, names the block and
 //    entry, and the state stays the last accepted one;
-//  * a pass with Jacobians that is not reduced (a rejected candidate) leaves H and g as they were.
+//  * a pass with Jacobians that is not reduced (a rejected candidate) changes only the blocks of H
+//    one chunk owns, not g, diag(H) or the shared blocks, and evaluating the accepted point again
+//    restores H bit for bit; the solver does that before H is used again, so every step after a
+//    rejection solves the normal equations of the accepted point.
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -338,22 +341,26 @@ std::pair<std::vector<double>, std::vector<double>> fresh_normal_equations(detai
   return {normal.matrix().values, normal.gradient()};
 }
 
-TEST(StreamingAssembly, APassThatIsNotReducedLeavesHAndTheNextReduceTakesTheLastPass) {
-  // A pass with Jacobians that is never reduced (a rejected candidate) must leave H and g as they
-  // were, the pass after it must give exactly what a fresh assembly gives, and a second reduce() of
-  // the same pass must change nothing. Runs of blocks over several chunks, so H has entries of one
-  // chunk and entries at chunk boundaries (summed from several chunks' partials).
+TEST(StreamingAssembly, APassThatIsNotReducedChangesOnlyOwnedBlocksAndTheAcceptedPointRestoresHBitForBit) {
+  // A pass with Jacobians that is never reduced (a rejected candidate) writes the blocks of H its
+  // chunks own and nothing else: g, diag(H) and the blocks shared by several chunks keep their
+  // values. Evaluating the accepted point again restores H bit for bit; the pass after it gives
+  // exactly what a fresh assembly gives, and a second reduce() of the same pass changes nothing.
+  // Runs of blocks over several chunks, so H has blocks of one chunk and blocks at chunk
+  // boundaries (summed from several chunks' partials).
   LinearProblem lp = LinearProblem::runs(400, 29);
   const Problem p = quadratic_problem(lp);
   detail::Program program(p);
   ASSERT_GE(program.num_chunks(), 4);
   detail::ThreadPool pool(2);
   detail::NormalEquations normal(program);
+  EXPECT_GT(normal.num_shared_blocks(), 0);
 
   ASSERT_TRUE(program.evaluate(&normal, pool).ok);
   normal.reduce(pool);
   const std::vector<double> h0 = normal.matrix().values;
   const std::vector<double> g0 = normal.gradient();
+  const std::vector<double> d0 = normal.diagonal();
   EXPECT_EQ(h0, fresh_normal_equations(program).first);
 
   const std::vector<std::vector<double>> x0 = lp.values;
@@ -363,11 +370,21 @@ TEST(StreamingAssembly, APassThatIsNotReducedLeavesHAndTheNextReduceTakesTheLast
     for (double& v : block) v += noise(rng);
   }
   ASSERT_TRUE(program.evaluate(&normal, pool).ok);  // a candidate, evaluated with Jacobians, rejected
+  EXPECT_EQ(normal.gradient(), g0);
+  EXPECT_EQ(normal.diagonal(), d0);
+  const std::vector<double>& h_stale = normal.matrix().values;
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < h0.size(); ++k) changed += h_stale[k] != h0[k] ? 1 : 0;
+  EXPECT_GT(changed, h0.size() / 2);  // the owned blocks, most of a band
+  EXPECT_LT(changed, h0.size());      // not the shared ones
+  lp.values = x0;  // back at the accepted point: a cost-only pass changes nothing
+  ASSERT_TRUE(program.evaluate(nullptr, pool).ok);
+  EXPECT_EQ(normal.gradient(), g0);
+  ASSERT_TRUE(program.evaluate(&normal, pool).ok);  // what the solver does before using H again
+  normal.reduce(pool);
   EXPECT_EQ(normal.matrix().values, h0);
   EXPECT_EQ(normal.gradient(), g0);
-  lp.values = x0;  // back at the accepted point: nothing to reduce, H is still h0
-  ASSERT_TRUE(program.evaluate(nullptr, pool).ok);
-  EXPECT_EQ(normal.matrix().values, h0);
+  EXPECT_EQ(normal.diagonal(), d0);
 
   for (auto& block : lp.values) {
     for (double& v : block) v += noise(rng);
@@ -441,9 +458,10 @@ TEST(CandidateEvaluation, AfterARejectedStepTheCandidateIsEvaluatedForItsCostFir
   o.max_iterations = 40;    // on past the minimum, where steps are rejected too
   const Summary s = solve(p, o);
   ASSERT_GE(s.iteration_log.size(), 4u);
-  int rejected = 0, accepted_after_rejection = 0;
+  int rejected = 0, accepted_after_rejection = 0, refreshed = 0;
   std::size_t call = 0;
   ASSERT_GE(lp.calls.size(), 1u);
+  double accepted_x = lp.calls[call].x;
   EXPECT_TRUE(lp.calls[call++].jacobians);  // iteration 0
   for (std::size_t i = 1; i < s.iteration_log.size(); ++i) {
     const IterationSummary& it = s.iteration_log[i];
@@ -453,6 +471,15 @@ TEST(CandidateEvaluation, AfterARejectedStepTheCandidateIsEvaluatedForItsCostFir
     ASSERT_LT(call, lp.calls.size()) << "iteration " << i;
     if (after_accepted) {
       EXPECT_TRUE(lp.calls[call++].jacobians) << "iteration " << i;
+      if (!it.step_is_successful) {
+        // That pass wrote H: the accepted point is evaluated again, with Jacobians, before H is
+        // used (the next factorization, or the rank check after the last iteration).
+        ASSERT_LT(call, lp.calls.size()) << "iteration " << i;
+        EXPECT_TRUE(lp.calls[call].jacobians) << "iteration " << i;
+        EXPECT_EQ(lp.calls[call].x, accepted_x) << "iteration " << i;
+        ++call;
+        ++refreshed;
+      }
     } else {
       EXPECT_FALSE(lp.calls[call++].jacobians) << "iteration " << i;
       if (it.step_is_successful) {
@@ -464,9 +491,11 @@ TEST(CandidateEvaluation, AfterARejectedStepTheCandidateIsEvaluatedForItsCostFir
       }
     }
     rejected += it.step_is_successful ? 0 : 1;
+    if (it.step_is_successful) accepted_x = lp.calls[call - 1].x;
   }
   EXPECT_EQ(call, lp.calls.size());
   EXPECT_GE(rejected, 2);
+  EXPECT_GE(refreshed, 1);
   EXPECT_GE(accepted_after_rejection, 1);
   EXPECT_NEAR(std::sqrt(lp.x[0]) - 1.0 + 0.2 * lp.x[0], 0.0, 1e-12);
 }
@@ -500,6 +529,104 @@ TEST(CandidateEvaluation, ANonFiniteJacobianAtACandidateAcceptedOnItsCostRejects
   EXPECT_GE(lp.x[0], 3.0);
   EXPECT_EQ(std::memcmp(&lp.x[0], &accepted_states.back(), sizeof(double)), 0);
   EXPECT_TRUE(std::isfinite(s.final_cost));
+}
+
+TEST(CandidateEvaluation, EveryStepSolvesTheNormalEquationsOfTheAcceptedPoint) {
+  // One block x ∈ R², r = (atan(x0 + x1), ½ (x0 − x1), 0.3 + 0.1 x0) from x = (0.75, 0.75): the
+  // Gauss–Newton step overshoots to x0 + x1 ≈ −1.7, where the cost is higher but finite, so LM
+  // rejects a candidate it evaluated with its Jacobians (which wrote H) and must then solve with
+  // H of the accepted point again. Every step is checked against (JᵀJ + λ D) δ = −Jᵀr with J, r at
+  // the accepted point, D = clamp(diag(JᵀJ)). (The damped diagonal is written from diag(H), which a
+  // pass does not change, so only the off-diagonal entry would show an H left from a rejected
+  // candidate.) The residual does not vanish at the minimum, so the solve ends in steps whose
+  // predicted decrease ½ δᵀ(λDδ − g) is below the cost's round-off: those are evaluated for
+  // their cost only, also right after an accepted step.
+  double x[2] = {0.75, 0.75};
+  std::vector<std::pair<Eigen::Vector2d, bool>> calls;  // (x, with Jacobians)
+  Problem p;
+  const ParameterBlockId id = p.add_parameter_block(x, 2);
+  auto residual = [](const Eigen::Vector2d& v) {
+    return Eigen::Vector3d(std::atan(v(0) + v(1)), 0.5 * (v(0) - v(1)), 0.3 + 0.1 * v(0));
+  };
+  auto jacobian = [](const Eigen::Vector2d& v) {
+    const double d = 1.0 / (1.0 + (v(0) + v(1)) * (v(0) + v(1)));
+    Eigen::Matrix<double, 3, 2> j;
+    j << d, d, 0.5, -0.5, 0.1, 0.0;
+    return j;
+  };
+  p.add_residual_block(std::make_shared<LambdaResidual>(3, 2,
+                                                        [&](const double* v, double* r, double* j) {
+                                                          const Eigen::Vector2d xv(v[0], v[1]);
+                                                          calls.emplace_back(xv, j != nullptr);
+                                                          Eigen::Map<Eigen::Vector3d> r_out(r);
+                                                          r_out = residual(xv);
+                                                          if (j) {
+                                                            Eigen::Map<Eigen::Matrix<double, 3, 2, Eigen::RowMajor>> j_out(j);
+                                                            j_out = jacobian(xv);
+                                                          }
+                                                          return true;
+                                                        }),
+                       {id});
+  SolverOptions o;
+  o.initial_lambda = 1e-8;
+  o.function_tolerance = o.gradient_tolerance = o.parameter_tolerance = 0.0;
+  o.max_iterations = 30;
+  std::vector<std::size_t> calls_after;  // calls.size() at the end of each iteration 1, 2, …
+  o.callbacks.push_back([&](const IterationSummary& it) {
+    if (it.iteration > 0) calls_after.push_back(calls.size());
+    return CallbackReturn::kContinue;
+  });
+  const Summary s = solve(p, o);
+  ASSERT_GE(s.iteration_log.size(), 4u);
+  ASSERT_EQ(calls_after.size() + 1, s.iteration_log.size());
+  ASSERT_FALSE(calls.empty());
+  Eigen::Vector2d accepted_x = calls[0].first;
+  std::size_t begin = 1;  // iteration 0 is one call
+  int checked = 0, after_rejected_jacobian_pass = 0, cost_only_after_accepted = 0;
+  bool last_rejected_wrote_h = false;
+  for (std::size_t i = 1; i < s.iteration_log.size(); ++i) {
+    const IterationSummary& it = s.iteration_log[i];
+    std::size_t k = begin;
+    if (last_rejected_wrote_h) {
+      // H was stale: the accepted point again, with Jacobians, before this iteration's factorization.
+      ASSERT_LT(k, calls_after[i - 1]) << "iteration " << i;
+      EXPECT_TRUE(calls[k].second && calls[k].first == accepted_x) << "iteration " << i;
+      ++k;
+      ++after_rejected_jacobian_pass;
+    }
+    ASSERT_LT(k, calls_after[i - 1]) << "iteration " << i;  // its candidate
+    const Eigen::Vector2d xc = calls[k].first;
+    const Eigen::Matrix<double, 3, 2> j = jacobian(accepted_x);
+    const Eigen::Vector3d r = residual(accepted_x);
+    const Eigen::Matrix2d jtj = j.transpose() * j;
+    const Eigen::Vector2d g = j.transpose() * r;
+    Eigen::Vector2d damping;
+    for (int c = 0; c < 2; ++c) damping(c) = it.lambda * std::clamp(jtj(c, c), o.min_diagonal, o.max_diagonal);
+    const Eigen::Matrix2d h = jtj + Eigen::Matrix2d(damping.asDiagonal());
+    const Eigen::Vector2d expected = h.ldlt().solve(-g);
+    // x ⊞ δ rounds to the state's resolution, hence the second term.
+    const double tolerance = 1e-10 * expected.norm() + 4.0 * std::numeric_limits<double>::epsilon() * accepted_x.norm();
+    EXPECT_LE((xc - accepted_x - expected).norm(), tolerance) << "iteration " << i;
+    // After an accepted step: Jacobians in the first pass unless the predicted decrease is within
+    // 8 ε of the cost (checked away from that threshold, where the test's own round-off decides).
+    const bool after_accepted = s.iteration_log[i - 1].step_is_successful || i == 1;
+    const double model = 0.5 * expected.dot(damping.cwiseProduct(expected) - g);
+    const double threshold = 8.0 * std::numeric_limits<double>::epsilon() * 0.5 * r.squaredNorm();
+    if (after_accepted && (model > 2.0 * threshold || model < 0.5 * threshold)) {
+      EXPECT_EQ(calls[k].second, model > threshold) << "iteration " << i << ", model " << model;
+      cost_only_after_accepted += calls[k].second ? 0 : 1;
+    }
+    if (!after_accepted) {
+      EXPECT_FALSE(calls[k].second) << "iteration " << i;
+    }
+    ++checked;
+    last_rejected_wrote_h = !it.step_is_successful && calls[k].second;
+    if (it.step_is_successful) accepted_x = calls[calls_after[i - 1] - 1].first;
+    begin = calls_after[i - 1];
+  }
+  EXPECT_EQ(checked, static_cast<int>(s.iteration_log.size()) - 1);
+  EXPECT_GE(after_rejected_jacobian_pass, 1);
+  EXPECT_GE(cost_only_after_accepted, 1);
 }
 
 }  // namespace

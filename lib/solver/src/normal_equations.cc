@@ -149,28 +149,6 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
   for (std::size_t i = 1; i < row_slot_ptr_.size(); ++i) row_slot_ptr_[i] += row_slot_ptr_[i - 1];
   slot_local_column_.shrink_to_fit();
 
-  // 2. The partials: per chunk its variables' gradient partials, then its slots' blocks.
-  chunk_gradient_partial_.resize(static_cast<std::size_t>(program.total_chunk_vars()));
-  slot_partial_.resize(slot_local_column_.size());
-  chunk_partial_ptr_.assign(static_cast<std::size_t>(nc) + 1, 0);
-  std::int64_t size = 0;
-  for (int c = 0; c < nc; ++c) {
-    const int base = program.chunk_var_base(c);
-    for (int l = 0; l < program.chunk_num_vars(c); ++l) {
-      chunk_gradient_partial_[static_cast<std::size_t>(base + l)] = size;
-      size += program.var_tangent_size(program.chunk_var(c, l));
-    }
-    for (int l = 0; l < program.chunk_num_vars(c); ++l) {
-      const int ti = program.var_tangent_size(program.chunk_var(c, l));
-      for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
-        slot_partial_[static_cast<std::size_t>(s)] = size;
-        size += static_cast<std::int64_t>(ti) * program.var_tangent_size(program.chunk_var(c, slot_local_column_[static_cast<std::size_t>(s)]));
-      }
-    }
-    chunk_partial_ptr_[static_cast<std::size_t>(c) + 1] = size;
-  }
-  partials_.assign(static_cast<std::size_t>(size), 0.0);
-
   // 3. Block pattern of H: for each column block j the row blocks i <= j (from the slots).
   std::vector<std::vector<int>> rows(static_cast<std::size_t>(nv));
   for (int c = 0; c < nc; ++c) {
@@ -232,13 +210,67 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
     }
   }
 
-  // 5. Reduction lists: the partials of every entry and of every variable's gradient, filled in
-  //    chunk order (counting sort).
+  // 5. The stored block of H of every slot, and how many chunks touch each (counting sort).
   auto find_entry = [&](int i, int j) {
     const auto begin = entry_row_block_.begin() + column_entry_ptr_[static_cast<std::size_t>(j)];
     const auto end = entry_row_block_.begin() + column_entry_ptr_[static_cast<std::size_t>(j) + 1];
     return static_cast<int>(std::lower_bound(begin, end, i) - entry_row_block_.begin());
   };
+  std::vector<int> slot_entry(slot_local_column_.size());
+  std::vector<int> chunks_of_entry(static_cast<std::size_t>(num_entries), 0);
+  for (int c = 0; c < nc; ++c) {
+    const int base = program.chunk_var_base(c);
+    for (int l = 0; l < program.chunk_num_vars(c); ++l) {
+      const int i = program.chunk_var(c, l);
+      for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
+        const int e = find_entry(i, program.chunk_var(c, slot_local_column_[static_cast<std::size_t>(s)]));
+        slot_entry[static_cast<std::size_t>(s)] = e;
+        ++chunks_of_entry[static_cast<std::size_t>(e)];
+      }
+    }
+  }
+  for (const int count : chunks_of_entry) num_shared_blocks_ += count > 1 ? 1 : 0;
+
+  // 6. Where each slot's block goes. Per chunk: its slot blocks in the thread's buffer (in slot
+  //    order); in partials_ its variables' gradient partials, then the partials of its shared
+  //    blocks.
+  chunk_gradient_partial_.resize(static_cast<std::size_t>(program.total_chunk_vars()));
+  slot_block_.resize(slot_local_column_.size());
+  slot_target_.resize(slot_local_column_.size());
+  chunk_blocks_size_.assign(static_cast<std::size_t>(nc), 0);
+  chunk_partial_ptr_.assign(static_cast<std::size_t>(nc) + 1, 0);
+  std::int64_t size = 0;
+  for (int c = 0; c < nc; ++c) {
+    const int base = program.chunk_var_base(c);
+    for (int l = 0; l < program.chunk_num_vars(c); ++l) {
+      chunk_gradient_partial_[static_cast<std::size_t>(base + l)] = size;
+      size += program.var_tangent_size(program.chunk_var(c, l));
+    }
+    std::int64_t block = 0;
+    for (int l = 0; l < program.chunk_num_vars(c); ++l) {
+      const int ti = program.var_tangent_size(program.chunk_var(c, l));
+      for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
+        const auto us = static_cast<std::size_t>(s);
+        const std::int64_t len = static_cast<std::int64_t>(ti) * program.var_tangent_size(program.chunk_var(c, slot_local_column_[us]));
+        slot_block_[us] = block;
+        block += len;
+        const int e = slot_entry[us];
+        if (chunks_of_entry[static_cast<std::size_t>(e)] > 1) {
+          slot_target_[us] = size;
+          size += len;
+        } else {
+          slot_target_[us] = -(static_cast<std::int64_t>(e) + 1);
+        }
+      }
+    }
+    chunk_blocks_size_[static_cast<std::size_t>(c)] = block;
+    max_chunk_blocks_ = std::max(max_chunk_blocks_, block);
+    chunk_partial_ptr_[static_cast<std::size_t>(c) + 1] = size;
+  }
+  partials_.assign(static_cast<std::size_t>(size), 0.0);
+
+  // 7. Reduction lists: the partials of every shared block and of every variable's gradient, in
+  //    chunk order (counting sort; an owned block has none).
   entry_partial_ptr_.assign(static_cast<std::size_t>(num_entries) + 1, 0);
   gradient_partial_ptr_.assign(static_cast<std::size_t>(nv) + 1, 0);
   for (int pass = 0; pass < 2; ++pass) {
@@ -262,11 +294,13 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
               chunk_gradient_partial_[static_cast<std::size_t>(base + l)];
         }
         for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
-          const int e = find_entry(i, program.chunk_var(c, slot_local_column_[static_cast<std::size_t>(s)]));
+          const std::int64_t target = slot_target_[static_cast<std::size_t>(s)];
+          if (target < 0) continue;  // owned
+          const int e = slot_entry[static_cast<std::size_t>(s)];
           if (pass == 0) {
             ++entry_partial_ptr_[static_cast<std::size_t>(e) + 1];
           } else {
-            entry_partials_[static_cast<std::size_t>(fill[static_cast<std::size_t>(e)]++)] = slot_partial_[static_cast<std::size_t>(s)];
+            entry_partials_[static_cast<std::size_t>(fill[static_cast<std::size_t>(e)]++)] = target;
           }
         }
       }
@@ -283,28 +317,30 @@ std::int64_t NormalEquations::slot_offset(int c, int local_i, int local_j) const
   const auto begin = slot_local_column_.begin() + row_slot_ptr_[row];
   const auto end = slot_local_column_.begin() + row_slot_ptr_[row + 1];
   const auto it = std::lower_bound(begin, end, local_j);
-  return slot_partial_[static_cast<std::size_t>(it - slot_local_column_.begin())];
+  return slot_block_[static_cast<std::size_t>(it - slot_local_column_.begin())];
 }
 
 void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   const Program& p = *program_;
   double* const partials = partials_.data();
-  const std::int64_t chunk_partial = chunk_partial_ptr_[static_cast<std::size_t>(c)];
-  std::fill(partials + chunk_partial, partials + chunk_partial_ptr_[static_cast<std::size_t>(c) + 1], 0.0);
+  double* const blocks = scratch.chunk_blocks.data();  // the chunk's slot blocks, then flushed
+  const std::int64_t chunk_blocks = chunk_blocks_size_[static_cast<std::size_t>(c)];
+  std::fill(partials + chunk_partial_ptr_[static_cast<std::size_t>(c)],
+            partials + chunk_partial_ptr_[static_cast<std::size_t>(c) + 1], 0.0);
+  std::fill(blocks, blocks + chunk_blocks, 0.0);
   const int base = p.chunk_var_base(c);
   const int nvc = p.chunk_num_vars(c);
   // Slot look-up: a dense table of the chunk's slots by (local i, local j) for chunks on few
   // variable blocks (only the slots are written: no other pair is ever looked up), else a
   // binary search; either only once per group, and not at all while the groups keep the same
   // variables.
-  const bool dense = nvc <= kDenseSlotTableVars &&
-                     chunk_partial_ptr_[static_cast<std::size_t>(c) + 1] - chunk_partial <= std::int64_t{2147483647};
+  const bool dense = nvc <= kDenseSlotTableVars && chunk_blocks <= std::int64_t{2147483647};
   std::int32_t* const table = scratch.slot_table.data();
   if (dense) {
     for (int l = 0; l < nvc; ++l) {
       for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
         table[l * nvc + slot_local_column_[static_cast<std::size_t>(s)]] =
-            static_cast<std::int32_t>(slot_partial_[static_cast<std::size_t>(s)] - chunk_partial);
+            static_cast<std::int32_t>(slot_block_[static_cast<std::size_t>(s)]);
       }
     }
   }
@@ -356,7 +392,7 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
           if (la < 0 || lb < 0 || la > lb) {
             slots[a * nb + b] = -1;
           } else {
-            slots[a * nb + b] = dense ? chunk_partial + table[la * nvc + lb] : slot_offset(c, la, lb);
+            slots[a * nb + b] = dense ? table[la * nvc + lb] : slot_offset(c, la, lb);
           }
         }
       }
@@ -377,15 +413,39 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
         if (s < 0) continue;
         const double* jb = jac + static_cast<std::int64_t>(m) * offsets[b];
         if (all3) {
-          add_group_product_3x3_any(ng, m, stride, ja, jb, partials + s);
+          add_group_product_3x3_any(ng, m, stride, ja, jb, blocks + s);
         } else {
-          add_group_product(ng, m, stride, ti, tangents[b], ja, jb, partials + s);
+          add_group_product(ng, m, stride, ti, tangents[b], ja, jb, blocks + s);
         }
       }
     }
     res += static_cast<std::int64_t>(m) * ng;
     jac += stride * ng;
     q += ng;
+  }
+  // Flush: an owned block goes straight into H (its upper triangle for a diagonal block), a shared
+  // one to its partial. "0.0 +" keeps the bits of a sum over one partial (−0 becomes +0).
+  for (int l = 0; l < nvc; ++l) {
+    const int i = p.chunk_var(c, l);
+    const int ti = p.var_tangent_size(i);
+    for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      const int j = p.chunk_var(c, slot_local_column_[us]);
+      const int tj = p.var_tangent_size(j);
+      const double* block = blocks + slot_block_[us];
+      const std::int64_t target = slot_target_[us];
+      if (target >= 0) {
+        std::copy(block, block + static_cast<std::int64_t>(ti) * tj, partials + target);
+        continue;
+      }
+      const int prefix = entry_row_prefix_[static_cast<std::size_t>(-target - 1)];
+      const int oj = p.var_tangent_offset(j);
+      for (int a = 0; a < tj; ++a) {
+        double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
+        const int len = (i == j) ? a + 1 : ti;
+        for (int b = 0; b < len; ++b) column[b] = 0.0 + block[a * ti + b];
+      }
+    }
   }
 }
 
@@ -400,6 +460,7 @@ void NormalEquations::reduce_column(int j) {
     const int prefix = entry_row_prefix_[static_cast<std::size_t>(e)];
     const std::int64_t pb = entry_partial_ptr_[static_cast<std::size_t>(e)];
     const std::int64_t pe = entry_partial_ptr_[static_cast<std::size_t>(e) + 1];
+    if (pb == pe) continue;  // owned: written by its chunk in accumulate_chunk()
     if (ti * tj > kMaxLocalBlock) {
       // Large blocks: sum each element directly (same fixed order).
       for (int a = 0; a < tj; ++a) {
@@ -455,7 +516,8 @@ void NormalEquations::set_damped_diagonal(const std::vector<double>& damping) {
 std::int64_t NormalEquations::storage_bytes() const {
   return capacity_bytes(matrix_.col_ptr) + capacity_bytes(matrix_.row_index) + capacity_bytes(matrix_.values) +
          capacity_bytes(column_entry_ptr_) + capacity_bytes(entry_row_block_) + capacity_bytes(entry_row_prefix_) +
-         capacity_bytes(row_slot_ptr_) + capacity_bytes(slot_local_column_) + capacity_bytes(slot_partial_) +
+         capacity_bytes(row_slot_ptr_) + capacity_bytes(slot_local_column_) + capacity_bytes(slot_block_) + capacity_bytes(slot_target_) +
+         capacity_bytes(chunk_blocks_size_) +
          capacity_bytes(chunk_gradient_partial_) + capacity_bytes(chunk_partial_ptr_) + capacity_bytes(partials_) +
          capacity_bytes(entry_partial_ptr_) + capacity_bytes(entry_partials_) + capacity_bytes(gradient_partial_ptr_) +
          capacity_bytes(gradient_partials_) + capacity_bytes(gradient_) + capacity_bytes(diagonal_);

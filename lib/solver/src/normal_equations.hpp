@@ -6,24 +6,31 @@
 //    upper-triangular CSC arrays (SymmetricCscMatrix, rows sorted, diagonal last);
 //  * for every evaluation chunk of the Program (fixed runs of residual blocks, see program.hpp)
 //    its "slots": the distinct pairs (i, j), i ≤ j, of the chunk's variable blocks that one of its
-//    residual blocks touches together, each with a partial block (t_i × t_j doubles) and a partial
-//    gradient (t doubles) per variable block of the chunk;
-//  * for every stored block of H and every entry of g, the list of the partials that add up to
-//    it, in chunk order.
+//    residual blocks touches together, and a partial gradient (t doubles) per variable block of
+//    the chunk;
+//  * which stored blocks of H are OWNED — touched by the slots of one chunk only, which for the
+//    banded problems of continuous-time estimation is all but the blocks near chunk boundaries —
+//    and which are SHARED by several chunks; a shared block keeps, per chunk touching it, a
+//    persistent partial block (t_i × t_j doubles), and the list of those partials in chunk order.
 // Program::evaluate calls accumulate_chunk() for each chunk right after evaluating it, on the
-// same thread, while its Jacobians are in that thread's scratch: the chunk's partials are set to
-// Σ over its residual blocks of J̃_riᵀ J̃_rj and J̃_riᵀ r̃_r, taken per GROUP — a run of consecutive
-// residual blocks (in the chunk's evaluation order) of the same dimension on the same variable
-// blocks, whose products are summed over all the group's rows in registers before being added to
-// the partial once (band order makes the readings of one segment such a run). reduce() then sets
-// every stored value of H and g to the sum of its partials in chunk order, in parallel over block
-// columns. No value is written by two threads and no sum's order depends on the thread count, so
-// the bits are the same for any number of threads. No allocation in accumulate_chunk() or reduce().
+// same thread, while its Jacobians are in that thread's scratch: the chunk's slot blocks are set
+// in a per-thread buffer to Σ over its residual blocks of J̃_riᵀ J̃_rj (and its gradient partials
+// to Σ J̃_riᵀ r̃_r), taken per GROUP — a run of consecutive residual blocks (in the chunk's
+// evaluation order) of the same dimension on the same variable blocks, whose products are summed
+// over all the group's rows in registers before being added to the block once (band order makes
+// the readings of one segment such a run). Then the chunk writes each owned block straight into
+// H's values and copies each shared one to its partial. reduce() sets every shared block of H and
+// every entry of g to the sum of its partials in chunk order, in parallel over block columns. No
+// value is written by two threads and no sum's order depends on the thread count, so the bits are
+// the same for any number of threads. No allocation in accumulate_chunk() or reduce().
 //
-// The partials are per chunk, not per residual block: for the banded problems of continuous-time
-// estimation a chunk of 256 consecutive residual blocks touches a few dozen variable blocks, so
-// they cost a few doubles per residual block, against m × Σt doubles of Jacobian per block and 24
-// bytes per pair of a block's variables that storing the Jacobians and scatter lists would cost.
+// So a pass with Jacobians CHANGES H (its owned blocks) before reduce(): after such a pass whose
+// candidate is not accepted, H is stale (g and diag(H) are not: they change only in reduce()), and
+// the solver evaluates the accepted point again to restore it, bit for bit, before H is used
+// (solver.cc). What this buys: H is held once. Per-chunk partials of every block, reduced after
+// an accepted pass, would be a second copy of H's values (the partials of a band are one block
+// per stored block of H); they were, up to 2026-12-17, 365 bytes per residual block at 24 h /
+// 10 Hz, now only the shared blocks near chunk boundaries are.
 #pragma once
 
 #include <cstdint>
@@ -39,12 +46,19 @@ class NormalEquations {
  public:
   explicit NormalEquations(const Program& program);
 
-  /// Sets chunk c's partials from the residuals and Jacobians Program::evaluate left in scratch
-  /// (thread-safe for distinct chunks; called by Program::evaluate).
+  /// Sets chunk c's owned blocks of H and its partials from the residuals and Jacobians
+  /// Program::evaluate left in scratch (thread-safe for distinct chunks; called by
+  /// Program::evaluate; scratch.chunk_blocks must hold scratch_block_size() doubles).
   void accumulate_chunk(int c, ChunkScratch& scratch);
-  /// Fills the matrix values (undamped), the gradient g = J̃ᵀ r̃ and diag(H) from the partials of
-  /// the last evaluation with Jacobians.
+  /// Completes the matrix values (undamped: the shared blocks), the gradient g = J̃ᵀ r̃ and diag(H)
+  /// from the last evaluation with Jacobians. After a pass with Jacobians that is not reduced, H is
+  /// stale (see the header comment).
   void reduce(ThreadPool& pool);
+  /// Doubles of per-thread buffer accumulate_chunk needs (ChunkScratch::chunk_blocks): the largest
+  /// chunk's slot blocks.
+  std::int64_t scratch_block_size() const { return max_chunk_blocks_; }
+  /// Number of stored blocks of H shared by several chunks (the others are owned by one).
+  std::int64_t num_shared_blocks() const { return num_shared_blocks_; }
 
   SymmetricCscMatrix& matrix() { return matrix_; }
   const SymmetricCscMatrix& matrix() const { return matrix_; }
@@ -60,7 +74,8 @@ class NormalEquations {
   std::int64_t storage_bytes() const;
 
  private:
-  /// Offset in partials_ of the slot (local_i, local_j) of chunk c (local_i ≤ local_j).
+  /// Offset in the chunk's slot-block buffer of the slot (local_i, local_j) of chunk c
+  /// (local_i ≤ local_j).
   std::int64_t slot_offset(int c, int local_i, int local_j) const;
   void reduce_column(int j);
   /// Blocks up to this many entries (ti · tj) are summed on the stack in reduce().
@@ -72,14 +87,20 @@ class NormalEquations {
   std::vector<int> entry_row_block_;    // row variable block of entry e
   std::vector<int> entry_row_prefix_;   // row position of that block within the column
   // Slots: per chunk variable (flat over all chunks, Program::chunk_var_base) the range of its row
-  // of slots; per slot the local column and the partial's offset.
+  // of slots; per slot the local column, the block's offset in the chunk's slot-block buffer and
+  // where it goes: ≥ 0 its partial's offset in partials_ (a shared block), < 0 −(e + 1) for the
+  // owned stored block e of H.
   std::vector<std::int64_t> row_slot_ptr_;
   std::vector<int> slot_local_column_;
-  std::vector<std::int64_t> slot_partial_;
+  std::vector<std::int64_t> slot_block_;
+  std::vector<std::int64_t> slot_target_;
+  std::vector<std::int64_t> chunk_blocks_size_;       // per chunk: doubles of its slot blocks
   std::vector<std::int64_t> chunk_gradient_partial_;  // per chunk variable
   std::vector<std::int64_t> chunk_partial_ptr_;       // per chunk + 1: its range of partials_
-  std::vector<double> partials_;
-  // Reduction lists, in chunk order.
+  std::vector<double> partials_;                      // gradient partials, partials of shared blocks
+  std::int64_t max_chunk_blocks_ = 1;
+  std::int64_t num_shared_blocks_ = 0;
+  // Reduction lists, in chunk order (empty for an owned block).
   std::vector<std::int64_t> entry_partial_ptr_;       // per entry + 1
   std::vector<std::int64_t> entry_partials_;
   std::vector<std::int64_t> gradient_partial_ptr_;    // per variable block + 1

@@ -390,6 +390,12 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
       s.slot_table.resize(static_cast<std::size_t>(max_slot_table_));
     }
   }
+  if (normal) {
+    const auto need = static_cast<std::size_t>(normal->scratch_block_size());
+    for (ChunkScratch& s : scratch_) {
+      if (s.chunk_blocks.size() < need) s.chunk_blocks.resize(need);  // once per solve
+    }
+  }
   problem_->prepare_for_evaluation(normal != nullptr);  // EvaluationCallback: per-state work, this thread
   pool.parallel_for(num_chunks_, [&](int chunk, int thread) {
     evaluate_chunk(chunk, normal, scratch_[static_cast<std::size_t>(thread)], outcomes_[static_cast<std::size_t>(chunk)]);
@@ -426,7 +432,7 @@ std::int64_t Program::storage_bytes() const {
              capacity_bytes(s.jacobian_pointers) + capacity_bytes(s.tangents) + capacity_bytes(s.locals) +
              capacity_bytes(s.block_offsets) + capacity_bytes(s.dims) +
              capacity_bytes(s.product) + capacity_bytes(s.pair_slots) + capacity_bytes(s.pair_locals) +
-             capacity_bytes(s.slot_table);
+             capacity_bytes(s.slot_table) + capacity_bytes(s.chunk_blocks);
   }
   return bytes;
 }

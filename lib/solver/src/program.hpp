@@ -10,10 +10,11 @@
 // parameter block) reference stores only its LOCAL index in that list (−1 for a constant block).
 // Evaluation streams: a thread evaluates one chunk into its own scratch (residual values and
 // row-major m × t Jacobian blocks of that chunk only), and — when Jacobians are wanted — hands the
-// chunk to NormalEquations::accumulate_chunk, which adds its J̃ᵀJ̃ and J̃ᵀr̃ to the chunk's own
-// partial blocks. Nothing per residual block is stored between evaluations: no Jacobians, no
-// residual vectors, no scatter lists. Every chunk writes only its own outputs and the partial sums
-// are reduced in chunk order, so the results are bit-identical for any thread count.
+// chunk to NormalEquations::accumulate_chunk, which adds its J̃ᵀJ̃ and J̃ᵀr̃ to the blocks of H the
+// chunk alone touches and to its own partials of the others. Nothing per residual block is stored
+// between evaluations: no Jacobians, no residual vectors, no scatter lists. Every chunk writes only
+// its own outputs and the partial sums are reduced in chunk order, so the results are
+// bit-identical for any thread count.
 //
 // In the scratch, each residual is the CORRECTED weighted residual r̃ with Jacobian J̃
 // (sqrt-information applied, then the robust correction), and its cost is ½ ρ(|S r|²).
@@ -67,6 +68,7 @@ struct ChunkScratch {
   std::vector<std::int64_t> pair_slots;    // NormalEquations: slots of one residual's block pairs
   std::vector<int> pair_locals;           // NormalEquations: the local indices they were found for
   std::vector<std::int32_t> slot_table;   // NormalEquations: a chunk's slots by (local i, local j)
+  std::vector<double> chunk_blocks;       // NormalEquations: a chunk's slot blocks while it accumulates
 };
 
 /// Chunks touching up to this many variable blocks look their slots up in a dense table.

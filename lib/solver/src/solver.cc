@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -185,8 +187,20 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   const detail::Program* rank_program = nullptr;
   detail::NormalEquations* rank_normal = nullptr;
   LinearSolver* rank_solver = nullptr;
+  // A pass with Jacobians writes the blocks of H each chunk owns (normal_equations.hpp), so after
+  // one whose candidate is not accepted H is stale until the accepted point is evaluated again
+  // (refresh_normal, set once H exists); g and diag(H) change only when a pass is reduced.
+  bool normal_stale = false;
+  std::function<bool(std::string&)> refresh_normal;
   auto finish = [&](TerminationReason reason, std::string message) {
-    if (options.check_rank && rank_normal) check_rank(summary, options, *rank_program, *rank_normal, *rank_solver);
+    if (options.check_rank && rank_normal) {
+      std::string why;
+      if (normal_stale && !refresh_normal(why)) {
+        summary.rank_message = "not checked: H at the returned point could not be evaluated again: " + why;
+      } else {
+        check_rank(summary, options, *rank_program, *rank_normal, *rank_solver);
+      }
+    }
     summary.termination_reason = reason;
     summary.message = std::move(message);
     summary.total_time_seconds = seconds_since(t_start);
@@ -258,6 +272,22 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   rank_program = &program;
   rank_normal = &normal;
   rank_solver = linear_solver.get();
+  // H, g of the accepted (current) point once more: bit for bit those it had (the state is
+  // restored bit for bit and the evaluation is deterministic).
+  refresh_normal = [&](std::string& why) {
+    auto t = Clock::now();
+    const detail::EvaluationResult again = program.evaluate(&normal, pool, summary.iterations);
+    account(again, seconds_since(t));
+    if (!again.ok) {
+      why = again.failure;
+      return false;
+    }
+    t = Clock::now();
+    normal.reduce(pool);
+    summary.assembly_time_seconds += seconds_since(t);
+    normal_stale = false;
+    return true;
+  };
 
   const int n = program.num_tangent();
   std::vector<double> rhs(static_cast<std::size_t>(n)), delta(static_cast<std::size_t>(n)),
@@ -298,12 +328,19 @@ Summary solve(Problem& problem, const SolverOptions& options) {
   double lambda = options.initial_lambda;
   double nu = 2.0;
   // How a candidate is evaluated. After an accepted step the next candidate is evaluated with its
-  // Jacobians, streamed into the chunk partials (one pass if it is accepted too: the common case
-  // while converging). After a rejected step — the steps LM rejects come in runs, near a minimum or
-  // while λ grows — it is evaluated for its cost only, as Ceres does, and the Jacobians are
-  // evaluated in a second pass only if it is accepted.
+  // Jacobians, streamed into H and the chunk partials (one pass if it is accepted too: the common
+  // case while converging; if it is rejected, the accepted point is evaluated again to restore H,
+  // once, before the next factorization), unless its predicted decrease is within the cost's
+  // round-off. After a rejected step — the steps LM rejects come in runs, near a minimum or while
+  // λ grows — it is evaluated for its cost only, as Ceres does, and the Jacobians are evaluated in
+  // a second pass only if it is accepted.
   bool speculate_jacobians = true;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    if (std::string why; normal_stale && !refresh_normal(why)) {
+      return finish(TerminationReason::kNonFiniteStep,
+                    "H and g at the accepted point of iteration " + std::to_string(iteration - 1) +
+                        " could not be evaluated again (its residuals are not deterministic?): " + why);
+    }
     const auto t_iter = Clock::now();
     summary.iterations = iteration;
     IterationSummary it;
@@ -387,26 +424,35 @@ Summary solve(Problem& problem, const SolverOptions& options) {
       }
       program.save_state(backup);
       program.apply_step(delta.data());
-      t0 = Clock::now();
-      detail::EvaluationResult cand = program.evaluate(speculate_jacobians ? &normal : nullptr, pool, iteration);
-      account(cand, seconds_since(t0));
       double model = 0.0;  // L(0) - L(δ) = ½ δᵀ(λDδ − g), g at the accepted point
+      for (int c = 0; c < n; ++c) {
+        model += delta[static_cast<std::size_t>(c)] *
+                 (damping[static_cast<std::size_t>(c)] * delta[static_cast<std::size_t>(c)] -
+                  normal.gradient()[static_cast<std::size_t>(c)]);
+      }
+      model *= 0.5;
+      // Jacobians with the cost in one pass only where acceptance is likely: after an accepted
+      // step, and (LM) not for a step whose predicted decrease is within the cost's round-off
+      // (model ≤ 8 ε · cost), whose acceptance round-off decides — the tail of rejections near a
+      // minimum starts with one — so that such a step does not leave H stale to be refreshed.
+      const bool jacobians_in_first_pass =
+          speculate_jacobians && (!lm || model > 8.0 * std::numeric_limits<double>::epsilon() * std::abs(cost));
+      t0 = Clock::now();
+      detail::EvaluationResult cand = program.evaluate(jacobians_in_first_pass ? &normal : nullptr, pool, iteration);
+      account(cand, seconds_since(t0));
+      normal_stale = normal_stale || jacobians_in_first_pass;  // until this pass is reduced
       if (cand.ok) {
         it.cost_change = cost - cand.cost;
-        for (int c = 0; c < n; ++c) {
-          model += delta[static_cast<std::size_t>(c)] *
-                   (damping[static_cast<std::size_t>(c)] * delta[static_cast<std::size_t>(c)] -
-                    normal.gradient()[static_cast<std::size_t>(c)]);
-        }
-        model *= 0.5;
         it.relative_decrease = model > 0.0 ? it.cost_change / model : 0.0;
         accepted = !lm || (model > 0.0 && it.cost_change > 0.0 && it.relative_decrease > options.min_relative_decrease);
-        if (accepted && !speculate_jacobians) {
+        if (accepted && !jacobians_in_first_pass) {
           // Evaluated for its cost only: now its Jacobians. They can still fail to be finite, which
-          // rejects the candidate like a non-finite residual (H and g are untouched until reduce()).
+          // rejects the candidate like a non-finite residual (g is untouched until reduce(); H is
+          // then stale and evaluated again at the accepted point before it is used).
           t0 = Clock::now();
           detail::EvaluationResult with_jacobians = program.evaluate(&normal, pool, iteration);
           account(with_jacobians, seconds_since(t0));
+          normal_stale = true;  // until this pass is reduced
           if (!with_jacobians.ok) {
             cand = std::move(with_jacobians);
             accepted = false;
@@ -415,26 +461,22 @@ Summary solve(Problem& problem, const SolverOptions& options) {
           }
         }
         if (accepted) {
-          // H and g of the candidate from the partials its evaluation left (a rejected candidate's
-          // partials are never reduced: H and g stay those of the accepted point).
+          // H and g of the candidate: the shared blocks and g from the partials its evaluation left
+          // (a rejected candidate's pass is never reduced: g stays that of the accepted point, and
+          // H, whose owned blocks the pass wrote, is stale until refresh_normal).
           t0 = Clock::now();
           normal.reduce(pool);
           summary.assembly_time_seconds += seconds_since(t0);
+          normal_stale = false;
           // Finite residuals and Jacobians can still overflow in H = J^T J or g = J^T r: such a
           // candidate is rejected like a non-finite one, and H, g of the accepted point are
-          // evaluated and assembled again there (bit for bit those before: the state is restored
-          // bit for bit and the evaluation is deterministic).
+          // evaluated and assembled again there before they are used (refresh_normal).
           if (std::string overflow = normal_equations_overflow(program, normal); !overflow.empty()) {
             cand.ok = false;
             cand.failure = std::move(overflow) + detail::at_iteration(iteration);
             accepted = false;
             program.restore_state(backup);
-            t0 = Clock::now();
-            const detail::EvaluationResult again = program.evaluate(&normal, pool, iteration);
-            account(again, seconds_since(t0));
-            t0 = Clock::now();
-            normal.reduce(pool);
-            summary.assembly_time_seconds += seconds_since(t0);
+            normal_stale = true;  // refreshed before H is used again
           }
         }
       }
