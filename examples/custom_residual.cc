@@ -130,13 +130,13 @@ int main() {
     // e_st = 2 log(q̃_SI (q_SB q(t))⁻¹): a constant, a group variable and a spline leaf composed.
     auto e_st = 2.0 * expr::log(expr::constant(measured, "q_SI~") * expr::inverse(q_SB * q.value(r.t)));
     const expr::ResidualBlock block = expr::make_residual_block(e_st, S_st);
-    if (r.t == 0.0) std::printf("star-tracker error at t = 0:  %s\n", block.description.c_str());
+    if (r.t == 0.0) std::printf("star-tracker error at t = 0:  %s\n", block.description().c_str());
     registry.add(problem, block);
   }
   for (const GyroReading& r : gyro) {
     // e_g = ϖ − ω_b(t) − b: a plain vector minus two vector expressions.
     const expr::ResidualBlock block = expr::make_residual_block(r.rate - q.angular_velocity_body(r.t) - b, S_g);
-    if (r.t == 0.0) std::printf("gyro error at t = 0:          %s\n", block.description.c_str());
+    if (r.t == 0.0) std::printf("gyro error at t = 0:          %s\n", block.description().c_str());
     registry.add(problem, block);
   }
   std::printf("problem: %d parameter blocks (%d spline vertices, q_SB, b), %d residual blocks\n",

@@ -7,12 +7,11 @@
 // Measured: the solver's own structures, built here for real from the problem
 // (ctopt::detail::Program and ctopt::detail::NormalEquations, lib/solver/src, as solve() builds
 // them; their storage_bytes() add up the capacities of their vectors, with one thread's scratch),
-// and the residual-block names' heap strings, the parameter-id lists and the sqrt-information
-// matrices (each stored copy once: consecutive blocks with equal S share one). Estimated from the
-// member layout of ctopt::Problem (private, so by the sizes of its members' types): the per-block
-// record itself (kResidualInfoBytes). Not counted
-// (what is left of a measured heap delta): the residual function objects (the expressions), the
-// shared_ptr control blocks, malloc's per-allocation overhead and the CHOLMOD factor. Units: bytes.
+// and the Problem's own tables (Problem::storage_bytes: the per-block records, the parameter-id
+// lists, the stored sqrt-information matrices and namers; the stored name strings apart,
+// Problem::name_storage_bytes). Not counted (what is left of a measured heap delta): the residual
+// function objects (the expressions), the shared_ptr control blocks, malloc's per-allocation
+// overhead and the CHOLMOD factor. Units: bytes.
 #pragma once
 
 #include <cstdint>
@@ -28,8 +27,8 @@ struct ProblemStorage {
   std::int64_t block_references = 0;            ///< Σ parameter blocks per residual block
   std::int64_t program_layout_bytes = 0;        ///< the solver's layout tables and one thread's scratch
   std::int64_t normal_equations_bytes = 0;      ///< H, g, chunk slots, partials, reduction lists
-  std::int64_t name_heap_bytes = 0;             ///< residual-block names beyond the small-string buffer
-  std::int64_t problem_record_bytes = 0;        ///< Problem's per-block record, id lists, sqrt-information
+  std::int64_t name_heap_bytes = 0;             ///< residual-block names stored as text
+  std::int64_t problem_record_bytes = 0;        ///< the Problem's other tables: records, id lists, S, namers
 };
 
 /// Counts the storage of `problem` (see header). Cost: the solver's set-up of the problem, once.

@@ -7,6 +7,7 @@ set(CTOPT_SOLVER_SOURCES
   src/robust_loss_kind.cc
   src/robust_correction.cc
   src/problem.cc
+  src/residual_block_name.cc
   src/thread_pool.cc
   src/program.cc
   src/normal_equations.cc

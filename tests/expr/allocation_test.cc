@@ -78,8 +78,8 @@ long long allocations_during_evaluation(const std::vector<ResidualBlock>& blocks
   evaluators.reserve(blocks.size());
   for (const ResidualBlock& b : blocks) evaluators.emplace_back(b);
   for (Evaluator& e : evaluators) {
-    EXPECT_TRUE(e.run(true)) << e.block.description;
-    EXPECT_TRUE(e.run(false)) << e.block.description;
+    EXPECT_TRUE(e.run(true)) << e.block.description();
+    EXPECT_TRUE(e.run(false)) << e.block.description();
   }
   const long long before = g_allocations.load();
   bool ok = true;

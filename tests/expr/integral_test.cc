@@ -64,7 +64,18 @@ TEST(ExprIntegral, BlockJacobianIsScaledByItsWeight) {
   ASSERT_TRUE(b.function->evaluate(params, r, jac));
   EXPECT_DOUBLE_EQ(j[0], 0.5);
   EXPECT_DOUBLE_EQ(j[3], 0.5);
-  EXPECT_NE(b.description.find("0.5 * x"), std::string::npos) << b.description;
+  EXPECT_NE(b.description().find("0.5 * x"), std::string::npos) << b.description();
+}
+
+TEST(ExprIntegral, AQuadratureNodeNamerNamesTheNodesOfQuadraturePoints) {
+  // The lazy names of integral blocks carry the times quadrature_points gives the nodes.
+  const std::vector<QuadraturePoint> points = quadrature_points(0.5, 2.0, 7, QuadratureRule::kSimpson);
+  const QuadratureNodeNamer namer("bias random-walk", 0.5, 2.0, 7);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(namer.name(i), "bias random-walk at t = " + format_double(points[static_cast<std::size_t>(i)].t) +
+                                 " s (quadrature node " + std::to_string(i) + " of 7)");
+  }
+  EXPECT_EQ(namer.name(6), "bias random-walk at t = 2 s (quadrature node 6 of 7)");
 }
 
 TEST(ExprIntegral, ErrorPaths) {

@@ -147,7 +147,7 @@ TEST(ExprResidual, SolveMatchesHandWrittenProblem) {
   for (int i = 0; i < 6; ++i) {
     const ResidualBlock block = make_residual_block(ys[i], normalize(c_sb * rotate(qv, bs[i])),
                                                     Eigen::MatrixXd::Identity(3, 3) * 10.0);
-    EXPECT_EQ(block.description, "([" + format_values(ys[i]).substr(1) + " - normalize(" +
+    EXPECT_EQ(block.description(), "([" + format_values(ys[i]).substr(1) + " - normalize(" +
                                      format_values(c_sb).insert(0, "") + " * rotate(q, " + format_values(bs[i]) + ")))");
     registry.add(pe, block);
   }

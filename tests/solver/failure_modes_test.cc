@@ -65,6 +65,60 @@ TEST(ResidualBlockNames, StoredOnceAndUsedInDescriptions) {
                                      "unknown residual block id -1");
 }
 
+/// A namer that counts its calls: "reading k".
+struct CountingNamer final : ResidualBlockNamer {
+  mutable int calls = 0;
+  std::string name(std::int64_t key) const override {
+    ++calls;
+    return "reading " + std::to_string(key);
+  }
+};
+
+TEST(ResidualBlockNames, LazyNamesAreMadeOnlyWhenAMessageNeedsThem) {
+  // 1000 blocks named by one namer and their keys: adding them and solving formats no name; the
+  // failure message of the one block that goes wrong formats that block's name once. A text name
+  // and a lazy one replace each other; the Problem keeps one namer for the run of blocks.
+  std::vector<double> x(1000, 1.0);
+  Problem p;
+  const auto namer = std::make_shared<CountingNamer>();
+  for (int k = 0; k < 1000; ++k) {
+    const ParameterBlockId id = p.add_parameter_block(&x[static_cast<std::size_t>(k)], 1);
+    p.add_residual_block(std::make_shared<LambdaResidual>(1, 1,
+                                                          [k](const double* v, double* r, double* j) {
+                                                            r[0] = k == 617 && v[0] < 0.5 ? std::nan("") : v[0] - 0.4;
+                                                            if (j) j[0] = 1.0;
+                                                            return true;
+                                                          }),
+                         {id}, {}, nullptr, ResidualBlockName::lazy(namer, 2 * k));
+  }
+  EXPECT_EQ(namer->calls, 0);
+  EXPECT_EQ(p.name_storage_bytes(), 0);
+  SolverOptions o;
+  o.algorithm = Algorithm::kGaussNewton;
+  const Summary s = solve(p, o);
+  EXPECT_EQ(s.termination_reason, TerminationReason::kNonFiniteStep);
+  EXPECT_THAT(s.message, HasSubstr("residual block 617 ('reading 1234'): residual[0] = nan is not finite at iteration 1"));
+  EXPECT_EQ(namer->calls, 1);
+  EXPECT_EQ(p.residual_block_name(ResidualBlockId{5}), "reading 10");
+  p.set_residual_block_name(ResidualBlockId{5}, "the fifth");
+  EXPECT_EQ(p.describe_residual_block(ResidualBlockId{5}), "residual block 5 ('the fifth')");
+  EXPECT_GT(p.name_storage_bytes(), 0);
+  p.set_residual_block_name(ResidualBlockId{5}, ResidualBlockName::lazy(namer, 7));
+  EXPECT_EQ(p.describe_residual_block(ResidualBlockId{5}), "residual block 5 ('reading 7')");
+  p.set_residual_block_name(ResidualBlockId{5}, ResidualBlockName::lazy(nullptr, 7));  // a null namer: no name
+  EXPECT_EQ(p.describe_residual_block(ResidualBlockId{5}), "residual block 5");
+}
+
+TEST(ResidualBlockNames, AReadingTimeNamerPrintsTheTimeItsKeyCarries) {
+  const ReadingTimeNamer namer("sun reading at t = ", " s");
+  EXPECT_EQ(namer.name(ResidualBlockName::key_of(17.25)), "sun reading at t = 17.25 s");
+  EXPECT_EQ(ResidualBlockName::key_as_double(ResidualBlockName::key_of(1e-300)), 1e-300);
+  const ResidualBlockName n = ResidualBlockName::at_time(std::make_shared<const ReadingTimeNamer>(namer), 3.5);
+  EXPECT_EQ(n.str(), "sun reading at t = 3.5 s");
+  EXPECT_EQ(ResidualBlockName("text").str(), "text");
+  EXPECT_EQ(ResidualBlockName(static_cast<const char*>(nullptr)).str(), "");
+}
+
 TEST(ResidualBlockNames, InitialPointFailureNamesIndexNameAndIteration) {
   double x[1] = {-1.0}, y[1] = {1.0};
   Problem p;

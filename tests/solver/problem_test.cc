@@ -63,34 +63,72 @@ TEST(Problem, DenseIdsAndAccessors) {
   EXPECT_FALSE(p.is_parameter_block_constant(a));
 }
 
-TEST(Problem, ConsecutiveBlocksWithEqualSqrtInformationShareOneCopy) {
-  // A sensor's readings usually have the same S: the Problem stores it once for a run of blocks
-  // with equal S, a new copy when S changes, and an empty matrix (identity) when none is given.
+TEST(Problem, BlocksWithEqualSqrtInformationShareOneCopyWithinTheLastFewRuns) {
+  // A sensor's readings usually have the same S, a quadrature rule's alternate: the Problem stores
+  // S once for blocks whose S equals that of one of the last 4 runs, a new copy otherwise, and an
+  // empty matrix (identity) when none is given; a different loss with an equal S shares the S.
   Problem p;
   double x[2] = {1, 2};
   const ParameterBlockId a = p.add_parameter_block(x, 2);
   const Eigen::Matrix3d s1 = 2.0 * Eigen::Matrix3d::Identity();
   Eigen::Matrix3d s2 = s1;
   s2(0, 1) = 0.5;
+  const auto huber = std::make_shared<HuberLoss>(1.0);
   const ResidualBlockId r0 = p.add_residual_block(linear(3, {2}), {a}, s1);
   const ResidualBlockId r1 = p.add_residual_block(linear(3, {2}), {a}, s1);
   const ResidualBlockId r2 = p.add_residual_block(linear(3, {2}), {a}, s2);
-  const ResidualBlockId r3 = p.add_residual_block(linear(3, {2}), {a}, s1);
+  const ResidualBlockId r3 = p.add_residual_block(linear(3, {2}), {a}, s1);  // as r0, 2 runs back
   const ResidualBlockId r4 = p.add_residual_block(linear(3, {2}), {a});
   const ResidualBlockId r5 = p.add_residual_block(linear(2, {2}), {a}, Eigen::Matrix2d::Identity());
+  const ResidualBlockId r6 = p.add_residual_block(linear(3, {2}), {a}, s1, huber);  // S of r0, another ρ
   EXPECT_EQ(&p.residual_block_sqrt_information(r0), &p.residual_block_sqrt_information(r1));
   EXPECT_NE(&p.residual_block_sqrt_information(r1), &p.residual_block_sqrt_information(r2));
-  EXPECT_NE(&p.residual_block_sqrt_information(r2), &p.residual_block_sqrt_information(r3));
+  EXPECT_EQ(&p.residual_block_sqrt_information(r3), &p.residual_block_sqrt_information(r0));
+  EXPECT_EQ(&p.residual_block_sqrt_information(r6), &p.residual_block_sqrt_information(r0));
+  EXPECT_EQ(p.residual_block_loss(r6), huber.get());
+  EXPECT_EQ(p.residual_block_loss(r3), nullptr);
   EXPECT_EQ(p.residual_block_sqrt_information(r0), Eigen::MatrixXd(s1));
   EXPECT_EQ(p.residual_block_sqrt_information(r2), Eigen::MatrixXd(s2));
-  EXPECT_EQ(p.residual_block_sqrt_information(r3), Eigen::MatrixXd(s1));
   EXPECT_EQ(p.residual_block_sqrt_information(r4).size(), 0);
   EXPECT_EQ(p.residual_block_sqrt_information(r5), Eigen::MatrixXd(Eigen::Matrix2d::Identity()));
-  // The cost uses each block's own S. r = A x with A = ones and x = (1, 2) is (3, 3, 3) or (3, 3):
-  // |S1 r|² = 108, |S2 r|² = 7.5² + 6² + 6² = 128.25, identity 27 and 18.
-  const double expected = 0.5 * (108.0 + 108.0 + 128.25 + 108.0 + 27.0 + 18.0);
+  // More than 4 other runs after it: S is stored again.
+  for (int k = 3; k <= 6; ++k) p.add_residual_block(linear(3, {2}), {a}, double(k) * Eigen::Matrix3d::Identity());
+  const ResidualBlockId r11 = p.add_residual_block(linear(3, {2}), {a}, s1, huber);
+  EXPECT_NE(&p.residual_block_sqrt_information(r11), &p.residual_block_sqrt_information(r0));
+  EXPECT_EQ(p.residual_block_sqrt_information(r11), Eigen::MatrixXd(s1));
+  EXPECT_EQ(p.residual_block_loss(r11), huber.get());
+  // The cost uses each block's own S and ρ. r = A x with A = ones and x = (1, 2) is (3, 3, 3) or
+  // (3, 3): |S1 r|² = 108, |S2 r|² = 7.5² + 6² + 6² = 128.25, identity 27 and 18, k · 1: 27 k²;
+  // Huber(1) of 108: 2 √108 − 1.
+  const double huber_108 = 2.0 * std::sqrt(108.0) - 1.0;
+  const double expected = 0.5 * (108.0 + 108.0 + 128.25 + 108.0 + 27.0 + 18.0 + huber_108 +
+                                 27.0 * (9.0 + 16.0 + 25.0 + 36.0) + huber_108);
   ASSERT_TRUE(p.evaluate_cost().has_value());
   EXPECT_NEAR(*p.evaluate_cost(), expected, 1e-12 * expected);
+}
+
+TEST(Problem, StorageBytesCountTheRecordsTheIdListsAndTheTextNames) {
+  // 1000 residual blocks on 2 parameter blocks each, with one S: a 48-byte record and two 4-byte ids
+  // per block (the vectors' growth slack at most doubles that), one S; text names add their strings.
+  std::vector<double> x(1001, 1.0);
+  Problem lazy, text;
+  const auto namer = std::make_shared<const ReadingTimeNamer>("reading at t = ", " s");
+  for (Problem* p : {&lazy, &text}) {
+    for (double& v : x) p->add_parameter_block(&v, 1);
+  }
+  const Eigen::MatrixXd s = 3.0 * Eigen::MatrixXd::Identity(3, 3);
+  for (int k = 0; k < 1000; ++k) {
+    const std::vector<ParameterBlockId> ids{ParameterBlockId{k}, ParameterBlockId{k + 1}};
+    lazy.add_residual_block(linear(3, {1, 1}), ids, s, nullptr, ResidualBlockName::at_time(namer, 0.5 * k));
+    text.add_residual_block(linear(3, {1, 1}), ids, s, nullptr, "a reading at t = " + std::to_string(0.1 * k) + " s");
+  }
+  EXPECT_EQ(lazy.name_storage_bytes(), 0);
+  EXPECT_GE(text.name_storage_bytes(), 1000 * 25);
+  const std::int64_t per_block = 48 + 2 * 4;
+  EXPECT_GE(lazy.storage_bytes(), 1000 * per_block);
+  EXPECT_LE(lazy.storage_bytes(), 2 * 1000 * per_block + 1001 * 100);  // + the parameter blocks
+  EXPECT_LE(std::abs(text.storage_bytes() - text.name_storage_bytes() - lazy.storage_bytes()), 64);  // the namer
+  EXPECT_EQ(lazy.residual_block_name(ResidualBlockId{3}), "reading at t = 1.5 s");
 }
 
 TEST(Problem, ParameterBlockValidation) {

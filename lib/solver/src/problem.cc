@@ -91,44 +91,53 @@ const Eigen::MatrixXd& Problem::identity_sqrt_information() {
 ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFunction> function,
                                             std::vector<ParameterBlockId> blocks,
                                             Eigen::MatrixXd sqrt_information,
-                                            std::shared_ptr<const LossFunction> loss, std::string name) {
-  const std::string where =
-      "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
-  if (!function) throw InvalidArgument(where + ": residual function is null");
+                                            std::shared_ptr<const LossFunction> loss, ResidualBlockName name) {
+  // Formatted only for an error: a problem of millions of blocks adds them in a loop.
+  const auto where = [this] {
+    return "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
+  };
+  if (!function) throw InvalidArgument(where() + ": residual function is null");
   const int dim = function->residual_dim();
   if (dim < 1) {
-    throw InvalidArgument(where + ": residual_dim() = " + std::to_string(dim) + " is not >= 1");
+    throw InvalidArgument(where() + ": residual_dim() = " + std::to_string(dim) + " is not >= 1");
   }
-  if (blocks.empty()) throw InvalidArgument(where + ": no parameter blocks given (need at least one)");
+  if (blocks.empty()) throw InvalidArgument(where() + ": no parameter blocks given (need at least one)");
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const int b = blocks[i].index;
     if (b < 0 || b >= num_parameter_blocks()) {
-      throw InvalidArgument(where + ": blocks[" + std::to_string(i) + "] = " + std::to_string(b) +
+      throw InvalidArgument(where() + ": blocks[" + std::to_string(i) + "] = " + std::to_string(b) +
                             " is not a parameter block id (the problem has " +
                             std::to_string(num_parameter_blocks()) + " parameter blocks)");
     }
   }
-  // Duplicates: k is small, so a sorted copy is cheap and O(k log k).
-  {
+  // Duplicates: for the usual few blocks by comparing every pair (no allocation), else sorted.
+  const auto duplicated = [&](ParameterBlockId b) {
+    return InvalidArgument(where() + ": parameter block " + std::to_string(b.index) +
+                           " appears more than once in the block list");
+  };
+  if (blocks.size() <= 32) {
+    for (std::size_t i = 1; i < blocks.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (blocks[i] == blocks[j]) throw duplicated(blocks[i]);
+      }
+    }
+  } else {
     std::vector<ParameterBlockId> sorted = blocks;
     std::sort(sorted.begin(), sorted.end());
     const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
-    if (dup != sorted.end()) {
-      throw InvalidArgument(where + ": parameter block " + std::to_string(dup->index) +
-                            " appears more than once in the block list");
-    }
+    if (dup != sorted.end()) throw duplicated(*dup);
   }
   const std::vector<ParameterBlockSize> expected = function->parameter_block_sizes();
   if (!expected.empty()) {
     if (expected.size() != blocks.size()) {
-      throw InvalidArgument(where + ": the residual function expects " +
+      throw InvalidArgument(where() + ": the residual function expects " +
                             std::to_string(expected.size()) + " parameter blocks, got " +
                             std::to_string(blocks.size()));
     }
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const ParameterInfo& p = parameters_[static_cast<std::size_t>(blocks[i].index)];
       if (p.ambient_size != expected[i].ambient || p.tangent_size != expected[i].tangent) {
-        throw InvalidArgument(where + ": block " + std::to_string(i) + " (parameter block " +
+        throw InvalidArgument(where() + ": block " + std::to_string(i) + " (parameter block " +
                               std::to_string(blocks[i].index) + ") has ambient/tangent size " +
                               std::to_string(p.ambient_size) + "/" + std::to_string(p.tangent_size) +
                               " but the residual function expects " +
@@ -139,35 +148,53 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   }
   if (sqrt_information.size() != 0) {
     if (sqrt_information.rows() != sqrt_information.cols()) {
-      throw InvalidArgument(where + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+      throw InvalidArgument(where() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
                             "x" + std::to_string(sqrt_information.cols()) + ", expected square " +
                             std::to_string(dim) + "x" + std::to_string(dim));
     }
     if (sqrt_information.rows() != dim) {
-      throw InvalidArgument(where + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+      throw InvalidArgument(where() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
                             "x" + std::to_string(sqrt_information.cols()) +
                             " but residual_dim() is " + std::to_string(dim));
     }
     if (!all_finite(sqrt_information)) {
-      throw InvalidArgument(where + ": sqrt_information has non-finite entries: " +
+      throw InvalidArgument(where() + ": sqrt_information has non-finite entries: " +
                             format_values(sqrt_information));
     }
   }
   ResidualInfo info;
   info.function = std::move(function);
-  info.loss = std::move(loss);
-  if (sqrt_information.size() != 0) {
-    // Shared with the previous block when equal: one copy per sensor instead of one per reading.
-    const std::shared_ptr<const Eigen::MatrixXd>* previous =
-        residuals_.empty() ? nullptr : &residuals_.back().sqrt_information;
-    if (previous != nullptr && *previous && (*previous)->rows() == sqrt_information.rows() &&
-        (*previous)->cols() == sqrt_information.cols() && **previous == sqrt_information) {
-      info.sqrt_information = *previous;
-    } else {
-      info.sqrt_information = std::make_shared<const Eigen::MatrixXd>(std::move(sqrt_information));
+  // S and ρ: shared with one of the last few runs of blocks when equal (one copy per sensor, not
+  // per reading; a quadrature rule's weights alternate, hence more than the last one).
+  info.weighting = -1;
+  const std::shared_ptr<const Eigen::MatrixXd>* stored_sqrt_information = nullptr;
+  for (std::size_t back = 1; back <= kWeightingLookBack && back <= weightings_.size(); ++back) {
+    const std::size_t k = weightings_.size() - back;
+    const Weighting& w = weightings_[k];
+    const bool same_sqrt_information =
+        sqrt_information.size() == 0
+            ? w.sqrt_information == nullptr
+            : w.sqrt_information != nullptr && w.sqrt_information->rows() == sqrt_information.rows() &&
+                  w.sqrt_information->cols() == sqrt_information.cols() && *w.sqrt_information == sqrt_information;
+    if (!same_sqrt_information) continue;
+    if (w.loss == loss) {
+      info.weighting = static_cast<int>(k);
+      break;
     }
+    if (!stored_sqrt_information) stored_sqrt_information = &w.sqrt_information;
   }
-  info.name = std::move(name);
+  if (info.weighting < 0) {
+    Weighting w;
+    if (stored_sqrt_information) {
+      w.sqrt_information = *stored_sqrt_information;
+    } else if (sqrt_information.size() != 0) {
+      w.sqrt_information = std::make_shared<const Eigen::MatrixXd>(std::move(sqrt_information));
+    }
+    w.loss = std::move(loss);
+    weightings_.push_back(std::move(w));
+    info.weighting = static_cast<int>(weightings_.size()) - 1;
+  }
+  store_name(info, std::move(name));
   info.dim = dim;
   info.first_block = static_cast<int>(block_ids_.size());
   info.num_blocks = static_cast<int>(blocks.size());
@@ -178,16 +205,69 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   return ResidualBlockId{num_residual_blocks() - 1};
 }
 
-void Problem::set_residual_block_name(ResidualBlockId id, std::string name) {
+void Problem::store_name(ResidualInfo& info, ResidualBlockName name) {
+  if (name.namer()) {
+    if (info.name_source == kTextName) std::string().swap(names_[static_cast<std::size_t>(info.name_key)]);
+    if (namers_.empty() || namers_.back() != name.namer()) namers_.push_back(name.namer());
+    info.name_source = static_cast<int>(namers_.size()) - 1;
+    info.name_key = name.key();
+  } else if (!name.text().empty()) {
+    if (info.name_source == kTextName) {
+      names_[static_cast<std::size_t>(info.name_key)] = name.text();  // renamed: reuse its string
+    } else {
+      names_.push_back(name.text());
+      info.name_source = kTextName;
+      info.name_key = static_cast<std::int64_t>(names_.size()) - 1;
+    }
+  } else {
+    if (info.name_source == kTextName) std::string().swap(names_[static_cast<std::size_t>(info.name_key)]);
+    info.name_source = kNoName;
+    info.name_key = 0;
+  }
+}
+
+void Problem::set_residual_block_name(ResidualBlockId id, ResidualBlockName name) {
   residual(id);  // validates the id
-  residuals_[static_cast<std::size_t>(id.index)].name = std::move(name);
+  store_name(residuals_[static_cast<std::size_t>(id.index)], std::move(name));
+}
+
+std::string Problem::residual_block_name(ResidualBlockId id) const {
+  const ResidualInfo& info = residual(id);
+  if (info.name_source == kTextName) return names_[static_cast<std::size_t>(info.name_key)];
+  if (info.name_source >= 0) return namers_[static_cast<std::size_t>(info.name_source)]->name(info.name_key);
+  return {};
 }
 
 std::string Problem::describe_residual_block(ResidualBlockId id) const {
-  const std::string& name = residual(id).name;
+  const std::string name = residual_block_name(id);
   std::string s = "residual block " + std::to_string(id.index);
   if (!name.empty()) s += " ('" + name + "')";
   return s;
+}
+
+std::int64_t Problem::name_storage_bytes() const {
+  std::int64_t bytes = static_cast<std::int64_t>(names_.capacity() * sizeof(std::string));
+  for (const std::string& n : names_) {
+    if (n.capacity() > std::string().capacity()) bytes += static_cast<std::int64_t>(n.capacity()) + 1;  // heap
+  }
+  return bytes;
+}
+
+std::int64_t Problem::storage_bytes() const {
+  auto capacity = [](const auto& v) { return static_cast<std::int64_t>(v.capacity() * sizeof(v[0])); };
+  std::int64_t bytes = capacity(parameters_) + capacity(residuals_) + capacity(block_ids_) + capacity(weightings_) +
+                       capacity(namers_) + capacity(callbacks_) + name_storage_bytes();
+  // The pointer index: a node per parameter block and the bucket array.
+  bytes += static_cast<std::int64_t>(index_of_pointer_.size() * (sizeof(void*) + sizeof(std::pair<const double*, int>)) +
+                                     index_of_pointer_.bucket_count() * sizeof(void*));
+  const Eigen::MatrixXd* previous = nullptr;
+  for (const Weighting& w : weightings_) {
+    if (w.sqrt_information && w.sqrt_information.get() != previous) {
+      bytes += static_cast<std::int64_t>(sizeof(Eigen::MatrixXd) + w.sqrt_information->size() * sizeof(double));
+    }
+    previous = w.sqrt_information.get();
+  }
+  return bytes;
 }
 
 void Problem::check_parameters_finite() const {
@@ -220,10 +300,11 @@ std::optional<double> Problem::evaluate_cost() const {
     }
     r.resize(res.dim);
     if (!res.function->evaluate(params.data(), r.data(), nullptr)) return std::nullopt;
-    if (res.sqrt_information) r = *res.sqrt_information * r;
+    const Weighting& w = weightings_[static_cast<std::size_t>(res.weighting)];
+    if (w.sqrt_information) r = *w.sqrt_information * r;
     const double s = r.squaredNorm();
     double rho[3] = {s, 1.0, 0.0};
-    if (res.loss) res.loss->evaluate(s, rho);
+    if (w.loss) w.loss->evaluate(s, rho);
     if (!std::isfinite(rho[0])) return std::nullopt;
     cost += 0.5 * rho[0];
   }

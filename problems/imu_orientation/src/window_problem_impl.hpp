@@ -17,14 +17,6 @@
 
 namespace ctopt::imu::detail {
 
-/// The residual-block name of quadrature node i of n (equally spaced on [t0, t1], the nodes of
-/// expr::quadrature_points): "<kind> at t = 12.5 s (quadrature node 25 of 101)".
-inline std::string quadrature_node_name(const char* kind, double t0, double t1, int n, int i) {
-  const double t = i == n - 1 ? t1 : t0 + i * ((t1 - t0) / (n - 1));
-  return std::string(kind) + " at t = " + format_double(t) + " s (quadrature node " + std::to_string(i) + " of " +
-         std::to_string(n) + ")";
-}
-
 /// 1/σ · 1 (n × n) as a square-root information matrix.
 inline Eigen::MatrixXd isotropic_sqrt_information(int n, double sigma) {
   return Eigen::MatrixXd::Identity(n, n) / sigma;
@@ -73,15 +65,18 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
 
   // J_ω (Eq. 47, 48) at every sample.
   const Eigen::MatrixXd Sg = isotropic_sqrt_information(3, in.gyro_sigma);
+  const auto gyro_names = std::make_shared<const ReadingTimeNamer>("gyro reading at t = ", " s");
   for (const ImuSample& x : samples) {
     registry_.add(problem_, make_residual_block(gyro_error(q_, b_, x.t, x.gyro), Sg),
-                  "gyro reading at t = " + format_double(x.t) + " s");
+                  ResidualBlockName::at_time(gyro_names, x.t));
   }
 
   // J_a and J_m (Eq. 44 form) at the bearing samples, robust.
   const auto accel_loss = make_robust_loss(s.loss, s.accel_loss_scale);
   const auto mag_loss = make_robust_loss(s.loss, s.mag_loss_scale);
   const Eigen::MatrixXd Sm = isotropic_sqrt_information(3, s.mag_noise);
+  const auto accel_names = std::make_shared<const ReadingTimeNamer>("accelerometer reading at t = ", " s");
+  const auto mag_names = std::make_shared<const ReadingTimeNamer>("magnetometer reading at t = ", " s");
   for (std::size_t k = 0; k < samples.size(); ++k) {
     if ((in.first_index + k) % static_cast<std::size_t>(in.bearing_step) != 0) continue;
     const ImuSample& x = samples[k];
@@ -90,14 +85,14 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
       registry_.add(problem_, make_residual_block(accel_error(q_, x.t, Eigen::Vector3d(x.accel / a_norm)),
                                                   isotropic_sqrt_information(3, accel_sigma(s, a_norm, in.gravity)),
                                                   accel_loss),
-                    "accelerometer reading at t = " + format_double(x.t) + " s");
+                    ResidualBlockName::at_time(accel_names, x.t));
       ++accel_blocks_;
     }
     const double m_norm = x.mag.norm();
     if (s.use_magnetometer && m_norm > 0.0) {
       registry_.add(problem_, make_residual_block(mag_error(q_, &dip_, x.t, Eigen::Vector3d(x.mag / m_norm)), Sm,
                                                   mag_loss),
-                    "magnetometer reading at t = " + format_double(x.t) + " s");
+                    ResidualBlockName::at_time(mag_names, x.t));
       ++mag_blocks_;
     }
   }
@@ -105,11 +100,11 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   // J_b = ½ ∫ ḃᵀ ḃ / σ_u² dt (Eq. 49, 50), Simpson with 2 I + 1 nodes.
   const int nodes = 2 * b_knots_.num_knots() + 1;
   const int first_bias_node = problem_.num_residual_blocks();
+  const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", t0, t1, nodes);
   for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
            [this](double t) { return bias_rate_error(b_, t); }, t0, t1, nodes, expr::QuadratureRule::kSimpson,
            isotropic_sqrt_information(3, s.gyro_bias_walk))) {
-    registry_.add(problem_, block,
-                  quadrature_node_name("bias random-walk", t0, t1, nodes, problem_.num_residual_blocks() - first_bias_node));
+    registry_.add(problem_, block, ResidualBlockName::lazy(node_names, problem_.num_residual_blocks() - first_bias_node));
   }
 
   // Priors at t0 (the sign of μ_A matching the initial q(t0): log is smooth there).

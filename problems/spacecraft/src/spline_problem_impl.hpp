@@ -35,12 +35,10 @@ void fill_initialization_gaps(std::vector<double>& times, std::vector<S3>& attit
 int simpson_nodes(int num_knots);
 /// True if reading time t lies in [0, t_end] (with 1e-9 s of round-off at the end).
 inline bool in_interval(double t, double t_end) { return t >= 0.0 && t <= t_end + 1e-9; }
-/// The residual-block name of quadrature node i of n (equally spaced on [t0, t1], the nodes of
-/// expr::quadrature_points): "<kind> at t = 12.5 s (quadrature node 25 of 101)".
-inline std::string quadrature_node_name(const char* kind, double t0, double t1, int n, int i) {
-  const double t = i == n - 1 ? t1 : t0 + i * ((t1 - t0) / (n - 1));
-  return std::string(kind) + " at t = " + format_double(t) + " s (quadrature node " + std::to_string(i) + " of " +
-         std::to_string(n) + ")";
+/// Lazy names "<kind> reading at t = 12.5 s" (ctopt/solver/residual_block_name.hpp): a problem of
+/// millions of readings formats a name only for a message.
+inline std::shared_ptr<const ResidualBlockNamer> reading_namer(const std::string& kind) {
+  return std::make_shared<const ReadingTimeNamer>(kind + " reading at t = ", " s");
 }
 
 }  // namespace detail
@@ -102,10 +100,10 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
   // J_y: bearing sensors (Eq. 44, 45).
   const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma, const char* kind) {
     const Eigen::MatrixXd S = detail::isotropic_sqrt_information(sigma);
+    const std::shared_ptr<const ResidualBlockNamer> names = detail::reading_namer(kind);
     for (const BearingReading& r : list) {
       if (!detail::in_interval(r.t, t_end_)) continue;
-      add_block(make_residual_block(bearing_error(q_, r), S, loss),
-                std::string(kind) + " reading at t = " + format_double(r.t) + " s");
+      add_block(make_residual_block(bearing_error(q_, r), S, loss), ResidualBlockName::at_time(names, r.t));
       ++terms_.bearing;
     }
   };
@@ -139,17 +137,19 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
       }
     } else {
       // J_ω (Eq. 47, 48).
+      const std::shared_ptr<const ResidualBlockNamer> names = detail::reading_namer("gyro");
       for (const GyroReading& r : readings.gyro) {
         if (!detail::in_interval(r.t, t_end_)) continue;
-        add_block(make_residual_block(gyro_error(q_, b_, r), Sg, loss), "gyro reading at t = " + format_double(r.t) + " s");
+        add_block(make_residual_block(gyro_error(q_, b_, r), Sg, loss), ResidualBlockName::at_time(names, r.t));
         ++terms_.gyro;
       }
     }
     // J_b = ½ ∫ ḃᵀ Q_b⁻¹ ḃ dt (Eq. 49, 50).
+    const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", 0.0, t_end_, nodes);
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this](double t) { return bias_rate_error(b_, t); }, 0.0, t_end_, nodes, expr::QuadratureRule::kSimpson,
              detail::isotropic_sqrt_information(s.noise.gyro_bias_walk))) {
-      add_block(block, detail::quadrature_node_name("bias random-walk", 0.0, t_end_, nodes, terms_.bias_rate));
+      add_block(block, ResidualBlockName::lazy(node_names, terms_.bias_rate));
       ++terms_.bias_rate;
     }
     // Prior on the bias at t = 0.
@@ -160,10 +160,11 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
   } else {
     // J_d = ½ ∫ e_dᵀ Q_d⁻¹ e_d dt (Eq. 54, 55).
     const SpacecraftModel& model = s.model;
+    const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("dynamics", 0.0, t_end_, nodes);
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this, &model](double t) { return dynamics_error(q_, model, t); }, 0.0, t_end_, nodes,
              expr::QuadratureRule::kSimpson, detail::isotropic_sqrt_information(model.torque_noise_density))) {
-      add_block(block, detail::quadrature_node_name("dynamics", 0.0, t_end_, nodes, terms_.dynamics));
+      add_block(block, ResidualBlockName::lazy(node_names, terms_.dynamics));
       ++terms_.dynamics;
     }
   }

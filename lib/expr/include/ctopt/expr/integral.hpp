@@ -102,6 +102,27 @@ std::vector<ResidualBlock> integral_residual_blocks(Factory&& factory, double t0
                                   [&sqrt_weight](double) { return sqrt_weight; }, std::move(loss));
 }
 
+/// Names quadrature node i (the key) of the n nodes of quadrature_points(t0, t1, n, ·), as a lazy
+/// residual-block name (ctopt/solver/residual_block_name.hpp):
+/// "<kind> at t = 12.5 s (quadrature node 25 of 101)".
+class QuadratureNodeNamer final : public ResidualBlockNamer {
+ public:
+  /// The nodes of [t0, t1] (n ≥ 2), named after `kind`.
+  QuadratureNodeNamer(std::string kind, double t0, double t1, int n)
+      : kind_(std::move(kind)), t0_(t0), t1_(t1), n_(n) {}
+  /// The name of node `i` (its time as quadrature_points computes it).
+  std::string name(std::int64_t i) const override {
+    const double t = i == n_ - 1 ? t1_ : t0_ + static_cast<double>(i) * ((t1_ - t0_) / (n_ - 1));
+    return kind_ + " at t = " + format_double(t) + " s (quadrature node " + std::to_string(i) + " of " +
+           std::to_string(n_) + ")";
+  }
+
+ private:
+  std::string kind_;
+  double t0_, t1_;
+  int n_;
+};
+
 /// Σ_i |S_i r_i|² of residual blocks at their variables' current memory (the quadrature of J for
 /// integral blocks); throws ctopt::DomainError if a block cannot be evaluated.
 inline double weighted_squared_norm(const std::vector<ResidualBlock>& blocks) {
@@ -111,7 +132,7 @@ inline double weighted_squared_norm(const std::vector<ResidualBlock>& blocks) {
     for (const VariableSlot& v : b.variables) params.push_back(v.data);
     Eigen::VectorXd r(b.function->residual_dim());
     if (!b.function->evaluate(params.data(), r.data(), nullptr)) {
-      throw DomainError("weighted_squared_norm: residual block '" + b.description + "' cannot be evaluated");
+      throw DomainError("weighted_squared_norm: residual block '" + b.description() + "' cannot be evaluated");
     }
     sum += (b.sqrt_information.size() ? Eigen::VectorXd(b.sqrt_information * r) : r).squaredNorm();
   }

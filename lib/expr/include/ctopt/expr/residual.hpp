@@ -74,11 +74,8 @@ class ExpressionResidual final : public ResidualFunction {
 
  public:
   /// Copies/moves the expression and binds its design variables.
-  explicit ExpressionResidual(E e) : expr_(std::move(e)) {
-    const std::vector<VariableSlot> variables = bind_variables(expr_);
-    sizes_.reserve(variables.size());
-    for (const VariableSlot& v : variables) sizes_.push_back({v.ambient_size, v.tangent_size});
-  }
+  explicit ExpressionResidual(E e)
+      : expr_(std::move(e)), num_variables_(static_cast<int>(bind_variables(expr_).size())) {}
 
   int residual_dim() const override { return kDim; }
 
@@ -93,7 +90,7 @@ class ExpressionResidual final : public ResidualFunction {
         Eigen::Map<Mat<kDim, 1>> out(residual);
         out = v;
       }
-      if (jacobians != nullptr) backward_root(expr_, cache, jacobians, sizes_);
+      if (jacobians != nullptr) backward_root(expr_, cache, jacobians, BoundSizes{this});
       return true;
     } catch (const InvalidArgument&) {
       return false;
@@ -102,12 +99,18 @@ class ExpressionResidual final : public ResidualFunction {
     }
   }
 
-  std::vector<ParameterBlockSize> parameter_block_sizes() const override { return sizes_; }
+  /// The sizes of the distinct design variables, read from the bound expression.
+  std::vector<ParameterBlockSize> parameter_block_sizes() const override {
+    std::vector<ParameterBlockSize> sizes;
+    sizes.reserve(static_cast<std::size_t>(num_variables_));
+    for (const VariableSlot& v : variables()) sizes.push_back({v.ambient_size, v.tangent_size});
+    return sizes;
+  }
 
   /// The distinct design variables in parameter order, read from the bound expression (not stored:
-  /// a residual block keeps only their sizes, the Problem knows their memory).
+  /// a residual block keeps only their number, the Problem knows their memory).
   std::vector<VariableSlot> variables() const {
-    std::vector<VariableSlot> variables(sizes_.size());
+    std::vector<VariableSlot> variables(static_cast<std::size_t>(num_variables_));
     expr_.visit_variables([&variables](const VariableSlot& v) {
       if (v.slot >= 0 && static_cast<std::size_t>(v.slot) < variables.size()) variables[static_cast<std::size_t>(v.slot)] = v;
     });
@@ -117,8 +120,22 @@ class ExpressionResidual final : public ResidualFunction {
   const E& expression() const { return expr_; }
 
  private:
+  /// The variables' sizes as backward_root reads them: their number, and a variable's sizes read
+  /// from the expression only when asked (for a Jacobian block no leaf wrote, which is zeroed).
+  struct BoundSizes {
+    const ExpressionResidual* residual;
+    std::size_t size() const { return static_cast<std::size_t>(residual->num_variables_); }
+    ParameterBlockSize operator[](std::size_t i) const {
+      ParameterBlockSize s;
+      residual->expr_.visit_variables([&s, i](const VariableSlot& v) {
+        if (v.slot >= 0 && static_cast<std::size_t>(v.slot) == i) s = {v.ambient_size, v.tangent_size};
+      });
+      return s;
+    }
+  };
+
   E expr_;
-  std::vector<ParameterBlockSize> sizes_;  // ambient and tangent size of each distinct variable, by slot
+  int num_variables_ = 0;  // distinct design variables (the residual's parameter blocks)
 };
 
 /// Everything needed to add an expression residual to a Problem.
@@ -127,8 +144,21 @@ struct ResidualBlock {
   std::vector<VariableSlot> variables;  ///< touched design variables, in the function's parameter order
   Eigen::MatrixXd sqrt_information;     ///< S (empty = identity)
   std::shared_ptr<const LossFunction> loss;          ///< robust loss ρ (nullptr = trivial)
-  std::string description;              ///< the expression as text
+  /// Prints `function`'s expression (set by make_residual_block; null: no text).
+  std::string (*describe)(const ResidualFunction& function) = nullptr;
+  /// The expression as text, printed now (one residual of millions is printed only for a message).
+  std::string description() const { return describe && function ? describe(*function) : std::string(); }
 };
+
+namespace detail {
+/// The text of the expression of an ExpressionResidual<E> (ResidualBlock::describe).
+template <Expression E>
+std::string describe_expression_residual(const ResidualFunction& function) {
+  std::ostringstream os;
+  static_cast<const ExpressionResidual<E>&>(function).expression().print(os);
+  return os.str();
+}
+}  // namespace detail
 
 /// A residual block from an error expression e (r = e), S (empty = identity) and an optional loss.
 /// Throws ctopt::InvalidArgument if S is not residual_dim × residual_dim or not finite.
@@ -149,10 +179,9 @@ ResidualBlock make_residual_block(E&& error, Eigen::MatrixXd sqrt_information = 
                             " has a non-finite entry");
     }
   }
-  std::ostringstream os;
-  f->expression().print(os);
   std::vector<VariableSlot> vars = f->variables();
-  return ResidualBlock{std::move(f), std::move(vars), std::move(sqrt_information), std::move(loss), os.str()};
+  return ResidualBlock{std::move(f), std::move(vars), std::move(sqrt_information), std::move(loss),
+                       &detail::describe_expression_residual<T>};
 }
 
 /// A residual block for the error measurement − prediction (Eq. 44 style).
@@ -178,9 +207,10 @@ class ParameterBlockRegistry {
     ids_.emplace(v.data, id);
     return id;
   }
-  /// Adds the residual block (and any new parameter blocks) to `problem`; `name` (optional) is
-  /// the block's name in the solver's failure messages (Problem::add_residual_block).
-  ResidualBlockId add(Problem& problem, const ResidualBlock& block, std::string name = {}) {
+  /// Adds the residual block (and any new parameter blocks) to `problem`; `name` (optional: a
+  /// string or ResidualBlockName::lazy) is the block's name in the solver's failure messages
+  /// (Problem::add_residual_block).
+  ResidualBlockId add(Problem& problem, const ResidualBlock& block, ResidualBlockName name = {}) {
     std::vector<ParameterBlockId> ids;
     ids.reserve(block.variables.size());
     for (const VariableSlot& v : block.variables) ids.push_back(block_for(problem, v));

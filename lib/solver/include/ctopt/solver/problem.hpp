@@ -19,8 +19,15 @@
 /// Residual blocks get dense indices too (ResidualBlockId::index), and an optional name (e.g.
 /// "sun reading at t = 17 s", given to add_residual_block or set_residual_block_name): every failure
 /// message of solve() that names a residual block says "residual block 17 ('sun reading at t = 17 s')"
-/// (just "residual block 17" for an unnamed one). The name is stored once with the block; nothing
-/// is allocated or formatted per evaluation.
+/// (just "residual block 17" for an unnamed one). A name is a string or a lazy one, a shared namer
+/// and a key per block that make the string only when a message needs it
+/// (ctopt/solver/residual_block_name.hpp); nothing is allocated or formatted per evaluation.
+///
+/// Per residual block the Problem keeps a 48-byte record (the function, its dimension, where its
+/// parameter ids are, and indices into tables shared by runs of consecutive blocks: S and ρ, and
+/// the namer) and 4 bytes per parameter id; a block whose S and ρ equal those of one of the last
+/// few runs of blocks shares their stored copy (a sensor's readings usually do, and a quadrature
+/// rule's alternating weights). storage_bytes() reports it.
 ///
 /// Everything is validated when it is added; errors throw ctopt::InvalidArgument with a message
 /// naming the offending value (unknown block id, size mismatches, duplicated blocks in one
@@ -45,6 +52,7 @@
 #include "ctopt/solver/evaluation_callback.hpp"
 #include "ctopt/solver/loss_function.hpp"
 #include "ctopt/solver/manifold.hpp"
+#include "ctopt/solver/residual_block_name.hpp"
 #include "ctopt/solver/residual_function.hpp"
 
 namespace ctopt {
@@ -95,17 +103,17 @@ class Problem {
   /// residual_dim() < 1, no blocks, an unknown or repeated block id, a count or size mismatch with
   /// function->parameter_block_sizes(), or a non-square, wrongly sized or non-finite S.
   /// `name` (optional, empty = unnamed) is the block's name in failure messages (see the header
-  /// comment), e.g. "gyro reading at t = 12 s".
+  /// comment): a string, e.g. "gyro reading at t = 12 s", or ResidualBlockName::lazy(namer, key).
   ResidualBlockId add_residual_block(std::shared_ptr<const ResidualFunction> function,
                                      std::vector<ParameterBlockId> blocks,
                                      Eigen::MatrixXd sqrt_information = {},
                                      std::shared_ptr<const LossFunction> loss = nullptr,
-                                     std::string name = {});
+                                     ResidualBlockName name = {});
 
-  /// Sets (or, with an empty string, clears) the name of a residual block. Throws on an unknown id.
-  void set_residual_block_name(ResidualBlockId id, std::string name);
-  /// The name of a residual block ("" if unnamed). Throws on an unknown id.
-  const std::string& residual_block_name(ResidualBlockId id) const { return residual(id).name; }
+  /// Sets (or, with an empty name, clears) the name of a residual block. Throws on an unknown id.
+  void set_residual_block_name(ResidualBlockId id, ResidualBlockName name);
+  /// The name of a residual block ("" if unnamed; a lazy name is made now). Throws on an unknown id.
+  std::string residual_block_name(ResidualBlockId id) const;
   /// "residual block 17 ('sun reading at t = 17 s')", or "residual block 17" if unnamed: how
   /// failure messages refer to the block. Throws on an unknown id.
   std::string describe_residual_block(ResidualBlockId id) const;
@@ -142,14 +150,14 @@ class Problem {
     const ResidualInfo& r = residual(id);
     return {block_ids_.data() + r.first_block, static_cast<std::size_t>(r.num_blocks)};
   }
-  /// S of the block (empty matrix = identity). Blocks added one after the other with equal S share
-  /// one stored copy (a sensor's readings usually have the same S).
+  /// S of the block (empty matrix = identity). Blocks with an equal S share one stored copy (see
+  /// the header comment).
   const Eigen::MatrixXd& residual_block_sqrt_information(ResidualBlockId id) const {
-    const std::shared_ptr<const Eigen::MatrixXd>& s = residual(id).sqrt_information;
+    const std::shared_ptr<const Eigen::MatrixXd>& s = weighting(id).sqrt_information;
     return s ? *s : identity_sqrt_information();
   }
   /// ρ of the block, or nullptr for the trivial loss.
-  const LossFunction* residual_block_loss(ResidualBlockId id) const { return residual(id).loss.get(); }
+  const LossFunction* residual_block_loss(ResidualBlockId id) const { return weighting(id).loss.get(); }
 
   /// Registers work done once before each pass over all residual blocks (see
   /// ctopt/solver/evaluation_callback.hpp); callbacks run in the order added. Throws
@@ -170,6 +178,14 @@ class Problem {
   /// not finite (solve() calls it before starting).
   void check_parameters_finite() const;
 
+  /// Bytes of the Problem's own tables (capacities): the per-block records, the parameter-id lists,
+  /// the parameter blocks' records and pointer index, the stored S matrices, the namer table and
+  /// the stored name strings (name_storage_bytes). Not counted: the residual functions, losses,
+  /// manifolds and namers it shares with the caller.
+  std::int64_t storage_bytes() const;
+  /// The part of storage_bytes() that is name strings given as text (a lazy name stores none).
+  std::int64_t name_storage_bytes() const;
+
  private:
   struct ParameterInfo {
     double* values = nullptr;
@@ -179,23 +195,41 @@ class Problem {
     int num_residuals = 0;
     std::shared_ptr<const Manifold> manifold;
   };
+  /// S and ρ of a run of consecutive residual blocks.
+  struct Weighting {
+    std::shared_ptr<const Eigen::MatrixXd> sqrt_information;  // null = identity
+    std::shared_ptr<const LossFunction> loss;                 // null = trivial
+  };
+  /// The per-residual-block record (48 bytes).
   struct ResidualInfo {
     std::shared_ptr<const ResidualFunction> function;
-    std::shared_ptr<const LossFunction> loss;
-    std::shared_ptr<const Eigen::MatrixXd> sqrt_information;  // null = identity
-    std::string name;
+    std::int64_t name_key = 0;  // the lazy name's key, or the index in names_ of a text name
+    int name_source = kNoName;  // kNoName, kTextName, or the index of the namer in namers_
+    int weighting = 0;          // index in weightings_
     int dim = 0;
     int first_block = 0;
     int num_blocks = 0;
   };
+  static constexpr int kNoName = -1;
+  static constexpr int kTextName = -2;
+  /// How many of the last stored S/ρ pairs a new block's is compared with.
+  static constexpr std::size_t kWeightingLookBack = 4;
   const ParameterInfo& parameter(ParameterBlockId id) const;
   ParameterInfo& parameter(ParameterBlockId id);
   const ResidualInfo& residual(ResidualBlockId id) const;
+  const Weighting& weighting(ResidualBlockId id) const {
+    return weightings_[static_cast<std::size_t>(residual(id).weighting)];
+  }
+  /// Sets the name fields of `info` from `name` (a text name is appended to names_).
+  void store_name(ResidualInfo& info, ResidualBlockName name);
   /// The empty matrix standing for S = identity.
   static const Eigen::MatrixXd& identity_sqrt_information();
 
   std::vector<ParameterInfo> parameters_;
   std::vector<ResidualInfo> residuals_;
+  std::vector<Weighting> weightings_;  // shared by runs of consecutive blocks
+  std::vector<std::shared_ptr<const ResidualBlockNamer>> namers_;  // shared by runs of blocks
+  std::vector<std::string> names_;     // names given as text
   std::vector<ParameterBlockId> block_ids_;  // flattened parameter lists of all residuals
   std::unordered_map<const double*, int> index_of_pointer_;
   std::int64_t num_residuals_ = 0;

@@ -143,7 +143,7 @@ class SplineAttitudeProblem {
 
  private:
   void add_terms(const SensorReadings& readings, const EstimatorSettings& settings);
-  void add_block(const expr::ResidualBlock& block, std::string name) {
+  void add_block(const expr::ResidualBlock& block, ResidualBlockName name) {
     registry_.add(problem_, block, std::move(name));
   }
 
