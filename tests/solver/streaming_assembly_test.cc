@@ -629,5 +629,71 @@ TEST(CandidateEvaluation, EveryStepSolvesTheNormalEquationsOfTheAcceptedPoint) {
   EXPECT_GE(cost_only_after_accepted, 1);
 }
 
+/// r = (atan(x0 + x1), ½ (x0 − x1)) from (0.75, 0.75) — the first LM candidate is evaluated with its
+/// Jacobians and rejected — with a residual that is not deterministic: from its `fail_from`-th
+/// evaluation on it returns false. The refresh of H at the accepted point is then the failing call.
+Problem flaky_overshoot_problem(double* x, int fail_from, int& calls) {
+  Problem p;
+  const ParameterBlockId id = p.add_parameter_block(x, 2);
+  p.add_residual_block(std::make_shared<LambdaResidual>(2, 2,
+                                                        [fail_from, &calls](const double* v, double* r, double* j) {
+                                                          if (++calls >= fail_from) return false;
+                                                          const double u = v[0] + v[1], d = 1.0 / (1.0 + u * u);
+                                                          r[0] = std::atan(u);
+                                                          r[1] = 0.5 * (v[0] - v[1]);
+                                                          if (j) {
+                                                            j[0] = j[1] = d;
+                                                            j[2] = 0.5;
+                                                            j[3] = -0.5;
+                                                          }
+                                                          return true;
+                                                        }),
+                       {id}, {}, nullptr, "flaky reading at t = 4 s");
+  return p;
+}
+
+TEST(CandidateEvaluation, AnAcceptedPointThatCannotBeEvaluatedAgainStopsTheSolveAndSaysWhy) {
+  // Calls: 1 the initial point, 2 the first candidate (with Jacobians, rejected), 3 the refresh of H
+  // at the accepted point, which fails: the solve stops at the accepted point, naming the block.
+  double x[2] = {0.75, 0.75};
+  int calls = 0;
+  Problem p = flaky_overshoot_problem(x, 3, calls);
+  SolverOptions o;
+  o.initial_lambda = 1e-8;
+  const Summary s = solve(p, o);
+  EXPECT_EQ(s.termination_reason, TerminationReason::kNonFiniteStep);
+  EXPECT_THAT(s.message, HasSubstr("H and g at the accepted point of iteration 1 could not be evaluated again (its "
+                                   "residuals are not deterministic?): residual block 0 ('flaky reading at t = 4 s'): "
+                                   "evaluate() returned false"));
+  EXPECT_EQ(x[0], 0.75);
+  EXPECT_EQ(x[1], 0.75);
+  ASSERT_EQ(s.iteration_log.size(), 2u);
+  EXPECT_FALSE(s.iteration_log[1].step_is_successful);
+}
+
+TEST(CandidateEvaluation, ARankCheckAfterARejectedCandidateRestoresHOrSaysWhyItCannot) {
+  // The solve ends right after the rejected candidate (max_iterations = 1): the rank check needs H
+  // at the returned point, so it evaluates that point again; if that fails, it says so instead of
+  // checking a stale H.
+  for (const bool flaky : {false, true}) {
+    double x[2] = {0.75, 0.75};
+    int calls = 0;
+    Problem p = flaky_overshoot_problem(x, flaky ? 3 : 1000, calls);
+    SolverOptions o;
+    o.initial_lambda = 1e-8;
+    o.max_iterations = 1;
+    const Summary s = solve(p, o);
+    EXPECT_EQ(s.termination_reason, TerminationReason::kMaxIterations) << flaky;
+    EXPECT_EQ(calls, 3) << flaky;  // initial point, candidate, the refresh for the rank check
+    if (flaky) {
+      EXPECT_THAT(s.rank_message, HasSubstr("not checked: H at the returned point could not be evaluated again: "
+                                            "residual block 0 ('flaky reading at t = 4 s'): evaluate() returned false"));
+    } else {
+      EXPECT_THAT(s.rank_message, HasSubstr("full rank"));
+      EXPECT_GT(s.reciprocal_condition_estimate, 0.01);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ctopt
