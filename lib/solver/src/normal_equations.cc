@@ -325,11 +325,16 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   double* const partials = partials_.data();
   double* const blocks = scratch.chunk_blocks.data();  // the chunk's slot blocks, then flushed
   const std::int64_t chunk_blocks = chunk_blocks_size_[static_cast<std::size_t>(c)];
-  std::fill(partials + chunk_partial_ptr_[static_cast<std::size_t>(c)],
-            partials + chunk_partial_ptr_[static_cast<std::size_t>(c) + 1], 0.0);
-  std::fill(blocks, blocks + chunk_blocks, 0.0);
   const int base = p.chunk_var_base(c);
   const int nvc = p.chunk_num_vars(c);
+  // Zeroed: the gradient partials (first in the chunk's range; its shared blocks' partials are
+  // overwritten by the flush) and the slot blocks.
+  if (nvc > 0) {
+    const std::int64_t last = chunk_gradient_partial_[static_cast<std::size_t>(base + nvc - 1)];
+    std::fill(partials + chunk_partial_ptr_[static_cast<std::size_t>(c)],
+              partials + last + p.var_tangent_size(p.chunk_var(c, nvc - 1)), 0.0);
+  }
+  std::fill(blocks, blocks + chunk_blocks, 0.0);
   // Slot look-up: a dense table of the chunk's slots by (local i, local j) for chunks on few
   // variable blocks (only the slots are written: no other pair is ever looked up), else a
   // binary search; either only once per group, and not at all while the groups keep the same
@@ -423,8 +428,7 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
     jac += stride * ng;
     q += ng;
   }
-  // Flush: an owned block goes straight into H (its upper triangle for a diagonal block), a shared
-  // one to its partial. "0.0 +" keeps the bits of a sum over one partial (−0 becomes +0).
+  // Flush: an owned block goes straight into H (store_block), a shared one to its partial.
   for (int l = 0; l < nvc; ++l) {
     const int i = p.chunk_var(c, l);
     const int ti = p.var_tangent_size(i);
@@ -438,14 +442,19 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
         std::copy(block, block + static_cast<std::int64_t>(ti) * tj, partials + target);
         continue;
       }
-      const int prefix = entry_row_prefix_[static_cast<std::size_t>(-target - 1)];
-      const int oj = p.var_tangent_offset(j);
-      for (int a = 0; a < tj; ++a) {
-        double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
-        const int len = (i == j) ? a + 1 : ti;
-        for (int b = 0; b < len; ++b) column[b] = 0.0 + block[a * ti + b];
-      }
+      store_block(i, j, entry_row_prefix_[static_cast<std::size_t>(-target - 1)], block);
     }
+  }
+}
+
+void NormalEquations::store_block(int i, int j, int prefix, const double* block) {
+  const Program& p = *program_;
+  const int ti = p.var_tangent_size(i);
+  const int oj = p.var_tangent_offset(j);
+  for (int a = 0; a < p.var_tangent_size(j); ++a) {
+    double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
+    const int len = (i == j) ? a + 1 : ti;
+    for (int b = 0; b < len; ++b) column[b] = 0.0 + block[a * ti + b];
   }
 }
 
@@ -481,11 +490,7 @@ void NormalEquations::reduce_column(int j) {
       const double* block = partials + entry_partials_[static_cast<std::size_t>(q)];
       for (int k = 0; k < size; ++k) acc[k] += block[k];
     }
-    for (int a = 0; a < tj; ++a) {
-      double* column = matrix_.values.data() + matrix_.col_ptr[static_cast<std::size_t>(oj + a)] + prefix;
-      const int len = (i == j) ? a + 1 : ti;
-      for (int b = 0; b < len; ++b) column[b] = acc[a * ti + b];
-    }
+    store_block(i, j, prefix, acc);
   }
   for (int a = 0; a < tj; ++a) {
     double sum = 0.0;

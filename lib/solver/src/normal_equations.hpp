@@ -78,6 +78,10 @@ class NormalEquations {
   /// (local_i ≤ local_j).
   std::int64_t slot_offset(int c, int local_i, int local_j) const;
   void reduce_column(int j);
+  /// Writes the column-major t_i × t_j block into the stored block (i, j) of H whose rows start at
+  /// `prefix` in its columns (the upper triangle only for i = j). "0.0 +": a sum over one partial
+  /// keeps the bits the reduction gave it (−0 becomes +0; a sum is never −0).
+  void store_block(int i, int j, int prefix, const double* block);
   /// Blocks up to this many entries (ti · tj) are summed on the stack in reduce().
   static constexpr int kMaxLocalBlock = 1024;
 

@@ -6,6 +6,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "capacity_bytes.hpp"
 
 namespace ctopt {
 
@@ -246,7 +247,7 @@ std::string Problem::describe_residual_block(ResidualBlockId id) const {
 }
 
 std::int64_t Problem::name_storage_bytes() const {
-  std::int64_t bytes = static_cast<std::int64_t>(names_.capacity() * sizeof(std::string));
+  std::int64_t bytes = detail::capacity_bytes(names_);
   for (const std::string& n : names_) {
     if (n.capacity() > std::string().capacity()) bytes += static_cast<std::int64_t>(n.capacity()) + 1;  // heap
   }
@@ -254,9 +255,10 @@ std::int64_t Problem::name_storage_bytes() const {
 }
 
 std::int64_t Problem::storage_bytes() const {
-  auto capacity = [](const auto& v) { return static_cast<std::int64_t>(v.capacity() * sizeof(v[0])); };
-  std::int64_t bytes = capacity(parameters_) + capacity(residuals_) + capacity(block_ids_) + capacity(weightings_) +
-                       capacity(namers_) + capacity(callbacks_) + name_storage_bytes();
+  using detail::capacity_bytes;
+  std::int64_t bytes = capacity_bytes(parameters_) + capacity_bytes(residuals_) + capacity_bytes(block_ids_) +
+                       capacity_bytes(weightings_) + capacity_bytes(namers_) + capacity_bytes(callbacks_) +
+                       name_storage_bytes();
   // The pointer index: a node per parameter block and the bucket array.
   bytes += static_cast<std::int64_t>(index_of_pointer_.size() * (sizeof(void*) + sizeof(std::pair<const double*, int>)) +
                                      index_of_pointer_.bucket_count() * sizeof(void*));

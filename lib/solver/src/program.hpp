@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "capacity_bytes.hpp"
 #include "ctopt/solver/problem.hpp"
 #include "thread_pool.hpp"
 
@@ -35,11 +36,6 @@ class NormalEquations;
 /// Residual blocks per evaluation chunk (fixed: the chunking never depends on the thread count).
 inline constexpr int kResidualsPerChunk = 256;
 
-/// Bytes held by a vector (its capacity), for the storage_bytes() reports.
-template <class T>
-std::int64_t capacity_bytes(const std::vector<T>& v) {
-  return static_cast<std::int64_t>(v.capacity() * sizeof(T));
-}
 
 /// Result of evaluating all residual blocks.
 struct EvaluationResult {
