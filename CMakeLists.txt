@@ -58,6 +58,7 @@ add_subdirectory(lib/solver)
 add_subdirectory(lib/expr)
 if(CTOPT_BUILD_PROBLEMS)
   add_subdirectory(problems)
+  add_subdirectory(experiments)
 endif()
 
 add_library(ctopt_umbrella INTERFACE)

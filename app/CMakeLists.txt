@@ -7,7 +7,7 @@ add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc attitude_c
   cli_support.cc attitude_subcommands.cc attitude_approximation_command.cc attitude_plot_command.cc
   imu_command.cc times_file.cc)
 target_include_directories(ctopt_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ctopt_app_commands PUBLIC ctopt::ctopt ctopt::spacecraft ctopt::imu PRIVATE CLI11::CLI11)
+target_link_libraries(ctopt_app_commands PUBLIC ctopt::ctopt ctopt::spacecraft_experiments ctopt::imu PRIVATE CLI11::CLI11)
 
 add_executable(ctopt_cli main.cc)
 set_target_properties(ctopt_cli PROPERTIES OUTPUT_NAME ctopt)

@@ -1,5 +1,5 @@
 // `ctopt attitude approximation`: the pure approximation study of Fig. 16
-// (ctopt/spacecraft/approximation.hpp). This file only parses flags, calls the module and prints.
+// (ctopt/experiments/spacecraft/approximation.hpp). This file only parses flags, calls the module and prints.
 #include "attitude_approximation_command.hpp"
 
 #include <unistd.h>
@@ -17,8 +17,8 @@
 #include "cli_support.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
-#include "ctopt/spacecraft/approximation.hpp"
-#include "ctopt/spacecraft/sweep.hpp"
+#include "ctopt/experiments/spacecraft/approximation.hpp"
+#include "ctopt/experiments/spacecraft/sweep.hpp"
 #include "ctopt/spline/order_dispatch.hpp"
 
 namespace ctopt::app {

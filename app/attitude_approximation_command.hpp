@@ -1,5 +1,5 @@
 // app/attitude_approximation_command.hpp — `ctopt attitude approximation`: the pure approximation
-// study of the seed paper's Section V.C.5 / Fig. 16 (ctopt/spacecraft/approximation.hpp).
+// study of the seed paper's Section V.C.5 / Fig. 16 (ctopt/experiments/spacecraft/approximation.hpp).
 #pragma once
 
 #include <iosfwd>

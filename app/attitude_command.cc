@@ -1,5 +1,5 @@
 // `ctopt attitude`: runs one spacecraft attitude experiment of the seed paper's Section V over an
-// ensemble of seeds (ctopt/spacecraft/experiment.hpp) — once, or at every value of a figure's
+// ensemble of seeds (ctopt/experiments/spacecraft/experiment.hpp) — once, or at every value of a figure's
 // sweep — and prints the MADE table; optional JSON results and a CSV dump of the first seed;
 // `--shard K/N` runs a part of the seeds (`ctopt attitude merge`, attitude_merge_command.cc, joins
 // the parts). This file only parses flags, calls the module and prints.
@@ -27,9 +27,9 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
-#include "ctopt/spacecraft/presets.hpp"
-#include "ctopt/spacecraft/results.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
+#include "ctopt/experiments/spacecraft/results.hpp"
 
 namespace ctopt::app {
 

@@ -1,6 +1,6 @@
 // `ctopt attitude merge FILE... --output FILE`: joins the --json results of the shards of one
 // experiment (ctopt attitude --shard K/N) into the document one unsharded run writes
-// (ctopt/spacecraft/merge.hpp). This file only parses flags, reads, calls the module and writes.
+// (ctopt/experiments/spacecraft/merge.hpp). This file only parses flags, reads, calls the module and writes.
 #include <iostream>
 #include <ostream>
 #include <string>
@@ -10,7 +10,7 @@
 #include "command.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/merge.hpp"
+#include "ctopt/experiments/spacecraft/merge.hpp"
 
 namespace ctopt::app {
 

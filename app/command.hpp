@@ -30,7 +30,7 @@ int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostre
 int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// `ctopt attitude merge FILE... --output FILE`: joins the JSON results of the shards of one
-/// experiment into the document one unsharded run writes (ctopt/spacecraft/merge.hpp). Returns 0,
+/// experiment into the document one unsharded run writes (ctopt/experiments/spacecraft/merge.hpp). Returns 0,
 /// 1 (a file that cannot be read, is not a results file, or does not fit the others; an unwritable
 /// output) or 2 (usage error).
 int run_attitude_merge(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

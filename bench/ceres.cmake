@@ -18,4 +18,4 @@ add_executable(ceres_bench
   ${CMAKE_CURRENT_SOURCE_DIR}/ceres/ceres_o6.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/ceres/ceres_o9.cc)
 target_include_directories(ceres_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ceres)
-target_link_libraries(ceres_bench PRIVATE ctopt::spacecraft Ceres::ceres benchmark::benchmark)
+target_link_libraries(ceres_bench PRIVATE ctopt::spacecraft_experiments Ceres::ceres benchmark::benchmark)

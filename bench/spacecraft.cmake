@@ -13,4 +13,4 @@ add_executable(spacecraft_bench
   ${CMAKE_CURRENT_SOURCE_DIR}/spacecraft/solve_counters.cc)
 # problem_storage.cc builds the solver's internal structures (lib/solver/src) to measure them.
 target_include_directories(spacecraft_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/solver/src)
-target_link_libraries(spacecraft_bench PRIVATE ctopt::spacecraft benchmark::benchmark_main)
+target_link_libraries(spacecraft_bench PRIVATE ctopt::spacecraft_experiments benchmark::benchmark_main)

@@ -77,10 +77,10 @@
 
 #include "ceres_problem.hpp"
 #include "s3_left_manifold.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 #include "ctopt/solver/solver.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
-#include "ctopt/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/simulation.hpp"
 #include "ctopt/spacecraft/spline_problem.hpp"
 

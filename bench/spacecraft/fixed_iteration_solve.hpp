@@ -11,7 +11,7 @@
 // prepare_case simulates seed c.seed with the paper's defaults (ctopt/spacecraft/simulation.hpp:
 // 10 Hz truth, integration steps of at most 0.01 s) at the case's duration and sensor period, drops
 // the ground truth (the benchmarks need no metric; its size is reported), builds the estimator
-// settings as ctopt/spacecraft/experiment.hpp's estimator_settings does (sensors and acceleration
+// settings as ctopt/experiments/spacecraft/experiment.hpp's estimator_settings does (sensors and acceleration
 // penalty from the case; noise, model and prior mean from the simulation) and the q-method attitude
 // sequence of Section IV.E (both cases have sun sensor and TAM, so no sub-batch solves). The knot
 // spacing is c.knot_spacing, or with 0 SplineEstimator::knot_spacing's default (the sensor period

@@ -1,11 +1,11 @@
-# ctopt::spacecraft — the spacecraft attitude problems of the seed paper's Section IV, in three
-# layers (each a static library depending only on the ones before it; all share include/):
-#   ctopt::spacecraft_sim         simulator: environment, dynamics, sensors (no estimator knowledge)
-#   ctopt::spacecraft_estimators  metric, q-method, initialization, the gyro-based and the
-#                                 dynamics-based spline estimators, the splVan and MEKF baselines
-#                                 (every residual an expression)
-#   ctopt::spacecraft             the experiment runner behind `ctopt attitude` (presets, seeds in
-#                                 parallel, JSON/CSV results); link this one for everything.
+# The spacecraft attitude problems of the seed paper's Section IV, in two layers (each a static
+# library depending only on the ones before it; both share include/ctopt/spacecraft/):
+#   ctopt::spacecraft_sim  simulator: environment, dynamics, sensors (no estimator knowledge)
+#   ctopt::spacecraft      the problem: metric, q-method, initialization, the gyro-based and the
+#                          dynamics-based spline estimators, the splVan and MEKF baselines (every
+#                          residual an expression); links ctopt::spacecraft_sim.
+# The experiment harness of Section V (presets, sweeps, seeds in parallel, results, merge, dump, the
+# approximation study) is a layer above, in experiments/spacecraft (ctopt::spacecraft_experiments).
 ctopt_add_module(NAME spacecraft_sim
   SOURCES
     src/model.cc
@@ -14,7 +14,7 @@ ctopt_add_module(NAME spacecraft_sim
     src/simulation.cc
   DEPS ctopt::lie ctopt::core)
 
-ctopt_add_module(NAME spacecraft_estimators
+ctopt_add_module(NAME spacecraft
   SOURCES
     src/trajectory.cc
     src/sampled_trajectory.cc
@@ -33,15 +33,3 @@ ctopt_add_module(NAME spacecraft_estimators
     src/spline_problem_o11_13.cc
     src/spline_problem_o14_16.cc
   DEPS ctopt::spacecraft_sim ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
-
-ctopt_add_module(NAME spacecraft
-  SOURCES
-    src/sweep.cc
-    src/experiment.cc
-    src/presets.cc
-    src/results.cc
-    src/merge.cc
-    src/dump.cc
-    src/approximation.cc
-    src/approximation_fit.cc
-  DEPS ctopt::spacecraft_estimators ctopt::spacecraft_sim Threads::Threads)

@@ -17,8 +17,8 @@
 #include "common/cli_test_support.hpp"
 #include "common/json_test_support.hpp"
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
-#include "ctopt/spacecraft/presets.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 
 #ifndef CTOPT_CLI_PATH
 #error "CTOPT_CLI_PATH must name the built ctopt program"

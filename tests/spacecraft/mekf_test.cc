@@ -4,8 +4,6 @@
 //     nonlinear maps they linearize (H; Φ of the gyro and of the dynamics form; J(ω) of Euler's
 //     equation), and Q against its defining integral where that is exact;
 //   * noise-free data: both forms track the truth far below the sensor noise;
-//   * the paper's default configuration: the MEKF converges on every seed and every spline is at
-//     least as accurate (Fig. 5 at noise factor 1);
 //   * missing readings, a numerical failure reported in the result, and every error message.
 #include <algorithm>
 #include <cmath>
@@ -18,11 +16,9 @@
 
 #include "common/expect_error.hpp"
 #include "ctopt/lie/skew.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
 #include "ctopt/spacecraft/mekf.hpp"
 #include "ctopt/spacecraft/mekf_model.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/sampled_trajectory.hpp"
 #include "ctopt/spacecraft/simulation.hpp"
 
@@ -32,12 +28,6 @@ namespace {
 using mekf::Matrix6d;
 using mekf::Vector6d;
 using test_support::expect_invalid;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kSeeds = 2;  // the sanitizer build checks memory on two seeds; Release makes the claim on ten
-#else
-constexpr int kSeeds = 10;
-#endif
 
 const S3 kAttitude = S3::exp(Eigen::Vector3d(0.3, -0.5, 0.2));
 
@@ -352,41 +342,11 @@ TEST(Mekf, NumericalFailureIsReportedWithTheTimeAndTheEstimatesBefore) {
   EXPECT_FALSE(h.trajectory);  // nothing before t = 0
 }
 
-TEST(Mekf, DefaultConfigurationEverySplineIsAtLeastAsAccurate) {
-  // The paper's default configuration (prior 120 deg off, gyro + sun + TAM at 1 s, T = 0.2 h): the
-  // MEKF converges on every seed but recovers slowly from the prior (its error falls roughly as
-  // 1/t after the first updates collapse P while the error is still large); the splines reach the
-  // sensors' limit (accuracy_test.cc). Measured over seeds 0-9: MEKF 0.716 deg (std 0.715),
-  // spl2/spl4/spl6 0.0115 deg.
-  ExperimentConfig config = preset_config("default");
-  config.estimators = {"MEKF", "spl2", "spl4", "spl6"};
-  config.seeds = kSeeds;
-  config.threads = 2;  // the results do not depend on it
-  const ExperimentResults r = run_experiment(config);
-  ASSERT_EQ(r.estimators.size(), 4u);
-  const EstimatorResults& mekf = r.estimators[0];
-  EXPECT_TRUE(mekf.failed.empty()) << mekf.failures.front();
-  ASSERT_TRUE(mekf.mean_deg);
-  for (std::size_t k = 1; k < r.estimators.size(); ++k) {
-    const EstimatorResults& spline = r.estimators[k];
-    ASSERT_TRUE(spline.mean_deg) << spline.estimator;
-    EXPECT_LE(*spline.mean_deg, *mekf.mean_deg) << spline.estimator;
-  }
-}
+// ---- registry and errors ---------------------------------------------------------------
 
-// ---- registry, experiment, errors ---------------------------------------------------------------
-
-TEST(Mekf, IsRegisteredAndTheExperimentNeedsNoKnotsForIt) {
+TEST(Mekf, IsRegistered) {
   EXPECT_EQ(make_estimator("MEKF")->name(), "MEKF");
   EXPECT_EQ(known_estimator_names().back(), "MEKF");
-  ExperimentConfig config;
-  config.duration = 10.0;
-  config.sensor_period = 10.0;  // the splines' default knot spacing would be 20 s > T
-  config.made_window = 10.0;
-  config.estimators = {"MEKF"};
-  EXPECT_NO_THROW(validate_experiment(config));
-  config.estimators = {"MEKF", "spl4"};
-  expect_invalid([&] { validate_experiment(config); }, "--knot-spacing (default for spl4: 20 s");
 }
 
 TEST(Mekf, ConfigurationErrorsNameTheValue) {

@@ -1,12 +1,11 @@
 // The splVan baseline (ctopt/spacecraft/vandersteen_estimator.hpp): the Vandersteen step residual
 // (vandersteen_step_error, residuals.hpp) against its closed form on known rotations, its Jacobians
 // against finite differences, the problem's knots and terms, noise-free recovery, the default and
-// thruster configurations against spl2, and the error paths.
+// error paths (the default and thruster configurations against spl2: tests/experiments/baselines_test.cc).
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -20,10 +19,8 @@
 #include "ctopt/expr/jacobian_checker.hpp"
 #include "ctopt/expr/linearize.hpp"
 #include "ctopt/spacecraft/estimator.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/residuals.hpp"
 #include "ctopt/spacecraft/simulation.hpp"
 #include "ctopt/spacecraft/spline_problem.hpp"
@@ -33,12 +30,6 @@ namespace ctopt::spacecraft {
 namespace {
 
 using test_support::expect_invalid;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kSeeds = 1;  // the sanitizer build checks memory on one seed; Release makes the claims
-#else
-constexpr int kSeeds = 3;
-#endif
 
 /// A linear S3 spline and an R³ bias spline on knots at t_k = k h, k = 0 … n, with given vertices.
 struct StepSplines {
@@ -220,51 +211,6 @@ TEST(VandersteenEstimator, GyroAndOneBearingSensorInitializeLikeSpl2InSubBatches
   EXPECT_EQ(solves, 3u);
 }
 
-/// MADE(100 s) per seed (kSeeds seeds from 0) of each of `names` on `config`; every seed must converge.
-std::vector<std::vector<double>> made_per_seed(ExperimentConfig config, const std::vector<std::string>& names) {
-  config.estimators = names;
-  config.seeds = kSeeds;
-  const ExperimentResults res = run_experiment(config);
-  std::vector<std::vector<double>> out;
-  for (const EstimatorResults& e : res.estimators) {
-    EXPECT_TRUE(e.failed.empty()) << e.estimator << " failed on " << e.failed.size() << " seeds";
-    std::vector<double>& v = out.emplace_back();
-    for (const std::optional<double>& m : e.made_deg) v.push_back(m.value_or(1e9));
-  }
-  return out;
-}
-
-double mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return sum / static_cast<double>(v.size());
-}
-
-TEST(VandersteenEstimator, DefaultConfigurationAsGoodAsSpl2) {
-  // Paper, Section V: at the default settings splVan and the linear B-spline are about equal. Here
-  // they agree within 1 % on every one of seeds 0-19 (mean MADE(100 s) 0.0128 deg for both).
-  const std::vector<std::vector<double>> m = made_per_seed(preset_config("default"), {"splVan", "spl2"});
-  for (std::size_t k = 0; k < m[0].size(); ++k) {
-    std::printf("  default seed %zu: MADE splVan %.5f deg, spl2 %.5f deg\n", k, m[0][k], m[1][k]);
-    EXPECT_LT(m[0][k], 0.03) << "seed " << k;
-    EXPECT_NEAR(m[0][k] / m[1][k], 1.0, 0.05) << "seed " << k;
-  }
-}
-
-TEST(VandersteenEstimator, ThrusterHurtsSplVanMoreThanSpl2) {
-  // Fig. 6: with the thruster at 100 % power only the MEKF and splVan are noticeably affected. Over
-  // seeds 0-19 the mean MADE(100 s) is 0.0169 deg for splVan and 0.0118 deg for spl2 (1.44 x; per
-  // seed 0.85 ... 2.3 x); over seeds 0-2, 1.65 x.
-  ExperimentConfig config = preset_config("default");
-  config.thruster_factor = 1.0;
-  const std::vector<std::vector<double>> m = made_per_seed(config, {"splVan", "spl2"});
-  for (std::size_t k = 0; k < m[0].size(); ++k)
-    std::printf("  thruster seed %zu: MADE splVan %.5f deg, spl2 %.5f deg\n", k, m[0][k], m[1][k]);
-  if (kSeeds >= 3) {  // one seed (the sanitizer build) is too few: seed 0 alone gives 1.07 x
-    EXPECT_GT(mean(m[0]), 1.25 * mean(m[1])) << "splVan " << mean(m[0]) << " spl2 " << mean(m[1]);
-  }
-}
-
 // ---- configuration errors -------------------------------------------------------------------
 
 TEST(VandersteenEstimator, IsRegisteredAsSplVan) {
@@ -281,13 +227,6 @@ TEST(VandersteenEstimator, NeedsTheGyroscope) {
   const VandersteenEstimator est;
   expect_invalid([&] { (void)est.estimate(c.data.readings, c.settings); },
                  "splVan needs the gyroscope, expected gyro among the sensors");
-  // The experiment rejects it before any work (ctopt attitude --sensors sun,tam --estimators splVan).
-  ExperimentConfig config = preset_config("default");
-  config.sensors = {false, true, true};
-  config.estimators = {"spl4", "splVan"};
-  expect_invalid([&] { validate_experiment(config); }, "--estimators 'splVan': splVan needs the gyroscope");
-  config.estimators = {"spl4"};
-  EXPECT_NO_THROW(validate_experiment(config));
 }
 
 TEST(VandersteenEstimator, KnotsAreTheSensorTimes) {
@@ -299,13 +238,6 @@ TEST(VandersteenEstimator, KnotsAreTheSensorTimes) {
   c.settings.knot_spacing = 2.0;
   expect_invalid([&] { (void)est.estimate(c.data.readings, c.settings); },
                  "splVan: knot spacing 2 s, expected the sensor period 1 s (splVan's knots are the sensor times");
-  ExperimentConfig config = preset_config("default");
-  config.estimators = {"splVan"};
-  EXPECT_EQ(effective_knot_spacing(config, "splVan"), config.sensor_period);
-  EXPECT_NO_THROW(validate_experiment(config));
-  config.knot_spacing = 0.5;
-  expect_invalid([&] { validate_experiment(config); },
-                 "--estimators 'splVan': splVan: knot spacing 0.5 s, expected the sensor period 1 s");
 }
 
 TEST(VandersteenProblem, RejectsWhatTheSchemeCannotUse) {

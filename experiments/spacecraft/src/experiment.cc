@@ -1,24 +1,22 @@
-// The experiment runner (ctopt/spacecraft/experiment.hpp): configuration checks, the points of a
+// The experiment runner (ctopt/experiments/spacecraft/experiment.hpp): configuration checks, the points of a
 // sweep, the settings of one seed, the runs (point, seed) in parallel.
-#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <sstream>
 #include <system_error>
-#include <thread>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spacecraft/presets.hpp"
 #include "ctopt/spline/order_dispatch.hpp"
+#include "worker_queue.hpp"
 
 namespace ctopt::spacecraft {
 
@@ -564,12 +562,9 @@ ExperimentResults run_experiment(const ExperimentConfig& config, const RunHooks&
   const std::size_t n = num * per_point;  // the runs, point-major, seeds ascending
 
   std::vector<std::optional<SeedOutcome>> outcomes(n);
-  std::vector<std::exception_ptr> errors(n);
   std::optional<FirstSeedRecord> first_seed;
-  std::mutex mutex;  // guards outcomes, errors, the counters and every callback
+  std::mutex mutex;  // guards outcomes, the counters and every callback
   std::size_t done = 0, next_to_report = 0;
-  std::atomic<std::size_t> next_run{0};
-  std::atomic<bool> stop{false};
 
   const auto progress = [&] {
     if (hooks.progress)
@@ -579,40 +574,19 @@ ExperimentResults run_experiment(const ExperimentConfig& config, const RunHooks&
     const std::lock_guard lock(mutex);
     progress();
   }
-  const auto work = [&] {
-    while (!stop.load()) {
-      const std::size_t i = next_run.fetch_add(1);
-      if (i >= n) return;
-      const std::size_t p = i / per_point;
-      try {
-        const RunTask task{points[p], simulations[p], factory, hooks};
-        const auto index = static_cast<std::size_t>(seeds[i % per_point] - config.first_seed);
-        SeedOutcome outcome = run_seed(task, p, point_value(config, p), index,
-                                       i == 0 && hooks.keep_first_seed ? &first_seed : nullptr);
-        const std::lock_guard lock(mutex);
-        outcomes[i] = std::move(outcome);
-        ++done;
-        progress();
-        for (; next_to_report < n && outcomes[next_to_report]; ++next_to_report)
-          if (hooks.seed_finished) hooks.seed_finished(*outcomes[next_to_report]);
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        errors[i] = std::current_exception();
-        stop = true;
-        return;
-      }
-    }
-  };
-  const auto num_threads = std::min<std::size_t>(static_cast<std::size_t>(config.threads), n);
-  if (num_threads <= 1) {
-    work();
-  } else {
-    std::vector<std::jthread> workers;  // joined on destruction, also if starting one throws
-    workers.reserve(num_threads);
-    for (std::size_t t = 0; t < num_threads; ++t) workers.emplace_back(work);
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  detail::run_indexed_tasks(n, config.threads, [&](std::size_t i) {
+    const std::size_t p = i / per_point;
+    const RunTask task{points[p], simulations[p], factory, hooks};
+    const auto index = static_cast<std::size_t>(seeds[i % per_point] - config.first_seed);
+    SeedOutcome outcome =
+        run_seed(task, p, point_value(config, p), index, i == 0 && hooks.keep_first_seed ? &first_seed : nullptr);
+    const std::lock_guard lock(mutex);
+    outcomes[i] = std::move(outcome);
+    ++done;
+    progress();
+    for (; next_to_report < n && outcomes[next_to_report]; ++next_to_report)
+      if (hooks.seed_finished) hooks.seed_finished(*outcomes[next_to_report]);
+  });
 
   ExperimentResults results;
   results.config = config;

@@ -1,6 +1,6 @@
-// The preset registry (ctopt/spacecraft/presets.hpp): the paper's default configuration, three
+// The preset registry (ctopt/experiments/spacecraft/presets.hpp): the paper's default configuration, three
 // sensor variants of it, and one preset per figure of Section V.
-#include "ctopt/spacecraft/presets.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 
 #include <numeric>
 

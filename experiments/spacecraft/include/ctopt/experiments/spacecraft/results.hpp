@@ -1,11 +1,11 @@
 /// \file
-/// ctopt/spacecraft/results.hpp — writing the results of an experiment: the JSON document, the
+/// ctopt/experiments/spacecraft/results.hpp — writing the results of an experiment: the JSON document, the
 /// summary table and the CSV dump of the first seed (ctopt attitude `--json`, stdout, `--dump`).
 ///
 /// JSON (experiment_results_json), with numbers at full round-trip precision:
 ///
 ///     {"preset": "fig5" | null,
-///      "parameter": null,                 // one run; for a sweep (ctopt/spacecraft/sweep.hpp):
+///      "parameter": null,                 // one run; for a sweep (ctopt/experiments/spacecraft/sweep.hpp):
 ///                   {"name": "noise_factor",          // duration_h | prior_error_deg | noise_factor |
 ///                                                     // thruster_factor | sensor_period_s | knot_spacing_s
 ///                    "label": "noise factor F on every sensor sigma",   // axis label, unit in [...]
@@ -42,7 +42,7 @@
 /// config order. In "config", a member whose value differs between the points of a sweep (the
 /// swept setting and what derives from it: with fig7's sensor period also duration_s, duration_h,
 /// made_window_s and knot_spacing_s) is null; the values are in "parameter". Shards of one experiment
-/// have equal "preset", "parameter" and "config" except "threads" (ctopt/spacecraft/merge.hpp).
+/// have equal "preset", "parameter" and "config" except "threads" (ctopt/experiments/spacecraft/merge.hpp).
 /// "threads" and "solve_seconds" are the only members that depend on the thread count or the
 /// machine (the JSON has no other wall-clock time). Values that are unit conversions of a setting
 /// (duration_h, test_max_duration_h, the prior sigmas in deg and deg/h) are rounded to 12
@@ -66,7 +66,7 @@
 #include <vector>
 
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
 
 namespace ctopt::spacecraft {
 

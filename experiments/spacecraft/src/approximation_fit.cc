@@ -1,5 +1,5 @@
 // The least-squares best approximation of attitude samples by a spline, its two starting points and
-// the angle errors (ctopt/spacecraft/approximation.hpp). The one translation unit that instantiates
+// the angle errors (ctopt/experiments/spacecraft/approximation.hpp). The one translation unit that instantiates
 // the fit for every order 2 … 16 (the residual expression 2 log(q(t) q̄⁻¹) per order).
 #include <algorithm>
 #include <cmath>
@@ -11,12 +11,12 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/experiments/spacecraft/approximation.hpp"
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/residual.hpp"
 #include "ctopt/expr/spline.hpp"
 #include "ctopt/solver/problem.hpp"
 #include "ctopt/solver/solver.hpp"
-#include "ctopt/spacecraft/approximation.hpp"
 #include "ctopt/spline/association.hpp"
 #include "ctopt/spline/fit.hpp"
 #include "ctopt/spline/lie_spline.hpp"

@@ -1,5 +1,5 @@
 /// \file
-/// ctopt/spacecraft/sweep.hpp — the open parameter of an experiment of Section V: the quantity on
+/// ctopt/experiments/spacecraft/sweep.hpp — the open parameter of an experiment of Section V: the quantity on
 /// the abscissa of a figure and the values it takes.
 ///
 /// "We defined several experiments by picking a simulator configuration and an estimator

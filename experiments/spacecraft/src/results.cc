@@ -1,6 +1,6 @@
-// The results document and the summary table (ctopt/spacecraft/results.hpp); the CSV dump is in
+// The results document and the summary table (ctopt/experiments/spacecraft/results.hpp); the CSV dump is in
 // dump.cc.
-#include "ctopt/spacecraft/results.hpp"
+#include "ctopt/experiments/spacecraft/results.hpp"
 
 #include <algorithm>
 #include <cmath>

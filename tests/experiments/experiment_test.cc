@@ -1,4 +1,4 @@
-// Tests of the experiment layer (ctopt/spacecraft/experiment.hpp, presets.hpp, results.hpp): the
+// Tests of the experiment layer (ctopt/experiments/spacecraft/experiment.hpp, presets.hpp, results.hpp): the
 // configuration checks, the preset registry, the runner with fake estimators whose MADE is known,
 // the JSON document, the table and the CSV dump, and the real spl4 being thread-count independent.
 #include <algorithm>
@@ -20,10 +20,10 @@
 #include "common/json_test_support.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
+#include "ctopt/experiments/spacecraft/results.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spacecraft/presets.hpp"
-#include "ctopt/spacecraft/results.hpp"
 
 namespace ctopt::spacecraft {
 namespace {

@@ -1,4 +1,4 @@
-// Tests of the approximation study of Fig. 16 (ctopt/spacecraft/approximation.hpp): the error falls
+// Tests of the approximation study of Fig. 16 (ctopt/experiments/spacecraft/approximation.hpp): the error falls
 // with S/N, the fit is the least-squares optimum (checked against the exact 1-D fit of the angle,
 // which a rotation about a fixed axis reduces to), order 2 matches the asymptotic closed form, the
 // paper's "below 1e-4 deg at S/N = 360" on the spacecraft trajectory, thread-count independence,
@@ -11,8 +11,8 @@
 
 #include "common/expect_error.hpp"
 #include "ctopt/core/json.hpp"
+#include "ctopt/experiments/spacecraft/approximation.hpp"
 #include "ctopt/lie/rn.hpp"
-#include "ctopt/spacecraft/approximation.hpp"
 #include "ctopt/spline/fit.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 

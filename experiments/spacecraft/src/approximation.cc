@@ -1,17 +1,14 @@
-// The approximation study of Section V.C.5 / Fig. 16 (ctopt/spacecraft/approximation.hpp): its
+// The approximation study of Section V.C.5 / Fig. 16 (ctopt/experiments/spacecraft/approximation.hpp): its
 // configuration, the trajectories and sample grids, the runner, the JSON document and the table.
 // The fit itself is in approximation_fit.cc.
-#include "ctopt/spacecraft/approximation.hpp"
+#include "ctopt/experiments/spacecraft/approximation.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
@@ -19,6 +16,7 @@
 #include "ctopt/spline/fit.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 #include "ctopt/spline/order_dispatch.hpp"
+#include "worker_queue.hpp"
 
 namespace ctopt::spacecraft {
 
@@ -310,42 +308,19 @@ ApproximationStudyResults run_approximation_study(const ApproximationStudyConfig
     return config.s_over_n[a.ratio] * specs[a.trajectory].periods > config.s_over_n[b.ratio] * specs[b.trajectory].periods;
   });
 
-  std::mutex mutex;  // guards done, errors and the progress callback
+  std::mutex mutex;  // guards done and the progress callback
   int done = 0;
   const int total = static_cast<int>(cells.size());
-  std::exception_ptr error;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
   if (progress) progress(0, total, 0.0);
-  const auto work = [&] {
-    while (!stop.load()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= cells.size()) return;
-      const CellIndex& ci = cells[i];
-      try {
-        const int segments = *segment_count(config.s_over_n[ci.ratio], specs[ci.trajectory].periods);
-        results.trajectories[ci.trajectory].cells[ci.order][ci.ratio] =
-            fit_cell(config, data[ci.trajectory], config.orders[ci.order], segments);
-        const std::lock_guard lock(mutex);
-        ++done;
-        if (progress) progress(done, total, seconds_since(start));
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-        return;
-      }
-    }
-  };
-  const std::size_t num_threads = std::min<std::size_t>(static_cast<std::size_t>(config.threads), cells.size());
-  if (num_threads <= 1) {
-    work();
-  } else {
-    std::vector<std::jthread> workers;  // joined on destruction
-    workers.reserve(num_threads);
-    for (std::size_t t = 0; t < num_threads; ++t) workers.emplace_back(work);
-  }
-  if (error) std::rethrow_exception(error);
+  detail::run_indexed_tasks(cells.size(), config.threads, [&](std::size_t i) {
+    const CellIndex& ci = cells[i];
+    const int segments = *segment_count(config.s_over_n[ci.ratio], specs[ci.trajectory].periods);
+    results.trajectories[ci.trajectory].cells[ci.order][ci.ratio] =
+        fit_cell(config, data[ci.trajectory], config.orders[ci.order], segments);
+    const std::lock_guard lock(mutex);
+    ++done;
+    if (progress) progress(done, total, seconds_since(start));
+  });
   results.wall_seconds = seconds_since(start);
   return results;
 }

@@ -1,5 +1,5 @@
-// Joining the results of shards (ctopt/spacecraft/merge.hpp).
-#include "ctopt/spacecraft/merge.hpp"
+// Joining the results of shards (ctopt/experiments/spacecraft/merge.hpp).
+#include "ctopt/experiments/spacecraft/merge.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,13 +8,13 @@
 #include <string_view>
 
 #include "ctopt/core/error.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
 
 namespace ctopt::spacecraft {
 
 namespace {
 
-constexpr const char* kLayout = "expected the layout of ctopt attitude --json (ctopt/spacecraft/results.hpp)";
+constexpr const char* kLayout = "expected the layout of ctopt attitude --json (ctopt/experiments/spacecraft/results.hpp)";
 
 [[noreturn]] void not_results(const ResultsFile& file, const std::string& what) {
   throw InvalidArgument(file.name + ": not a ctopt attitude results file: " + what + ", " + kLayout);

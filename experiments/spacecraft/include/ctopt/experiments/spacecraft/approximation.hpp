@@ -1,5 +1,5 @@
 /// \file
-/// ctopt/spacecraft/approximation.hpp — the pure approximation study of the seed paper's
+/// ctopt/experiments/spacecraft/approximation.hpp — the pure approximation study of the seed paper's
 /// Section V.C.5 (Fig. 16): how well can an evenly spaced unit-quaternion B-spline of order O with S
 /// segments represent a known attitude trajectory at all, with no estimation involved?
 ///

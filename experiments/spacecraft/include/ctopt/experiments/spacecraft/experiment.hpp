@@ -1,13 +1,13 @@
 /// \file
-/// ctopt/spacecraft/experiment.hpp — one experiment of Section V: a simulator configuration and an
+/// ctopt/experiments/spacecraft/experiment.hpp — one experiment of Section V: a simulator configuration and an
 /// estimator configuration, run over an ensemble of seeds, scored with MADE(ΔT) (Eq. 64), either
-/// once or at every value of one open parameter (a sweep, ctopt/spacecraft/sweep.hpp).
+/// once or at every value of one open parameter (a sweep, ctopt/experiments/spacecraft/sweep.hpp).
 ///
-///     ExperimentConfig config = preset_config("default");     // ctopt/spacecraft/presets.hpp
+///     ExperimentConfig config = preset_config("default");     // ctopt/experiments/spacecraft/presets.hpp
 ///     config.seeds = 5;
 ///     config.threads = 4;
 ///     const ExperimentResults r = run_experiment(config);
-///     std::cout << format_results_table(r);                   // ctopt/spacecraft/results.hpp
+///     std::cout << format_results_table(r);                   // ctopt/experiments/spacecraft/results.hpp
 ///
 /// Points. Without a sweep an experiment has one point, the configuration itself; with one, a point
 /// per sweep value v (in the order of the values, which increase). point_config(config, p) is the
@@ -21,7 +21,7 @@
 ///
 /// Seeds. The experiment's seeds are first_seed + i, i = 0 … seeds − 1; a shard K/N runs only those
 /// with i ≡ K (mod N) (shard_seeds), so that N machines together run the ensemble once
-/// (ctopt/spacecraft/merge.hpp joins their results). Every point uses the same seed numbers, and
+/// (ctopt/experiments/spacecraft/merge.hpp joins their results). Every point uses the same seed numbers, and
 /// because every simulated quantity has its own random stream (simulation.hpp), a value that does
 /// not change the simulation (knot spacing, prior error for the readings) leaves the data of a seed
 /// unchanged: the points of a sweep differ only in what the value changes.
@@ -61,10 +61,10 @@
 #include <vector>
 
 #include "ctopt/core/json.hpp"
+#include "ctopt/experiments/spacecraft/sweep.hpp"
 #include "ctopt/spacecraft/estimator.hpp"
 #include "ctopt/spacecraft/readings.hpp"
 #include "ctopt/spacecraft/simulation.hpp"
-#include "ctopt/spacecraft/sweep.hpp"
 #include "ctopt/spacecraft/trajectory.hpp"
 
 namespace ctopt::spacecraft {
@@ -78,7 +78,7 @@ struct Shard {
 };
 
 /// Every setting of an experiment (see header). The defaults are the paper's default configuration
-/// of Section IV.E, i.e. the `default` preset (ctopt/spacecraft/presets.hpp).
+/// of Section IV.E, i.e. the `default` preset (ctopt/experiments/spacecraft/presets.hpp).
 struct ExperimentConfig {
   /// The preset this configuration started from (informational; nullopt if none).
   std::optional<std::string> preset;
@@ -272,7 +272,7 @@ struct RunHooks {
   /// in SeedEstimate::solver_log.
   bool capture_solver_logs = false;
   /// Keep the first run's (first point, first seed of the shard) simulated data and estimates in
-  /// ExperimentResults::first_seed (for write_first_seed_dump, ctopt/spacecraft/results.hpp).
+  /// ExperimentResults::first_seed (for write_first_seed_dump, ctopt/experiments/spacecraft/results.hpp).
   bool keep_first_seed = false;
 };
 

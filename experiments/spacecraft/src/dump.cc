@@ -1,4 +1,4 @@
-// The CSV dump of the first seed (ctopt/spacecraft/results.hpp, write_first_seed_dump).
+// The CSV dump of the first seed (ctopt/experiments/spacecraft/results.hpp, write_first_seed_dump).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
-#include "ctopt/spacecraft/results.hpp"
+#include "ctopt/experiments/spacecraft/results.hpp"
 
 namespace ctopt::spacecraft {
 

@@ -1,4 +1,4 @@
-// Tests of sweeps, shards and merging (ctopt/spacecraft/sweep.hpp, experiment.hpp, merge.hpp,
+// Tests of sweeps, shards and merging (ctopt/experiments/spacecraft/sweep.hpp, experiment.hpp, merge.hpp,
 // presets.hpp): thinning, the points of a sweep, the seeds of a shard, the runner over (value,
 // seed) with fake estimators whose MADE is known, the JSON of a sweep, merged shards equal to one
 // run, every merge error, and every preset running shortened with the real spline estimators (the
@@ -18,12 +18,12 @@
 #include "common/json_test_support.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
-#include "ctopt/spacecraft/experiment.hpp"
-#include "ctopt/spacecraft/merge.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/merge.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
+#include "ctopt/experiments/spacecraft/results.hpp"
+#include "ctopt/experiments/spacecraft/sweep.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spacecraft/presets.hpp"
-#include "ctopt/spacecraft/results.hpp"
-#include "ctopt/spacecraft/sweep.hpp"
 
 namespace ctopt::spacecraft {
 namespace {
@@ -603,7 +603,7 @@ JsonValue with_member(const JsonValue& object, const std::string& key, JsonValue
 }
 
 TEST(Merge, EveryErrorNamesTheFileAndWhatWasExpected) {
-  const std::string layout = ", expected the layout of ctopt attitude --json (ctopt/spacecraft/results.hpp)";
+  const std::string layout = ", expected the layout of ctopt attitude --json (ctopt/experiments/spacecraft/results.hpp)";
   expect_invalid([] { merge_results({}); }, "merge: no results files given, expected at least one");
   expect_invalid([] { merge_results({{"a.json", JsonValue(JsonValue::Array{})}}); },
                  "a.json: not a ctopt attitude results file: the document is array, not an object" + layout);

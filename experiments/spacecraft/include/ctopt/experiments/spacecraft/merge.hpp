@@ -1,10 +1,10 @@
 /// \file
-/// ctopt/spacecraft/merge.hpp — joining the results of the shards of one experiment
+/// ctopt/experiments/spacecraft/merge.hpp — joining the results of the shards of one experiment
 /// (ctopt attitude merge A.json B.json ... `--output` ALL.json).
 ///
 /// An experiment's seeds are independent and deterministic, so N machines can each run a shard
 /// (`--shard K/N`: the seeds first_seed + i with i ≡ K mod N) and write its results document
-/// (ctopt/spacecraft/results.hpp). merge_results reads the documents back and writes exactly the
+/// (ctopt/experiments/spacecraft/results.hpp). merge_results reads the documents back and writes exactly the
 /// document one unsharded run writes:
 ///
 ///     std::vector<ResultsFile> files;

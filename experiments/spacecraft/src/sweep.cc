@@ -1,5 +1,5 @@
-// The sweep parameters and thinning a sweep (ctopt/spacecraft/sweep.hpp).
-#include "ctopt/spacecraft/sweep.hpp"
+// The sweep parameters and thinning a sweep (ctopt/experiments/spacecraft/sweep.hpp).
+#include "ctopt/experiments/spacecraft/sweep.hpp"
 
 #include <string>
 

@@ -1,5 +1,5 @@
 /// \file
-/// ctopt/spacecraft/presets.hpp — named experiment configurations (ctopt attitude `--preset` NAME):
+/// ctopt/experiments/spacecraft/presets.hpp — named experiment configurations (ctopt attitude `--preset` NAME):
 /// the paper's default configuration, three sensor variants of it, and one preset per figure of
 /// Section V, each a sweep of the figure's open parameter over the figure's range.
 ///
@@ -45,14 +45,14 @@
 /// Figures 13, 14 and 16 (time per iteration, MADE over the iterations, approximation error) need
 /// per-estimate measurements beyond the MADE: such a preset sets ExperimentPreset::series, which
 /// `ctopt attitude` installs as RunHooks::series, and each series becomes a per-seed member of the
-/// results (ctopt/spacecraft/results.hpp; merged like the MADE by ctopt/spacecraft/merge.hpp).
+/// results (ctopt/experiments/spacecraft/results.hpp; merged like the MADE by ctopt/experiments/spacecraft/merge.hpp).
 #pragma once
 
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "ctopt/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/experiment.hpp"
 
 namespace ctopt::spacecraft {
 
