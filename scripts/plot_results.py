@@ -18,16 +18,20 @@ or {"kind": "approximation-study", "orders": [...], "s_over_n": [...],
     "trajectories": [{"name", "error_deg": [[per S/N] per order]}, ...]}.
 
 Figures:
-  sweep (parameter not null): mean +- standard deviation over the seeds of MADE [deg] per
-      estimator against the parameter, log y, log x if parameter.log_scale; failed seeds are
-      counted in the legend ("spl4 (3 failed)"; over a sweep "spl4 (21 failed runs)", runs being
-      (value, seed) pairs), points whose seeds all failed are left out;
-  one run (parameter null): a bar per estimator, mean +- standard deviation, log y;
-  "seconds_per_iteration" present in every result: the same, with the time per iteration [s]
-      (mean +- standard deviation over the seeds that have one) instead of MADE;
+  sweep (parameter not null): the median of MADE [deg] over the converged seeds per estimator
+      against the parameter, with the interquartile range (25th to 75th percentile) as the bar,
+      log y, log x if parameter.log_scale; failed seeds are counted in the legend ("spl4 (3
+      failed)"; over a sweep "spl4 (21 failed runs)", runs being (value, seed) pairs), points whose
+      seeds all failed are left out;
+  one run (parameter null): a bar per estimator at the median, interquartile range, log y;
+  "seconds_per_iteration" present in every result: the same, with the time per iteration [s] on a
+      linear axis (mean +- standard deviation over the seeds that have one) instead of MADE;
   "made_per_iteration_deg" present in every result and parameter null or named "iteration":
-      MADE over the iterations (0 = the initialization), one line per estimator, mean +-
-      standard deviation over the seeds that reached that iteration;
+      MADE over the iterations (0 = the initialization), one line per estimator, median and
+      interquartile range over the seeds that reached that iteration.
+  On a log axis a mean +- standard deviation bar runs below zero whenever the spread is larger
+  than the mean (one far seed does it) and is cut at the bottom of the plot; the median and the
+  quartiles stay positive and show where most seeds are.
   approximation study: one heat map per trajectory (order against S/N), log colours clamped to
       [1e-6, 1e-1] deg as in the paper's Fig. 16.
 
@@ -140,6 +144,23 @@ def mean_std(values):
     return m, math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
 
 
+def quantile(sorted_xs, q):
+    """The q-quantile (0 <= q <= 1) of sorted values, linear between order statistics."""
+    pos = q * (len(sorted_xs) - 1)
+    lo = math.floor(pos)
+    hi = min(lo + 1, len(sorted_xs) - 1)
+    return sorted_xs[lo] + (pos - lo) * (sorted_xs[hi] - sorted_xs[lo])
+
+
+def median_iqr(values):
+    """(median, (median - q25, q75 - median)) of the non-null values; (None, None) if there is none."""
+    xs = sorted(v for v in values if v is not None)
+    if not xs:
+        return None, None
+    m = quantile(xs, 0.5)
+    return m, (m - quantile(xs, 0.25), quantile(xs, 0.75) - m)
+
+
 def read_results(doc):
     """The checked run/sweep document: (preset, parameter, config, results)."""
     if not isinstance(doc, dict):
@@ -241,10 +262,25 @@ def label_with_failures(name, failed, points=1):
 
 
 def series_of(r, quantity):
-    """(mean, std) of one result for the quantity plotted."""
+    """(centre, bar) of one result for the quantity plotted: the time per iteration as mean and
+    standard deviation (a linear axis), MADE as median and (lower, upper) interquartile distances
+    (a log axis)."""
     if quantity == "time":
-        return mean_std(r["seconds_per_iteration"])
-    return r["mean_deg"], r["std_deg"]
+        m, s = mean_std(r["seconds_per_iteration"])
+        return m, (s, s) if s is not None else None
+    return median_iqr(r["made_deg"])
+
+
+def bars(errors):
+    """The yerr argument of matplotlib for (lower, upper) pairs (None = no bar)."""
+    return [[e[0] if e else 0.0 for e in errors], [e[1] if e else 0.0 for e in errors]]
+
+
+def spread_note(ax, quantity):
+    """Says in the plot what the points and bars are."""
+    text = ("mean and standard deviation over the seeds" if quantity == "time"
+            else "median and interquartile range over the converged seeds")
+    ax.text(0.99, 0.01, text, transform=ax.transAxes, ha="right", va="bottom", fontsize=7, alpha=0.7)
 
 
 def draw_sweep(plt, preset, parameter, config, results, quantity):
@@ -261,12 +297,12 @@ def draw_sweep(plt, preset, parameter, config, results, quantity):
                 continue  # every seed failed at this point
             xs.append(r["value"])
             ys.append(m)
-            es.append(s if s is not None else 0.0)
+            es.append(s)
         label = label_with_failures(name, failed, len(rows))
         if not xs:
             ax.plot([], [], marker="o", label=label + " (no converged point)")
             continue
-        ax.errorbar(xs, ys, yerr=es, marker="o", markersize=4, capsize=3, label=label)
+        ax.errorbar(xs, ys, yerr=bars(es), marker="o", markersize=4, capsize=3, label=label)
     unit = parameter["unit"]
     label = parameter["label"]
     # The label may already carry its unit ("time between knots [s]").
@@ -279,6 +315,7 @@ def draw_sweep(plt, preset, parameter, config, results, quantity):
         ax.set_xticklabels([f"{v:g}" for v in values])
         ax.xaxis.set_minor_locator(matplotlib_ticker().NullLocator())
     finish_axes(ax, quantity)
+    spread_note(ax, quantity)
     ax.set_title(title_of(preset, config), fontsize=10)
     ax.legend(fontsize=8)
     return fig
@@ -297,15 +334,16 @@ def draw_bars(plt, preset, config, results, quantity):
         labels.append(label_with_failures(name, len(r["failed"])))
         positions.append(i)
         ys.append(m)
-        es.append(s if s is not None else 0.0)
+        es.append(s)
     drawn = [k for k, m in enumerate(ys) if m is not None]
     colors = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["C0"])
-    ax.bar([positions[k] for k in drawn], [ys[k] for k in drawn], yerr=[es[k] for k in drawn], capsize=4,
+    ax.bar([positions[k] for k in drawn], [ys[k] for k in drawn], yerr=bars([es[k] for k in drawn]), capsize=4,
            color=[colors[positions[k] % len(colors)] for k in drawn])
     ax.set_xticks(positions)
     ax.set_xticklabels([labels[k] + ("" if ys[k] is not None else "\n(all failed)") for k in range(len(labels))],
                        fontsize=8)
     finish_axes(ax, quantity)
+    spread_note(ax, quantity)
     ax.set_title(title_of(preset, config), fontsize=10)
     return fig
 
@@ -321,19 +359,20 @@ def draw_iterations(plt, preset, config, results):
         length = max((len(s) for s in seeds), default=0)
         xs, ys, es = [], [], []
         for k in range(length):
-            m, s = mean_std([seed[k] for seed in seeds if k < len(seed)])
+            m, s = median_iqr([seed[k] for seed in seeds if k < len(seed)])
             if m is None:
                 continue
             xs.append(k)
             ys.append(m)
-            es.append(s if s is not None else 0.0)
+            es.append(s)
         label = label_with_failures(name, len(r["failed"]))
         if xs:
-            ax.errorbar(xs, ys, yerr=es, marker="o", markersize=3, capsize=2, label=label)
+            ax.errorbar(xs, ys, yerr=bars(es), marker="o", markersize=3, capsize=2, label=label)
         else:
             ax.plot([], [], label=label + " (no data)")
     ax.set_xlabel("iteration (0 = after initialization)")
     finish_axes(ax, "made_iterations")
+    spread_note(ax, "made_iterations")
     ax.set_title(title_of(preset, config), fontsize=10)
     ax.legend(fontsize=8)
     return fig
