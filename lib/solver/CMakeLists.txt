@@ -13,6 +13,11 @@ set(CTOPT_SOLVER_SOURCES
   src/normal_equations.cc
   src/linear_solver.cc
   src/eigen_ldlt_solver.cc
+  src/levenberg_marquardt_policy.cc
+  src/termination.cc
+  src/rank_check.cc
+  src/iteration_log.cc
+  src/minimizer.cc
   src/solver.cc
   src/summary.cc
   src/covariance.cc)

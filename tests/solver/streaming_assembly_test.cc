@@ -1,5 +1,5 @@
 // The streamed normal equations (lib/solver/src/normal_equations.hpp) and how candidates are
-// evaluated (lib/solver/src/solver.cc):
+// evaluated (lib/solver/src/minimizer.hpp):
 //  * H and g are reduced from per-chunk partials: on a problem whose chunks touch many scattered
 //    variable blocks (the binary-search slot look-up), on one whose chunks touch few (the dense
 //    table), and on one whose residual blocks come in runs on the same blocks (the groups of

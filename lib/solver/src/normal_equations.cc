@@ -1,6 +1,7 @@
 #include "normal_equations.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -8,6 +9,7 @@
 #endif
 
 #include "ctopt/core/error.hpp"
+#include "ctopt/core/format.hpp"
 
 namespace ctopt::detail {
 namespace {
@@ -516,6 +518,18 @@ void NormalEquations::set_damped_diagonal(const std::vector<double>& damping) {
     matrix_.values[static_cast<std::size_t>(diagonal_position(c))] =
         diagonal_[static_cast<std::size_t>(c)] + damping[static_cast<std::size_t>(c)];
   }
+}
+
+std::string NormalEquations::describe_overflow() const {
+  for (int c = 0; c < matrix_.n; ++c) {
+    const double g = gradient_[static_cast<std::size_t>(c)];
+    const double h = diagonal_[static_cast<std::size_t>(c)];
+    if (!std::isfinite(g) || !std::isfinite(h)) {
+      return "the normal equations overflow (gradient " + format_double(g) + ", diagonal of H " + format_double(h) +
+             " at " + program_->describe_tangent_column(c) + ") although every residual and Jacobian is finite";
+    }
+  }
+  return {};
 }
 
 std::int64_t NormalEquations::storage_bytes() const {

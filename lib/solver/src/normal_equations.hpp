@@ -27,13 +27,14 @@
 // So a pass with Jacobians CHANGES H (its owned blocks) before reduce(): after such a pass whose
 // candidate is not accepted, H is stale (g and diag(H) are not: they change only in reduce()), and
 // the solver evaluates the accepted point again to restore it, bit for bit, before H is used
-// (solver.cc). What this buys: H is held once. Per-chunk partials of every block, reduced after
+// (minimizer.hpp). What this buys: H is held once. Per-chunk partials of every block, reduced after
 // an accepted pass, would be a second copy of H's values (the partials of a band are one block
 // per stored block of H); they were, up to 2026-12-17, 365 bytes per residual block at 24 h /
 // 10 Hz, now only the shared blocks near chunk boundaries are.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "ctopt/solver/linear_solver.hpp"
@@ -67,6 +68,9 @@ class NormalEquations {
   const std::vector<double>& diagonal() const { return diagonal_; }
   /// Writes diag(H) + λ·D into the matrix (D given per column).
   void set_damped_diagonal(const std::vector<double>& damping);
+  /// "" if g and diag(H) are finite (after reduce()), else the first non-finite entry and its
+  /// column (finite residuals and Jacobians can still overflow in J̃ᵀJ̃ or J̃ᵀr̃).
+  std::string describe_overflow() const;
   /// Index in matrix().values of the diagonal entry of column c.
   std::int64_t diagonal_position(int c) const { return matrix_.col_ptr[static_cast<std::size_t>(c) + 1] - 1; }
 

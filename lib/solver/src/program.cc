@@ -366,6 +366,16 @@ void Program::evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scrat
   }
 }
 
+std::string Program::describe_tangent_column(int c) const {
+  for (int v = 0; v < num_variables(); ++v) {
+    if (c < var_tangent_offset(v) + var_tangent_size(v)) {
+      return "tangent coordinate " + std::to_string(c - var_tangent_offset(v)) + " of parameter block " +
+             std::to_string(param_of_var(v));
+    }
+  }
+  return "column " + std::to_string(c);
+}
+
 std::string at_iteration(int iteration) {
   if (iteration < 0) return {};
   if (iteration == 0) return " at the initial point (iteration 0)";

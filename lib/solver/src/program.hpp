@@ -91,6 +91,9 @@ class Program {
   int param_of_var(int v) const { return param_of_var_[static_cast<std::size_t>(v)]; }
   /// Variable index of a parameter block, −1 if constant or untouched.
   int var_of_param(int p) const { return var_of_param_[static_cast<std::size_t>(p)]; }
+  /// "tangent coordinate k of parameter block p" for column c of H, "column c" if out of range
+  /// (for messages; a linear search).
+  std::string describe_tangent_column(int c) const;
 
   /// Chunk c is formed by the residual blocks chunk_residual(q), q in [chunk_begin(c), chunk_end(c)),
   /// evaluated in that order (the evaluation order: sorted by the first variable block touched).
