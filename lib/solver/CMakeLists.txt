@@ -9,6 +9,7 @@ set(CTOPT_SOLVER_SOURCES
   src/problem.cc
   src/residual_block_name.cc
   src/thread_pool.cc
+  src/ordering.cc
   src/program.cc
   src/normal_equations.cc
   src/linear_solver.cc

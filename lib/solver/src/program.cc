@@ -1,19 +1,17 @@
 #include "program.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
 #include <Eigen/Core>
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCore>
 
 #include "ctopt/core/format.hpp"
 #include "ctopt/solver/robust_correction.hpp"
 #include "normal_equations.hpp"
+#include "ordering.hpp"
 
 namespace ctopt::detail {
 namespace {
@@ -75,7 +73,7 @@ void Program::chunk_pairs(int c, std::vector<std::int64_t>& keys) const {
 
 void Program::build_chunks() {
   const Problem& problem = *problem_;
-  block_local_var_.assign(static_cast<std::size_t>(first_.back()), -1);
+  block_local_var_.assign(static_cast<std::size_t>(reference_ptr_.back()), -1);
   chunk_var_ptr_.assign(1, 0);
   chunk_var_ptr_.reserve(static_cast<std::size_t>(num_chunks_) + 1);
   chunk_vars_.clear();
@@ -98,7 +96,7 @@ void Program::build_chunks() {
       for (std::size_t k = 0; k < blocks.size(); ++k) {
         const int v = var_of_param_[static_cast<std::size_t>(blocks[k].index)];
         if (v < 0) continue;
-        block_local_var_[static_cast<std::size_t>(first_[static_cast<std::size_t>(r)]) + k] =
+        block_local_var_[static_cast<std::size_t>(reference_ptr_[static_cast<std::size_t>(r)]) + k] =
             static_cast<int>(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin());
       }
     }
@@ -107,69 +105,52 @@ void Program::build_chunks() {
 }
 
 Program::Program(const Problem& problem) : problem_(&problem) {
+  const std::vector<int> variable_params = collect_variable_blocks();
+  index_references();
+  build_chunks();  // in residual order and the numbering of variable_params, for the block order
+  number_variables(variable_params, fill_reducing_block_order(*this, static_cast<int>(variable_params.size())));
+  evaluation_order_ = band_order(problem, var_of_param_, num_variables());
+  build_chunks();
+  size_scratch();
+}
+
+std::vector<int> Program::collect_variable_blocks() {
+  const Problem& problem = *problem_;
   const int np = problem.num_parameter_blocks();
   var_of_param_.assign(static_cast<std::size_t>(np), -1);
   param_values_.resize(static_cast<std::size_t>(np));
   for (int p = 0; p < np; ++p) param_values_[static_cast<std::size_t>(p)] = problem.parameter_block_values(ParameterBlockId{p});
-  // 1. The variable blocks ("candidates"), first in parameter order.
-  std::vector<int> candidates;
+  std::vector<int> variable_params;
   for (int p = 0; p < np; ++p) {
     const ParameterBlockId id{p};
     if (problem.is_parameter_block_constant(id) || problem.parameter_block_num_residuals(id) == 0) continue;
-    var_of_param_[static_cast<std::size_t>(p)] = static_cast<int>(candidates.size());
-    candidates.push_back(p);
+    var_of_param_[static_cast<std::size_t>(p)] = static_cast<int>(variable_params.size());
+    variable_params.push_back(p);
   }
-  const int nv = static_cast<int>(candidates.size());
+  return variable_params;
+}
 
-  // 2. The references and the chunks' variable lists (in candidate numbering for now).
+void Program::index_references() {
+  const Problem& problem = *problem_;
   const int nr = problem.num_residual_blocks();
   num_chunks_ = std::max(1, (nr + kResidualsPerChunk - 1) / kResidualsPerChunk);
-  first_.reserve(static_cast<std::size_t>(nr) + 1);
-  first_.push_back(0);
+  reference_ptr_.reserve(static_cast<std::size_t>(nr) + 1);
+  reference_ptr_.push_back(0);
   for (int r = 0; r < nr; ++r) {
     const int nb = static_cast<int>(problem.residual_block_parameters(ResidualBlockId{r}).size());
-    first_.push_back(first_.back() + nb);
+    reference_ptr_.push_back(reference_ptr_.back() + nb);
     max_blocks_ = std::max(max_blocks_, nb);
   }
-  order_.resize(static_cast<std::size_t>(nr));
-  for (int r = 0; r < nr; ++r) order_[static_cast<std::size_t>(r)] = r;
-  build_chunks();  // in residual order and candidate numbering, for the ordering below
+  evaluation_order_.resize(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) evaluation_order_[static_cast<std::size_t>(r)] = r;
+}
 
-  // 3. Fill-reducing order of the variable blocks: AMD on the block graph (blocks adjacent if a
-  //    residual touches both). H is laid out in this order, so the linear solver can use the
-  //    natural ordering and factorize the assembled arrays in place without a permuted copy. The
-  //    graph is collected per chunk without repeats (consecutive residual blocks on the same
-  //    variables add nothing), so its size is that of H's block pattern, not Σ k² over residuals.
-  std::vector<int> order(static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v) order[static_cast<std::size_t>(v)] = v;
-  if (nv > 2) {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    std::vector<std::int64_t> keys;
-    for (int c = 0; c < num_chunks_; ++c) {
-      const std::int64_t nvc = chunk_num_vars(c);
-      chunk_pairs(c, keys);
-      for (const std::int64_t key : keys) {
-        const int a = chunk_var(c, static_cast<int>(key / nvc)), b = chunk_var(c, static_cast<int>(key % nvc));
-        entries.emplace_back(a, b, 1.0);
-        if (a != b) entries.emplace_back(b, a, 1.0);
-      }
-    }
-    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nv, nv);
-    pattern.setFromTriplets(entries.begin(), entries.end());
-    std::vector<Eigen::Triplet<double, int>>().swap(entries);
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
-    Eigen::AMDOrdering<int> amd;
-    amd(pattern, perm);
-    // Eigen's orderings return P⁻¹ (SimplicialCholesky factorizes A(P⁻¹, P⁻¹)): perm.indices()(k)
-    // is the old index of the variable placed at position k.
-    for (int k = 0; k < nv; ++k) order[static_cast<std::size_t>(k)] = perm.indices()(k);
-  }
-  std::vector<int> new_of_old(static_cast<std::size_t>(nv));
-  for (int k = 0; k < nv; ++k) new_of_old[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = k;
+void Program::number_variables(const std::vector<int>& variable_params, const std::vector<int>& block_order) {
+  const Problem& problem = *problem_;
   var_tangent_offset_.push_back(0);
   var_ambient_offset_.push_back(0);
-  for (const int old_var : order) {
-    const int p = candidates[static_cast<std::size_t>(old_var)];
+  for (const int old_var : block_order) {
+    const int p = variable_params[static_cast<std::size_t>(old_var)];
     const ParameterBlockId id{p};
     param_of_var_.push_back(p);
     var_tangent_offset_.push_back(var_tangent_offset_.back() + problem.parameter_block_tangent_size(id));
@@ -177,30 +158,11 @@ Program::Program(const Problem& problem) : problem_(&problem) {
   }
   for (std::size_t v = 0; v < param_of_var_.size(); ++v) var_of_param_[static_cast<std::size_t>(param_of_var_[v])] = static_cast<int>(v);
   num_tangent_ = var_tangent_offset_.back();
+}
 
-  // 4. The evaluation order: residual blocks sorted by the first variable block they touch (in
-  //    the order of H, ties in residual order), so that a chunk holds the residual blocks of all
-  //    sensors near one stretch of the band, not of one sensor over a stretch several times as
-  //    long: its partials of H then cover few variable blocks, and its spline segments are shared.
-  {
-    // Key: (first variable block, number of blocks, index); the middle term keeps blocks of one
-    // kind together, which mostly share their variables (accumulate_chunk skips the slot look-up).
-    std::vector<std::array<int, 3>> keyed(static_cast<std::size_t>(nr));
-    for (int r = 0; r < nr; ++r) {
-      int key = nv;
-      for (const ParameterBlockId b : problem.residual_block_parameters(ResidualBlockId{r})) {
-        const int v = var_of_param_[static_cast<std::size_t>(b.index)];
-        if (v >= 0) key = std::min(key, v);
-      }
-      keyed[static_cast<std::size_t>(r)] = {key, residual_num_blocks(r), r};
-    }
-    std::sort(keyed.begin(), keyed.end());
-    for (int q = 0; q < nr; ++q) order_[static_cast<std::size_t>(q)] = keyed[static_cast<std::size_t>(q)][2];
-  }
-  build_chunks();
-
-  // 5. Scratch sizes and the sqrt-information kinds.
-  information_scale_.assign(static_cast<std::size_t>(nr), 0.0);
+void Program::size_scratch() {
+  const Problem& problem = *problem_;
+  information_scale_.assign(static_cast<std::size_t>(num_residual_blocks()), 0.0);
   for (int c = 0; c < num_chunks_; ++c) {
     std::int64_t res = 0, jac = 0;
     for (int q = chunk_begin(c); q < chunk_end(c); ++q) {
@@ -434,7 +396,7 @@ EvaluationResult Program::evaluate(NormalEquations* normal, ThreadPool& pool, in
 std::int64_t Program::storage_bytes() const {
   std::int64_t bytes = capacity_bytes(param_values_) + capacity_bytes(var_of_param_) + capacity_bytes(param_of_var_) +
                        capacity_bytes(var_tangent_offset_) + capacity_bytes(var_ambient_offset_) +
-                       capacity_bytes(first_) + capacity_bytes(order_) + capacity_bytes(block_local_var_) +
+                       capacity_bytes(reference_ptr_) + capacity_bytes(evaluation_order_) + capacity_bytes(block_local_var_) +
                        capacity_bytes(chunk_var_ptr_) + capacity_bytes(chunk_vars_) +
                        capacity_bytes(information_scale_) + capacity_bytes(outcomes_) + capacity_bytes(scratch_);
   for (const ChunkScratch& s : scratch_) {

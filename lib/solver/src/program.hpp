@@ -2,10 +2,11 @@
 //
 // Program is built once from a Problem. Variable blocks (not constant, touched by a residual)
 // are numbered 0 … num_variables − 1 in a fill-reducing order (AMD on the block graph, so the
-// linear solver can factorize H as laid out) and get contiguous tangent offsets (the columns of J
-// and of H) and ambient offsets (the backup copy used to restore a rejected step).
+// linear solver can factorize H as laid out; ordering.hpp) and get contiguous tangent offsets (the
+// columns of J and of H) and ambient offsets (the backup copy used to restore a rejected step).
 //
-// The residual blocks are split into fixed chunks of kResidualsPerChunk consecutive blocks. Each
+// The residual blocks, in band order (ordering.hpp: sorted by the first variable block they
+// touch), are split into fixed chunks of kResidualsPerChunk consecutive blocks. Each
 // chunk knows the sorted list of the variable blocks its residual blocks touch, and each (residual,
 // parameter block) reference stores only its LOCAL index in that list (−1 for a constant block).
 // Evaluation streams: a thread evaluates one chunk into its own scratch (residual values and
@@ -80,7 +81,7 @@ class Program {
   const Problem& problem() const { return *problem_; }
   int num_variables() const { return static_cast<int>(param_of_var_.size()); }
   int num_tangent() const { return num_tangent_; }
-  int num_residual_blocks() const { return static_cast<int>(first_.size()) - 1; }
+  int num_residual_blocks() const { return static_cast<int>(reference_ptr_.size()) - 1; }
   int num_chunks() const { return num_chunks_; }
   int max_blocks_per_residual() const { return max_blocks_; }
 
@@ -99,7 +100,7 @@ class Program {
   /// evaluated in that order (the evaluation order: sorted by the first variable block touched).
   int chunk_begin(int c) const { return c * kResidualsPerChunk; }
   int chunk_end(int c) const { return std::min(num_residual_blocks(), (c + 1) * kResidualsPerChunk); }
-  int chunk_residual(int q) const { return order_[static_cast<std::size_t>(q)]; }
+  int chunk_residual(int q) const { return evaluation_order_[static_cast<std::size_t>(q)]; }
   /// The sorted variable blocks touched by chunk c: chunk_var(c, 0 … chunk_num_vars(c) − 1).
   int chunk_num_vars(int c) const {
     return chunk_var_ptr_[static_cast<std::size_t>(c) + 1] - chunk_var_ptr_[static_cast<std::size_t>(c)];
@@ -115,10 +116,12 @@ class Program {
   void chunk_pairs(int c, std::vector<std::int64_t>& keys) const;
   /// Residual dimension and number of parameter blocks of residual block r.
   int residual_dim(int r) const { return problem_->residual_block_dim(ResidualBlockId{r}); }
-  int residual_num_blocks(int r) const { return first_[static_cast<std::size_t>(r) + 1] - first_[static_cast<std::size_t>(r)]; }
+  int residual_num_blocks(int r) const {
+    return reference_ptr_[static_cast<std::size_t>(r) + 1] - reference_ptr_[static_cast<std::size_t>(r)];
+  }
   /// Local index (in its chunk's variable list) of the k-th block of residual r, −1 if constant.
   int block_local_var(int r, int k) const {
-    return block_local_var_[static_cast<std::size_t>(first_[static_cast<std::size_t>(r)] + k)];
+    return block_local_var_[static_cast<std::size_t>(reference_ptr_[static_cast<std::size_t>(r)] + k)];
   }
 
   /// Evaluates all residual blocks at the current parameter values, in parallel over the fixed
@@ -154,8 +157,21 @@ class Program {
   Status evaluate_residual(int r, int m, double* res, double* const* jac, ChunkScratch& scratch, double& cost) const;
   std::string describe_failure(int r, Status status, const double* res, double* const* jac, double cost) const;
   void evaluate_chunk(int c, NormalEquations* normal, ChunkScratch& scratch, ChunkOutcome& outcome) const;
-  /// Builds the chunks' variable lists and the local indices from order_ and var_of_param_.
+  // The phases of the constructor, in order.
+  /// The variable blocks (not constant, touched by a residual block): var_of_param_ numbers them
+  /// in parameter order; returns their parameter blocks in that order.
+  std::vector<int> collect_variable_blocks();
+  /// reference_ptr_ (each residual block's range of (residual, parameter block) references),
+  /// max_blocks_, the chunk count, and the identity as the evaluation order.
+  void index_references();
+  /// Builds the chunks' variable lists and the local indices from evaluation_order_ and
+  /// var_of_param_ (run twice: for the block order in the first numbering, then for good).
   void build_chunks();
+  /// Numbers the variable blocks in `block_order` (block_order[k]: the variable, in the numbering
+  /// of collect_variable_blocks, placed at position k) and gives them their tangent and ambient offsets.
+  void number_variables(const std::vector<int>& variable_params, const std::vector<int>& block_order);
+  /// The scratch sizes per thread and the kind of every residual block's sqrt-information.
+  void size_scratch();
 
   const Problem* problem_;
   std::vector<double*> param_values_;  // per parameter block: its values (Problem::parameter_block_values)
@@ -164,8 +180,8 @@ class Program {
   std::vector<int> var_tangent_offset_;  // num_variables + 1
   std::vector<std::int64_t> var_ambient_offset_;  // num_variables + 1
   int num_tangent_ = 0;
-  std::vector<int> first_;             // per residual block + 1: its first reference
-  std::vector<int> order_;             // evaluation order of the residual blocks
+  std::vector<int> reference_ptr_;     // per residual block + 1: its first reference
+  std::vector<int> evaluation_order_;  // the residual blocks in band order (ordering.hpp)
   std::vector<int> block_local_var_;   // per (residual, block) reference
   std::vector<int> chunk_var_ptr_;     // per chunk + 1
   std::vector<int> chunk_vars_;        // sorted variable blocks of each chunk
