@@ -129,17 +129,132 @@ inline void add_group_product_3x3_any(int ng, int m, std::int64_t stride, const 
   }
 }
 
+// ---- The groups of accumulate_chunk ----------------------------------------------------------
+// A group: a residual block and the ones after it in the chunk's evaluation order of the same
+// dimension on the same variable blocks (band order puts the readings of one segment next to each
+// other); its residuals lie one after the other in the chunk's scratch, and so do its Jacobians.
+
+/// The parameter blocks of a group's residual blocks, in their order (arrays of the thread's
+/// ChunkScratch, max_blocks_per_residual entries each).
+struct GroupBlocks {
+  int* locals;    // local variable index in the chunk (−1: a constant block)
+  int* tangents;  // tangent size (0: a constant block)
+  int* offsets;   // first column in a residual block's Jacobian
+  int num_blocks = 0;
+  int width = 0;     // Σ tangent sizes: the columns of a residual block's Jacobian
+  bool all3 = true;  // every variable block is 3-wide
+};
+
+/// Reads the parameter blocks of residual block r of chunk c into `group`.
+void read_group_blocks(const Program& p, int c, int r, GroupBlocks& group) {
+  group.num_blocks = p.residual_num_blocks(r);
+  group.width = 0;
+  group.all3 = true;
+  for (int k = 0; k < group.num_blocks; ++k) {
+    const int local = p.block_local_var(r, k);
+    group.locals[k] = local;
+    const int t = local < 0 ? 0 : p.var_tangent_size(p.chunk_var(c, local));
+    group.tangents[k] = t;
+    group.offsets[k] = group.width;
+    group.width += t;
+    group.all3 = group.all3 && (local < 0 || t == 3);
+  }
+}
+
+/// The number of residual blocks from position q < q_end on (dims: their dimensions from q on)
+/// of dimension m on the blocks of `group` (at least 1: the one at q).
+int group_size(const Program& p, int q, int q_end, const int* dims, int m, const GroupBlocks& group) {
+  int ng = 1;
+  while (q + ng < q_end) {
+    const int r = p.chunk_residual(q + ng);
+    if (p.residual_num_blocks(r) != group.num_blocks) break;
+    int k = 0;
+    while (k < group.num_blocks && p.block_local_var(r, k) == group.locals[k]) ++k;
+    if (k < group.num_blocks || dims[ng] != m) break;
+    ++ng;
+  }
+  return ng;
+}
+
+/// True if the group is on the blocks `cached` (of cached_nb entries) holds.
+bool same_blocks(const GroupBlocks& group, const int* cached, int cached_nb) {
+  if (group.num_blocks != cached_nb) return false;
+  for (int k = 0; k < group.num_blocks; ++k) {
+    if (cached[k] != group.locals[k]) return false;
+  }
+  return true;
+}
+
+/// slots[a · nb + b]: the slot block of the pair (a, b) of the group's blocks, −1 for a pair with a
+/// constant block or below the diagonal (local a > local b); look_up(local_i, local_j) finds it.
+/// Copies the group's blocks to `cached`.
+template <class LookUp>
+void look_up_pair_slots(const GroupBlocks& group, const LookUp& look_up, int* cached, std::int64_t* slots) {
+  const int nb = group.num_blocks;
+  for (int a = 0; a < nb; ++a) {
+    cached[a] = group.locals[a];
+    for (int b = 0; b < nb; ++b) {
+      const int la = group.locals[a], lb = group.locals[b];
+      slots[a * nb + b] = (la < 0 || lb < 0 || la > lb) ? -1 : look_up(la, lb);
+    }
+  }
+}
+
+/// Adds the group's J̃ᵀr̃ to its blocks' gradient partials (partials + gradient_offsets[local]) and
+/// its J̃ᵀJ̃ to its pairs' slot blocks (slot_blocks + slots[a · nb + b]); res and jac: the group's
+/// residuals and Jacobians in the chunk's scratch.
+void add_group(int ng, int m, const GroupBlocks& group, const std::int64_t* slots, const double* res,
+               const double* jac, double* partials, const std::int64_t* gradient_offsets, double* slot_blocks) {
+  const int nb = group.num_blocks;
+  const std::int64_t stride = static_cast<std::int64_t>(m) * group.width;
+  for (int a = 0; a < nb; ++a) {
+    if (group.locals[a] < 0) continue;
+    const int ti = group.tangents[a];
+    const double* ja = jac + static_cast<std::int64_t>(m) * group.offsets[a];
+    double* const gradient = partials + gradient_offsets[group.locals[a]];
+    if (ti == 3) {
+      add_group_gradient_3(ng, m, stride, ja, res, gradient);
+    } else {
+      add_group_gradient(ng, m, stride, ti, ja, res, gradient);
+    }
+    for (int b = 0; b < nb; ++b) {
+      const std::int64_t s = slots[a * nb + b];
+      if (s < 0) continue;
+      const double* jb = jac + static_cast<std::int64_t>(m) * group.offsets[b];
+      if (group.all3) {
+        add_group_product_3x3_any(ng, m, stride, ja, jb, slot_blocks + s);
+      } else {
+        add_group_product(ng, m, stride, ti, group.tangents[b], ja, jb, slot_blocks + s);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 NormalEquations::NormalEquations(const Program& program) : program_(&program) {
-  const int nv = program.num_variables();
-  const int nc = program.num_chunks();
-  // 1. The slots of every chunk: its distinct pairs (local i ≤ local j) of variable blocks shared
-  //    by a residual block (Program::chunk_pairs), sorted, so every chunk variable's row of slots
-  //    is sorted by column.
+  lay_out_slots();
+  {
+    std::vector<std::vector<int>> rows = block_pattern();
+    lay_out_columns(rows);
+  }  // the pattern's rows freed before the matrix arrays are allocated
+  fill_row_indices();
+  std::vector<int> slot_entry;       // per slot: its stored block of H
+  std::vector<int> chunks_of_entry;  // per stored block: the chunks whose slots touch it
+  find_slot_entries(slot_entry, chunks_of_entry);
+  assign_slot_targets(slot_entry, chunks_of_entry);
+  build_reduction_lists(slot_entry);
+  gradient_.assign(static_cast<std::size_t>(program.num_tangent()), 0.0);
+  diagonal_.assign(static_cast<std::size_t>(program.num_tangent()), 0.0);
+  columns_per_chunk_ = 256;
+  num_column_chunks_ = std::max(1, (program.num_variables() + columns_per_chunk_ - 1) / columns_per_chunk_);
+}
+
+void NormalEquations::lay_out_slots() {
+  const Program& program = *program_;
   row_slot_ptr_.assign(static_cast<std::size_t>(program.total_chunk_vars()) + 1, 0);
   std::vector<std::int64_t> keys;
-  for (int c = 0; c < nc; ++c) {
+  for (int c = 0; c < program.num_chunks(); ++c) {
     const std::int64_t nvc = program.chunk_num_vars(c);
     program.chunk_pairs(c, keys);
     const int base = program.chunk_var_base(c);
@@ -150,10 +265,12 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
   }
   for (std::size_t i = 1; i < row_slot_ptr_.size(); ++i) row_slot_ptr_[i] += row_slot_ptr_[i - 1];
   slot_local_column_.shrink_to_fit();
+}
 
-  // 3. Block pattern of H: for each column block j the row blocks i <= j (from the slots).
-  std::vector<std::vector<int>> rows(static_cast<std::size_t>(nv));
-  for (int c = 0; c < nc; ++c) {
+std::vector<std::vector<int>> NormalEquations::block_pattern() const {
+  const Program& program = *program_;
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(program.num_variables()));
+  for (int c = 0; c < program.num_chunks(); ++c) {
     const int base = program.chunk_var_base(c);
     for (int l = 0; l < program.chunk_num_vars(c); ++l) {
       const int i = program.chunk_var(c, l);
@@ -162,18 +279,24 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
       }
     }
   }
+  for (std::vector<int>& row_blocks : rows) {
+    std::sort(row_blocks.begin(), row_blocks.end());
+    row_blocks.erase(std::unique(row_blocks.begin(), row_blocks.end()), row_blocks.end());
+  }
+  return rows;
+}
+
+void NormalEquations::lay_out_columns(const std::vector<std::vector<int>>& rows) {
+  const Program& program = *program_;
+  const int nv = program.num_variables();
   column_entry_ptr_.assign(static_cast<std::size_t>(nv) + 1, 0);
   for (int j = 0; j < nv; ++j) {
-    auto& rj = rows[static_cast<std::size_t>(j)];
-    std::sort(rj.begin(), rj.end());
-    rj.erase(std::unique(rj.begin(), rj.end()), rj.end());
-    column_entry_ptr_[static_cast<std::size_t>(j) + 1] = column_entry_ptr_[static_cast<std::size_t>(j)] + static_cast<int>(rj.size());
+    column_entry_ptr_[static_cast<std::size_t>(j) + 1] =
+        column_entry_ptr_[static_cast<std::size_t>(j)] + static_cast<int>(rows[static_cast<std::size_t>(j)].size());
   }
   const int num_entries = column_entry_ptr_.back();
   entry_row_block_.resize(static_cast<std::size_t>(num_entries));
   entry_row_prefix_.resize(static_cast<std::size_t>(num_entries));
-
-  // 4. Scalar CSC layout of the upper triangle.
   const int n = program.num_tangent();
   matrix_.n = n;
   matrix_.col_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
@@ -196,10 +319,14 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
       matrix_.col_ptr[static_cast<std::size_t>(oj + a) + 1] = static_cast<int>(nnz);
     }
   }
-  std::vector<std::vector<int>>().swap(rows);
-  matrix_.row_index.resize(static_cast<std::size_t>(nnz));
-  matrix_.values.assign(static_cast<std::size_t>(nnz), 0.0);
-  for (int j = 0; j < nv; ++j) {
+}
+
+void NormalEquations::fill_row_indices() {
+  const Program& program = *program_;
+  const auto nnz = static_cast<std::size_t>(matrix_.col_ptr.back());
+  matrix_.row_index.resize(nnz);
+  matrix_.values.assign(nnz, 0.0);
+  for (int j = 0; j < program.num_variables(); ++j) {
     const int oj = program.var_tangent_offset(j);
     for (int a = 0; a < program.var_tangent_size(j); ++a) {
       int pos = matrix_.col_ptr[static_cast<std::size_t>(oj + a)];
@@ -211,16 +338,18 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
       }
     }
   }
+}
 
-  // 5. The stored block of H of every slot, and how many chunks touch each (counting sort).
+void NormalEquations::find_slot_entries(std::vector<int>& slot_entry, std::vector<int>& chunks_of_entry) {
+  const Program& program = *program_;
   auto find_entry = [&](int i, int j) {
     const auto begin = entry_row_block_.begin() + column_entry_ptr_[static_cast<std::size_t>(j)];
     const auto end = entry_row_block_.begin() + column_entry_ptr_[static_cast<std::size_t>(j) + 1];
     return static_cast<int>(std::lower_bound(begin, end, i) - entry_row_block_.begin());
   };
-  std::vector<int> slot_entry(slot_local_column_.size());
-  std::vector<int> chunks_of_entry(static_cast<std::size_t>(num_entries), 0);
-  for (int c = 0; c < nc; ++c) {
+  slot_entry.assign(slot_local_column_.size(), 0);
+  chunks_of_entry.assign(entry_row_block_.size(), 0);
+  for (int c = 0; c < program.num_chunks(); ++c) {
     const int base = program.chunk_var_base(c);
     for (int l = 0; l < program.chunk_num_vars(c); ++l) {
       const int i = program.chunk_var(c, l);
@@ -232,10 +361,11 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
     }
   }
   for (const int count : chunks_of_entry) num_shared_blocks_ += count > 1 ? 1 : 0;
+}
 
-  // 6. Where each slot's block goes. Per chunk: its slot blocks in the thread's buffer (in slot
-  //    order); in partials_ its variables' gradient partials, then the partials of its shared
-  //    blocks.
+void NormalEquations::assign_slot_targets(const std::vector<int>& slot_entry, const std::vector<int>& chunks_of_entry) {
+  const Program& program = *program_;
+  const int nc = program.num_chunks();
   chunk_gradient_partial_.resize(static_cast<std::size_t>(program.total_chunk_vars()));
   slot_block_.resize(slot_local_column_.size());
   slot_target_.resize(slot_local_column_.size());
@@ -270,11 +400,16 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
     chunk_partial_ptr_[static_cast<std::size_t>(c) + 1] = size;
   }
   partials_.assign(static_cast<std::size_t>(size), 0.0);
+}
 
-  // 7. Reduction lists: the partials of every shared block and of every variable's gradient, in
-  //    chunk order (counting sort; an owned block has none).
+void NormalEquations::build_reduction_lists(const std::vector<int>& slot_entry) {
+  const Program& program = *program_;
+  const int nv = program.num_variables();
+  const auto num_entries = static_cast<int>(entry_row_block_.size());
   entry_partial_ptr_.assign(static_cast<std::size_t>(num_entries) + 1, 0);
   gradient_partial_ptr_.assign(static_cast<std::size_t>(nv) + 1, 0);
+  // Counting sort: pass 0 counts the partials of each entry and each variable's gradient, pass 1
+  // places them.
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<std::int64_t> fill, gfill;
     if (pass == 1) {
@@ -285,7 +420,7 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
       fill.assign(entry_partial_ptr_.begin(), entry_partial_ptr_.end() - 1);
       gfill.assign(gradient_partial_ptr_.begin(), gradient_partial_ptr_.end() - 1);
     }
-    for (int c = 0; c < nc; ++c) {
+    for (int c = 0; c < program.num_chunks(); ++c) {
       const int base = program.chunk_var_base(c);
       for (int l = 0; l < program.chunk_num_vars(c); ++l) {
         const int i = program.chunk_var(c, l);
@@ -308,10 +443,6 @@ NormalEquations::NormalEquations(const Program& program) : program_(&program) {
       }
     }
   }
-  gradient_.assign(static_cast<std::size_t>(n), 0.0);
-  diagonal_.assign(static_cast<std::size_t>(n), 0.0);
-  columns_per_chunk_ = 256;
-  num_column_chunks_ = std::max(1, (nv + columns_per_chunk_ - 1) / columns_per_chunk_);
 }
 
 std::int64_t NormalEquations::slot_offset(int c, int local_i, int local_j) const {
@@ -324,114 +455,73 @@ std::int64_t NormalEquations::slot_offset(int c, int local_i, int local_j) const
 
 void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   const Program& p = *program_;
-  double* const partials = partials_.data();
   double* const blocks = scratch.chunk_blocks.data();  // the chunk's slot blocks, then flushed
-  const std::int64_t chunk_blocks = chunk_blocks_size_[static_cast<std::size_t>(c)];
-  const int base = p.chunk_var_base(c);
-  const int nvc = p.chunk_num_vars(c);
-  // Zeroed: the gradient partials (first in the chunk's range; its shared blocks' partials are
-  // overwritten by the flush) and the slot blocks.
-  if (nvc > 0) {
-    const std::int64_t last = chunk_gradient_partial_[static_cast<std::size_t>(base + nvc - 1)];
-    std::fill(partials + chunk_partial_ptr_[static_cast<std::size_t>(c)],
-              partials + last + p.var_tangent_size(p.chunk_var(c, nvc - 1)), 0.0);
-  }
-  std::fill(blocks, blocks + chunk_blocks, 0.0);
+  zero_chunk_sums(c, blocks);
   // Slot look-up: a dense table of the chunk's slots by (local i, local j) for chunks on few
-  // variable blocks (only the slots are written: no other pair is ever looked up), else a
-  // binary search; either only once per group, and not at all while the groups keep the same
-  // variables.
-  const bool dense = nvc <= kDenseSlotTableVars && chunk_blocks <= std::int64_t{2147483647};
+  // variable blocks, else a binary search; either only once per group, and not at all while the
+  // groups keep the same variable blocks.
+  const int nvc = p.chunk_num_vars(c);
+  const bool dense = nvc <= kDenseSlotTableVars && chunk_blocks_size_[static_cast<std::size_t>(c)] <= std::int64_t{2147483647};
   std::int32_t* const table = scratch.slot_table.data();
-  if (dense) {
-    for (int l = 0; l < nvc; ++l) {
-      for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
-        table[l * nvc + slot_local_column_[static_cast<std::size_t>(s)]] =
-            static_cast<std::int32_t>(slot_block_[static_cast<std::size_t>(s)]);
-      }
-    }
-  }
+  if (dense) fill_slot_table(c, table);
+  const auto look_up = [&](int local_i, int local_j) {
+    return dense ? std::int64_t{table[local_i * nvc + local_j]} : slot_offset(c, local_i, local_j);
+  };
+  GroupBlocks group{scratch.locals.data(), scratch.tangents.data(), scratch.block_offsets.data(), 0, 0, true};
+  int* const cached = scratch.pair_locals.data();  // the blocks the slots in pair_slots are for
+  std::int64_t* const slots = scratch.pair_slots.data();
+  int cached_nb = -1;
   const double* res = scratch.residuals.data();
   const double* jac = scratch.jacobians.data();
-  int* locals = scratch.locals.data();          // the group's local variable indices per block
-  int* tangents = scratch.tangents.data();      // their tangent sizes (0: constant block)
-  int* offsets = scratch.block_offsets.data();  // their column offsets within a residual's Jacobian
-  int* cached = scratch.pair_locals.data();
-  std::int64_t* slots = scratch.pair_slots.data();
-  int cached_nb = -1;
   const int q_begin = p.chunk_begin(c);
   const int q_end = p.chunk_end(c);
-  const int* dims = scratch.dims.data();  // dims[q − q_begin]: residual dimension at position q
   for (int q = q_begin; q < q_end;) {
-    // A group: this residual block and the following ones of the same dimension on the same
-    // variable blocks (band order puts the readings of one segment next to each other).
-    const int r = p.chunk_residual(q);
-    const int m = dims[q - q_begin];
-    const int nb = p.residual_num_blocks(r);
-    int width = 0;
-    bool all3 = true;
-    bool same = nb == cached_nb;
-    for (int k = 0; k < nb; ++k) {
-      const int local = p.block_local_var(r, k);
-      locals[k] = local;
-      same = same && cached[k] == local;
-      const int t = local < 0 ? 0 : p.var_tangent_size(p.chunk_var(c, local));
-      tangents[k] = t;
-      offsets[k] = width;
-      width += t;
-      all3 = all3 && (local < 0 || t == 3);
+    const int m = scratch.dims[static_cast<std::size_t>(q - q_begin)];
+    read_group_blocks(p, c, p.chunk_residual(q), group);
+    const int ng = group_size(p, q, q_end, scratch.dims.data() + (q - q_begin), m, group);
+    if (!same_blocks(group, cached, cached_nb)) {
+      look_up_pair_slots(group, look_up, cached, slots);
+      cached_nb = group.num_blocks;
     }
-    int ng = 1;
-    while (q + ng < q_end) {
-      const int r2 = p.chunk_residual(q + ng);
-      if (p.residual_num_blocks(r2) != nb) break;
-      int k = 0;
-      while (k < nb && p.block_local_var(r2, k) == locals[k]) ++k;
-      if (k < nb || dims[q + ng - q_begin] != m) break;
-      ++ng;
-    }
-    const std::int64_t stride = static_cast<std::int64_t>(m) * width;
-    if (!same) {
-      for (int a = 0; a < nb; ++a) {
-        cached[a] = locals[a];
-        for (int b = 0; b < nb; ++b) {
-          const int la = locals[a], lb = locals[b];
-          if (la < 0 || lb < 0 || la > lb) {
-            slots[a * nb + b] = -1;
-          } else {
-            slots[a * nb + b] = dense ? table[la * nvc + lb] : slot_offset(c, la, lb);
-          }
-        }
-      }
-      cached_nb = nb;
-    }
-    for (int a = 0; a < nb; ++a) {
-      if (locals[a] < 0) continue;
-      const int ti = tangents[a];
-      const double* ja = jac + static_cast<std::int64_t>(m) * offsets[a];
-      double* const gradient = partials + chunk_gradient_partial_[static_cast<std::size_t>(base + locals[a])];
-      if (ti == 3) {
-        add_group_gradient_3(ng, m, stride, ja, res, gradient);
-      } else {
-        add_group_gradient(ng, m, stride, ti, ja, res, gradient);
-      }
-      for (int b = 0; b < nb; ++b) {
-        const std::int64_t s = slots[a * nb + b];
-        if (s < 0) continue;
-        const double* jb = jac + static_cast<std::int64_t>(m) * offsets[b];
-        if (all3) {
-          add_group_product_3x3_any(ng, m, stride, ja, jb, blocks + s);
-        } else {
-          add_group_product(ng, m, stride, ti, tangents[b], ja, jb, blocks + s);
-        }
-      }
-    }
+    add_group(ng, m, group, slots, res, jac, partials_.data(),
+              chunk_gradient_partial_.data() + p.chunk_var_base(c), blocks);
     res += static_cast<std::int64_t>(m) * ng;
-    jac += stride * ng;
+    jac += static_cast<std::int64_t>(m) * group.width * ng;
     q += ng;
   }
-  // Flush: an owned block goes straight into H (store_block), a shared one to its partial.
+  flush_chunk(c, blocks);
+}
+
+void NormalEquations::zero_chunk_sums(int c, double* blocks) {
+  const Program& p = *program_;
+  const int base = p.chunk_var_base(c);
+  const int nvc = p.chunk_num_vars(c);
+  // The gradient partials (first in the chunk's range of partials_; its shared blocks' partials
+  // are overwritten by the flush) and the slot blocks.
+  if (nvc > 0) {
+    const std::int64_t last = chunk_gradient_partial_[static_cast<std::size_t>(base + nvc - 1)];
+    std::fill(partials_.data() + chunk_partial_ptr_[static_cast<std::size_t>(c)],
+              partials_.data() + last + p.var_tangent_size(p.chunk_var(c, nvc - 1)), 0.0);
+  }
+  std::fill(blocks, blocks + chunk_blocks_size_[static_cast<std::size_t>(c)], 0.0);
+}
+
+void NormalEquations::fill_slot_table(int c, std::int32_t* table) const {
+  // Only the slots are written: no other pair is ever looked up.
+  const int base = program_->chunk_var_base(c);
+  const int nvc = program_->chunk_num_vars(c);
   for (int l = 0; l < nvc; ++l) {
+    for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
+      table[l * nvc + slot_local_column_[static_cast<std::size_t>(s)]] = static_cast<std::int32_t>(slot_block_[static_cast<std::size_t>(s)]);
+    }
+  }
+}
+
+void NormalEquations::flush_chunk(int c, const double* blocks) {
+  // An owned block goes straight into H (store_block), a shared one to its partial.
+  const Program& p = *program_;
+  const int base = p.chunk_var_base(c);
+  for (int l = 0; l < p.chunk_num_vars(c); ++l) {
     const int i = p.chunk_var(c, l);
     const int ti = p.var_tangent_size(i);
     for (std::int64_t s = row_slot_ptr_[static_cast<std::size_t>(base + l)]; s < row_slot_ptr_[static_cast<std::size_t>(base + l) + 1]; ++s) {
@@ -441,7 +531,7 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
       const double* block = blocks + slot_block_[us];
       const std::int64_t target = slot_target_[us];
       if (target >= 0) {
-        std::copy(block, block + static_cast<std::int64_t>(ti) * tj, partials + target);
+        std::copy(block, block + static_cast<std::int64_t>(ti) * tj, partials_.data() + target);
         continue;
       }
       store_block(i, j, entry_row_prefix_[static_cast<std::size_t>(-target - 1)], block);

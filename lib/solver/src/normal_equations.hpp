@@ -26,11 +26,10 @@
 //
 // So a pass with Jacobians CHANGES H (its owned blocks) before reduce(): after such a pass whose
 // candidate is not accepted, H is stale (g and diag(H) are not: they change only in reduce()), and
-// the solver evaluates the accepted point again to restore it, bit for bit, before H is used
-// (minimizer.hpp). What this buys: H is held once. Per-chunk partials of every block, reduced after
-// an accepted pass, would be a second copy of H's values (the partials of a band are one block
-// per stored block of H); they were, up to 2026-12-17, 365 bytes per residual block at 24 h /
-// 10 Hz, now only the shared blocks near chunk boundaries are.
+// the minimizer evaluates the accepted point again to restore it, bit for bit, before H is used
+// (minimizer.hpp). What this buys: H is held once. Per-chunk partials of every block, reduced
+// after an accepted pass, would be a second copy of H's values (the partials of a band are one
+// block per stored block of H); only the shared blocks near chunk boundaries have partials.
 #pragma once
 
 #include <cstdint>
@@ -78,6 +77,35 @@ class NormalEquations {
   std::int64_t storage_bytes() const;
 
  private:
+  // The phases of the constructor, in order.
+  /// 1. The slots of every chunk: its distinct pairs (local i ≤ local j) of variable blocks shared
+  ///    by a residual block (Program::chunk_pairs), sorted, so every chunk variable's row of slots
+  ///    is sorted by column (row_slot_ptr_, slot_local_column_).
+  void lay_out_slots();
+  /// 2. The block pattern of H from the slots: for each block column j its row blocks i ≤ j, sorted.
+  std::vector<std::vector<int>> block_pattern() const;
+  /// 3. The stored blocks of H (column_entry_ptr_, entry_row_block_, entry_row_prefix_) and the
+  ///    scalar CSC column pointers of its upper triangle; throws if H would have 2³¹ or more entries.
+  void lay_out_columns(const std::vector<std::vector<int>>& rows);
+  /// 4. The CSC row indices (and zero values) of the upper triangle.
+  void fill_row_indices();
+  /// 5. The stored block of H of every slot, and how many chunks touch each stored block
+  ///    (num_shared_blocks_: those touched by more than one).
+  void find_slot_entries(std::vector<int>& slot_entry, std::vector<int>& chunks_of_entry);
+  /// 6. Where each slot's block goes: per chunk its slot blocks in the thread's buffer (in slot
+  ///    order); in partials_ its variables' gradient partials, then the partials of its shared blocks.
+  void assign_slot_targets(const std::vector<int>& slot_entry, const std::vector<int>& chunks_of_entry);
+  /// 7. The reduction lists: the partials of every shared block and of every variable's gradient,
+  ///    in chunk order (an owned block has none).
+  void build_reduction_lists(const std::vector<int>& slot_entry);
+
+  // The parts of accumulate_chunk.
+  /// Zeroes chunk c's gradient partials and its slot blocks (`blocks`, the thread's buffer).
+  void zero_chunk_sums(int c, double* blocks);
+  /// table[local i · nvc + local j]: the slot block of each slot of chunk c.
+  void fill_slot_table(int c, std::int32_t* table) const;
+  /// Writes chunk c's owned slot blocks into H and copies its shared ones to their partials.
+  void flush_chunk(int c, const double* blocks);
   /// Offset in the chunk's slot-block buffer of the slot (local_i, local_j) of chunk c
   /// (local_i ≤ local_j).
   std::int64_t slot_offset(int c, int local_i, int local_j) const;
