@@ -93,27 +93,45 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
                                             std::vector<ParameterBlockId> blocks,
                                             Eigen::MatrixXd sqrt_information,
                                             std::shared_ptr<const LossFunction> loss, ResidualBlockName name) {
-  // Formatted only for an error: a problem of millions of blocks adds them in a loop.
-  const auto where = [this] {
-    return "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
-  };
-  if (!function) throw InvalidArgument(where() + ": residual function is null");
+  if (!function) throw InvalidArgument(residual_block_context() + ": residual function is null");
   const int dim = function->residual_dim();
   if (dim < 1) {
-    throw InvalidArgument(where() + ": residual_dim() = " + std::to_string(dim) + " is not >= 1");
+    throw InvalidArgument(residual_block_context() + ": residual_dim() = " + std::to_string(dim) + " is not >= 1");
   }
-  if (blocks.empty()) throw InvalidArgument(where() + ": no parameter blocks given (need at least one)");
+  check_block_list(blocks);
+  check_block_sizes(*function, blocks);
+  check_sqrt_information(sqrt_information, dim);
+  ResidualInfo info;
+  info.function = std::move(function);
+  info.weighting = share_weighting(std::move(sqrt_information), std::move(loss));
+  store_name(info, std::move(name));
+  info.dim = dim;
+  info.first_block = static_cast<int>(block_ids_.size());
+  info.num_blocks = static_cast<int>(blocks.size());
+  block_ids_.insert(block_ids_.end(), blocks.begin(), blocks.end());
+  for (const ParameterBlockId b : blocks) ++parameters_[static_cast<std::size_t>(b.index)].num_residuals;
+  residuals_.push_back(std::move(info));
+  num_residuals_ += dim;
+  return ResidualBlockId{num_residual_blocks() - 1};
+}
+
+std::string Problem::residual_block_context() const {
+  return "Problem::add_residual_block (would be residual block " + std::to_string(num_residual_blocks()) + ")";
+}
+
+void Problem::check_block_list(const std::vector<ParameterBlockId>& blocks) const {
+  if (blocks.empty()) throw InvalidArgument(residual_block_context() + ": no parameter blocks given (need at least one)");
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const int b = blocks[i].index;
     if (b < 0 || b >= num_parameter_blocks()) {
-      throw InvalidArgument(where() + ": blocks[" + std::to_string(i) + "] = " + std::to_string(b) +
+      throw InvalidArgument(residual_block_context() + ": blocks[" + std::to_string(i) + "] = " + std::to_string(b) +
                             " is not a parameter block id (the problem has " +
                             std::to_string(num_parameter_blocks()) + " parameter blocks)");
     }
   }
   // Duplicates: for the usual few blocks by comparing every pair (no allocation), else sorted.
   const auto duplicated = [&](ParameterBlockId b) {
-    return InvalidArgument(where() + ": parameter block " + std::to_string(b.index) +
+    return InvalidArgument(residual_block_context() + ": parameter block " + std::to_string(b.index) +
                            " appears more than once in the block list");
   };
   if (blocks.size() <= 32) {
@@ -128,46 +146,48 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
     const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
     if (dup != sorted.end()) throw duplicated(*dup);
   }
-  const std::vector<ParameterBlockSize> expected = function->parameter_block_sizes();
-  if (!expected.empty()) {
-    if (expected.size() != blocks.size()) {
-      throw InvalidArgument(where() + ": the residual function expects " +
-                            std::to_string(expected.size()) + " parameter blocks, got " +
-                            std::to_string(blocks.size()));
-    }
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
-      const ParameterInfo& p = parameters_[static_cast<std::size_t>(blocks[i].index)];
-      if (p.ambient_size != expected[i].ambient || p.tangent_size != expected[i].tangent) {
-        throw InvalidArgument(where() + ": block " + std::to_string(i) + " (parameter block " +
-                              std::to_string(blocks[i].index) + ") has ambient/tangent size " +
-                              std::to_string(p.ambient_size) + "/" + std::to_string(p.tangent_size) +
-                              " but the residual function expects " +
-                              std::to_string(expected[i].ambient) + "/" +
-                              std::to_string(expected[i].tangent));
-      }
+}
+
+void Problem::check_block_sizes(const ResidualFunction& function, const std::vector<ParameterBlockId>& blocks) const {
+  const std::vector<ParameterBlockSize> expected = function.parameter_block_sizes();
+  if (expected.empty()) return;
+  if (expected.size() != blocks.size()) {
+    throw InvalidArgument(residual_block_context() + ": the residual function expects " +
+                          std::to_string(expected.size()) + " parameter blocks, got " + std::to_string(blocks.size()));
+  }
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const ParameterInfo& p = parameters_[static_cast<std::size_t>(blocks[i].index)];
+    if (p.ambient_size != expected[i].ambient || p.tangent_size != expected[i].tangent) {
+      throw InvalidArgument(residual_block_context() + ": block " + std::to_string(i) + " (parameter block " +
+                            std::to_string(blocks[i].index) + ") has ambient/tangent size " +
+                            std::to_string(p.ambient_size) + "/" + std::to_string(p.tangent_size) +
+                            " but the residual function expects " + std::to_string(expected[i].ambient) + "/" +
+                            std::to_string(expected[i].tangent));
     }
   }
-  if (sqrt_information.size() != 0) {
-    if (sqrt_information.rows() != sqrt_information.cols()) {
-      throw InvalidArgument(where() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
-                            "x" + std::to_string(sqrt_information.cols()) + ", expected square " +
-                            std::to_string(dim) + "x" + std::to_string(dim));
-    }
-    if (sqrt_information.rows() != dim) {
-      throw InvalidArgument(where() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
-                            "x" + std::to_string(sqrt_information.cols()) +
-                            " but residual_dim() is " + std::to_string(dim));
-    }
-    if (!all_finite(sqrt_information)) {
-      throw InvalidArgument(where() + ": sqrt_information has non-finite entries: " +
-                            format_values(sqrt_information));
-    }
+}
+
+void Problem::check_sqrt_information(const Eigen::MatrixXd& sqrt_information, int dim) const {
+  if (sqrt_information.size() == 0) return;
+  if (sqrt_information.rows() != sqrt_information.cols()) {
+    throw InvalidArgument(residual_block_context() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+                          "x" + std::to_string(sqrt_information.cols()) + ", expected square " + std::to_string(dim) +
+                          "x" + std::to_string(dim));
   }
-  ResidualInfo info;
-  info.function = std::move(function);
-  // S and ρ: shared with one of the last few runs of blocks when equal (one copy per sensor, not
-  // per reading; a quadrature rule's weights alternate, hence more than the last one).
-  info.weighting = -1;
+  if (sqrt_information.rows() != dim) {
+    throw InvalidArgument(residual_block_context() + ": sqrt_information is " + std::to_string(sqrt_information.rows()) +
+                          "x" + std::to_string(sqrt_information.cols()) + " but residual_dim() is " +
+                          std::to_string(dim));
+  }
+  if (!all_finite(sqrt_information)) {
+    throw InvalidArgument(residual_block_context() + ": sqrt_information has non-finite entries: " +
+                          format_values(sqrt_information));
+  }
+}
+
+int Problem::share_weighting(Eigen::MatrixXd sqrt_information, std::shared_ptr<const LossFunction> loss) {
+  // Shared with one of the last few runs of blocks when equal (one copy per sensor, not per
+  // reading; a quadrature rule's weights alternate, hence more than the last one).
   const std::shared_ptr<const Eigen::MatrixXd>* stored_sqrt_information = nullptr;
   for (std::size_t back = 1; back <= kWeightingLookBack && back <= weightings_.size(); ++back) {
     const std::size_t k = weightings_.size() - back;
@@ -178,32 +198,18 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
             : w.sqrt_information != nullptr && w.sqrt_information->rows() == sqrt_information.rows() &&
                   w.sqrt_information->cols() == sqrt_information.cols() && *w.sqrt_information == sqrt_information;
     if (!same_sqrt_information) continue;
-    if (w.loss == loss) {
-      info.weighting = static_cast<int>(k);
-      break;
-    }
+    if (w.loss == loss) return static_cast<int>(k);
     if (!stored_sqrt_information) stored_sqrt_information = &w.sqrt_information;
   }
-  if (info.weighting < 0) {
-    Weighting w;
-    if (stored_sqrt_information) {
-      w.sqrt_information = *stored_sqrt_information;
-    } else if (sqrt_information.size() != 0) {
-      w.sqrt_information = std::make_shared<const Eigen::MatrixXd>(std::move(sqrt_information));
-    }
-    w.loss = std::move(loss);
-    weightings_.push_back(std::move(w));
-    info.weighting = static_cast<int>(weightings_.size()) - 1;
+  Weighting w;
+  if (stored_sqrt_information) {
+    w.sqrt_information = *stored_sqrt_information;
+  } else if (sqrt_information.size() != 0) {
+    w.sqrt_information = std::make_shared<const Eigen::MatrixXd>(std::move(sqrt_information));
   }
-  store_name(info, std::move(name));
-  info.dim = dim;
-  info.first_block = static_cast<int>(block_ids_.size());
-  info.num_blocks = static_cast<int>(blocks.size());
-  block_ids_.insert(block_ids_.end(), blocks.begin(), blocks.end());
-  for (const ParameterBlockId b : blocks) ++parameters_[static_cast<std::size_t>(b.index)].num_residuals;
-  residuals_.push_back(std::move(info));
-  num_residuals_ += dim;
-  return ResidualBlockId{num_residual_blocks() - 1};
+  w.loss = std::move(loss);
+  weightings_.push_back(std::move(w));
+  return static_cast<int>(weightings_.size()) - 1;
 }
 
 void Problem::store_name(ResidualInfo& info, ResidualBlockName name) {

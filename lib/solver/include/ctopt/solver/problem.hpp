@@ -220,6 +220,16 @@ class Problem {
   const Weighting& weighting(ResidualBlockId id) const {
     return weightings_[static_cast<std::size_t>(residual(id).weighting)];
   }
+  /// "Problem::add_residual_block (would be residual block N)", for its error messages.
+  std::string residual_block_context() const;
+  /// add_residual_block's checks, in order: the block list (not empty, valid ids, no duplicate),
+  /// the block sizes the function expects, the sqrt-information's size and values.
+  void check_block_list(const std::vector<ParameterBlockId>& blocks) const;
+  void check_block_sizes(const ResidualFunction& function, const std::vector<ParameterBlockId>& blocks) const;
+  void check_sqrt_information(const Eigen::MatrixXd& sqrt_information, int dim) const;
+  /// The index in weightings_ of (S, ρ): one of the last kWeightingLookBack entries if equal
+  /// (sharing the stored S of an equal one with another ρ), else a new entry.
+  int share_weighting(Eigen::MatrixXd sqrt_information, std::shared_ptr<const LossFunction> loss);
   /// Sets the name fields of `info` from `name` (a text name is appended to names_).
   void store_name(ResidualInfo& info, ResidualBlockName name);
   /// The empty matrix standing for S = identity.
