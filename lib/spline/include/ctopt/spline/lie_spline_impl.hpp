@@ -20,6 +20,7 @@
 ///           + (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ)^L ∂r_j.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -34,6 +35,105 @@ namespace ctopt {
 
 namespace detail {
 inline constexpr double kBinomial[4][4] = {{1, 0, 0, 0}, {1, 1, 0, 0}, {1, 2, 1, 0}, {1, 3, 3, 1}};
+
+/// The time derivatives rd[n] = r^(n), n = 0 … nd, of a factor r = exp(β φ) of the product, with
+/// Φ = V φ (returned in Phi, 0 if nd = 0) and b1, b2, b3 = β̇, β̈, β⃛ (Eq. 15–17):
+/// ṙ = β̇ Φ r, r̈ = (β̇² Φ² + β̈ Φ) r, r⃛ = (β̇³ Φ³ + 3 β̇ β̈ Φ² + β⃛ Φ) r.
+template <LieGroup G>
+void factor_time_derivatives(const typename G::Tangent& phi, const G& r, double b1, double b2, double b3, int nd,
+                             std::array<typename G::Ambient, 4>& rd, typename G::Ambient& Phi) {
+  using Ambient = typename G::Ambient;
+  rd[0] = r.coeffs();
+  Ambient Phi_r = Ambient::Zero(), PhiPhi_r = Ambient::Zero();
+  if (nd >= 1) {
+    Phi = G::hat(phi);
+    Phi_r = G::algebra_product(Phi, rd[0]);
+    rd[1] = b1 * Phi_r;
+  }
+  if (nd >= 2) {
+    PhiPhi_r = G::algebra_product(Phi, Phi_r);
+    rd[2] = b1 * b1 * PhiPhi_r + b2 * Phi_r;
+  }
+  if (nd >= 3) {
+    const Ambient PhiPhiPhi_r = G::algebra_product(Phi, PhiPhi_r);
+    rd[3] = b1 * b1 * b1 * PhiPhiPhi_r + 3.0 * b1 * b2 * PhiPhi_r + b3 * Phi_r;
+  }
+}
+
+/// dr[n] = ∂r^(n)/∂φ, n = 0 … nj (1 ≤ nj ≤ 3), of the factor r (r0 = its coefficients, Phi = V φ,
+/// S_beta = β S(β φ)), before the chain through φ = log d (Eq. 25/26; the header comment).
+template <LieGroup G>
+std::array<Eigen::Matrix<double, G::kAmbientDim, G::kDof>, 4> factor_derivative_jacobians(
+    const typename G::Ambient& r0, const typename G::Ambient& Phi, const typename G::TangentMatrix& S_beta, double b1,
+    double b2, double b3, int nj) {
+  using Ambient = typename G::Ambient;
+  using AmbientMatrix = typename G::AmbientMatrix;
+  using AmbientBlock = Eigen::Matrix<double, G::kAmbientDim, G::kDof>;
+  const typename G::VMatrix V = G::V();
+  const AmbientMatrix rR = G::right_matrix(r0);
+  const AmbientMatrix PhiL = G::left_matrix(Phi);
+  std::array<AmbientBlock, 4> dr;
+  const AmbientBlock rRV = rR * V;
+  dr[0] = rRV * S_beta;
+  dr[1] = b1 * (rRV + PhiL * dr[0]);
+  if (nj >= 2) {
+    const AmbientMatrix PhiR = G::right_matrix(Phi);
+    const Ambient PhiPhi = G::algebra_product(Phi, Phi);
+    const Ambient M = b1 * b1 * PhiPhi + b2 * Phi;
+    dr[2] = rR * ((b1 * b1) * (PhiL + PhiR) * V + b2 * V) + G::left_matrix(M) * dr[0];
+    if (nj >= 3) {
+      const Ambient M3 = b1 * b1 * b1 * G::algebra_product(Phi, PhiPhi) + 3.0 * b1 * b2 * PhiPhi + b3 * Phi;
+      const AmbientMatrix cubic = G::left_matrix(PhiPhi) + PhiL * PhiR + G::right_matrix(PhiPhi);
+      dr[3] = rR * (((b1 * b1 * b1) * cubic + (3.0 * b1 * b2) * (PhiL + PhiR)) * V + b3 * V) +
+              G::left_matrix(M3) * dr[0];
+    }
+  }
+  return dr;
+}
+
+/// One step j of the Leibniz recursion for the Jacobians of the prefix derivatives (Eq. 25/26):
+/// JP[k].blocks[l] = ∂P_j^(k)/∂φ_{s+l}, k = 0 … nj, l = 0 … j, from those of P_{j−1} (P: its
+/// derivatives), the factor's derivatives rd and dr_phi[n] = ∂r^(n)/∂φ_{s+j} (minus for s+j−1).
+template <LieGroup G, class Jacobian>
+void leibniz_jacobian_step(int j, int nj, const std::array<typename G::Ambient, 4>& rd,
+                           const std::array<typename G::Ambient, 4>& P,
+                           const std::array<Eigen::Matrix<double, G::kAmbientDim, G::kDof>, 4>& dr_phi,
+                           std::array<Jacobian, 4>& JP) {
+  using AmbientMatrix = typename G::AmbientMatrix;
+  using AmbientBlock = Eigen::Matrix<double, G::kAmbientDim, G::kDof>;
+  std::array<AmbientMatrix, 4> rdR, PL;
+  for (int n = 0; n <= nj; ++n) {
+    rdR[n] = G::right_matrix(rd[n]);
+    PL[n] = G::left_matrix(P[n]);
+  }
+  // Descending k so JP[m] for m < k still holds the previous prefix (m ≤ k is read).
+  for (int k = nj; k >= 0; --k) {
+    for (int l = 0; l <= j; ++l) {
+      AmbientBlock acc = AmbientBlock::Zero();
+      for (int m = 0; m <= k; ++m) {
+        const double c = kBinomial[k][m];
+        if (l < j) acc.noalias() += c * (rdR[k - m] * JP[m].blocks[l]);
+        if (l == j) acc.noalias() += c * (PL[m] * dr_phi[k - m]);
+        if (l == j - 1) acc.noalias() -= c * (PL[m] * dr_phi[k - m]);
+      }
+      JP[k].blocks[l] = acc;
+    }
+  }
+}
+
+/// P[k] ← Σ_m C(k, m) P[m] r^(k−m), k = nd … 1: the derivatives of the prefix product times the
+/// factor (descending k reads the old P[m], m ≤ k; P[0] is set by the caller).
+template <LieGroup G>
+void advance_prefix_derivatives(int nd, const std::array<typename G::Ambient, 4>& rd,
+                                std::array<typename G::Ambient, 4>& P) {
+  using Ambient = typename G::Ambient;
+  for (int k = nd; k >= 1; --k) {
+    Ambient acc = Ambient::Zero();
+    for (int m = 0; m <= k; ++m) acc += kBinomial[k][m] * G::algebra_product(P[m], rd[k - m]);
+    P[k] = acc;
+  }
+}
+
 }  // namespace detail
 
 template <LieGroup G, int Order>
@@ -142,7 +242,6 @@ typename LieSpline<G, Order>::Evaluation LieSpline<G, Order>::evaluate(double t,
 
 template <LieGroup G, int Order>
 void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& out) const {
-  using AmbientMatrix = typename G::AmbientMatrix;
   using AmbientBlock = Eigen::Matrix<double, G::kAmbientDim, G::kDof>;
   if (request.derivatives < 0 || request.derivatives > 3 || request.jacobians < -1 ||
       request.jacobians > 3) {
@@ -189,24 +288,9 @@ void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& 
     const Tangent v = beta(j, 0) * phi;
     const G r = G::exp(v);
     const double b1 = beta(j, 1), b2 = beta(j, 2), b3 = beta(j, 3);
-
-    // Time derivatives of the factor r_j.
-    std::array<Ambient, 4> rd;
-    rd[0] = r.coeffs();
-    Ambient Phi = Ambient::Zero(), Phi_r = Ambient::Zero(), PhiPhi_r = Ambient::Zero();
-    if (nd >= 1) {
-      Phi = G::hat(phi);
-      Phi_r = G::algebra_product(Phi, rd[0]);
-      rd[1] = b1 * Phi_r;
-    }
-    if (nd >= 2) {
-      PhiPhi_r = G::algebra_product(Phi, Phi_r);
-      rd[2] = b1 * b1 * PhiPhi_r + b2 * Phi_r;
-    }
-    if (nd >= 3) {
-      const Ambient PhiPhiPhi_r = G::algebra_product(Phi, PhiPhi_r);
-      rd[3] = b1 * b1 * b1 * PhiPhiPhi_r + 3.0 * b1 * b2 * PhiPhi_r + b3 * Phi_r;
-    }
+    std::array<Ambient, 4> rd;  // time derivatives of the factor r_j
+    Ambient Phi = Ambient::Zero();
+    detail::factor_time_derivatives<G>(phi, r, b1, b2, b3, nd, rd, Phi);
 
     // Tangent Jacobian of the value: uses the prefix value before multiplying by r_j.
     TangentMatrix S_beta = TangentMatrix::Zero();
@@ -219,57 +303,15 @@ void LieSpline<G, Order>::evaluate(double t, SplineRequest request, Evaluation& 
 
     // Ambient Jacobians of the time derivatives (Leibniz recursion over the prefix products).
     if (nj >= 1) {
-      const typename G::VMatrix V = G::V();
-      const AmbientMatrix rR = G::right_matrix(rd[0]);
-      const AmbientMatrix PhiL = G::left_matrix(Phi);
-      // dr[n] = ∂r_j^(n)/∂φ_{s+j} (chain through φ = log d: right factor dphi applied below).
-      std::array<AmbientBlock, 4> dr;
-      const AmbientBlock rRV = rR * V;
-      dr[0] = rRV * S_beta;
-      dr[1] = b1 * (rRV + PhiL * dr[0]);
-      if (nj >= 2) {
-        const AmbientMatrix PhiR = G::right_matrix(Phi);
-        const Ambient PhiPhi = G::algebra_product(Phi, Phi);
-        const Ambient M = b1 * b1 * PhiPhi + b2 * Phi;
-        dr[2] = rR * ((b1 * b1) * (PhiL + PhiR) * V + b2 * V) + G::left_matrix(M) * dr[0];
-        if (nj >= 3) {
-          const Ambient M3 = b1 * b1 * b1 * G::algebra_product(Phi, PhiPhi) + 3.0 * b1 * b2 * PhiPhi + b3 * Phi;
-          const AmbientMatrix cubic = G::left_matrix(PhiPhi) + PhiL * PhiR + G::right_matrix(PhiPhi);
-          dr[3] = rR * (((b1 * b1 * b1) * cubic + (3.0 * b1 * b2) * (PhiL + PhiR)) * V + b3 * V) +
-                  G::left_matrix(M3) * dr[0];
-        }
-      }
+      // ∂r_j^(n)/∂φ_{s+j}, chained through φ = log d by dphi.
+      const std::array<AmbientBlock, 4> dr = detail::factor_derivative_jacobians<G>(rd[0], Phi, S_beta, b1, b2, b3, nj);
       const TangentMatrix& dphi = dphi_[static_cast<std::size_t>(s + j)];
       std::array<AmbientBlock, 4> dr_phi;  // ∂r_j^(n)/∂φ_{vertex s+j}; minus for vertex s+j−1
       for (int n = 0; n <= nj; ++n) dr_phi[n] = dr[n] * dphi;
-      std::array<AmbientMatrix, 4> rdR, PL;
-      for (int n = 0; n <= nj; ++n) {
-        rdR[n] = G::right_matrix(rd[n]);
-        PL[n] = G::left_matrix(P[n]);
-      }
-      // Descending k so JP[m] for m < k still holds the previous prefix (m ≤ k is read).
-      for (int k = nj; k >= 0; --k) {
-        for (int l = 0; l <= j; ++l) {
-          AmbientBlock acc = AmbientBlock::Zero();
-          for (int m = 0; m <= k; ++m) {
-            const double c = detail::kBinomial[k][m];
-            if (l < j) acc.noalias() += c * (rdR[k - m] * JP[m].blocks[l]);
-            if (l == j) acc.noalias() += c * (PL[m] * dr_phi[k - m]);
-            if (l == j - 1) acc.noalias() -= c * (PL[m] * dr_phi[k - m]);
-          }
-          JP[k].blocks[l] = acc;
-        }
-      }
+      detail::leibniz_jacobian_step<G>(j, nj, rd, P, dr_phi, JP);
     }
 
-    // Advance the prefix derivatives (descending k reads the old P[m], m ≤ k).
-    for (int k = nd; k >= 1; --k) {
-      Ambient acc = Ambient::Zero();
-      for (int m = 0; m <= k; ++m) {
-        acc += detail::kBinomial[k][m] * G::algebra_product(P[m], rd[k - m]);
-      }
-      P[k] = acc;
-    }
+    detail::advance_prefix_derivatives<G>(nd, rd, P);
     value = value * r;
     P[0] = value.coeffs();
   }
