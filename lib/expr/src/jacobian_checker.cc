@@ -11,13 +11,12 @@ namespace ctopt::expr {
 
 namespace {
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-}  // namespace
 
-JacobianCheckResult check_jacobians(const ResidualEvaluator& evaluate, int residual_dim,
-                                    const std::vector<const double*>& parameters,
-                                    const std::vector<int>& block_ambient_sizes,
-                                    const std::vector<std::shared_ptr<const Manifold>>& manifolds,
-                                    const JacobianCheckOptions& options) {
+/// Checks the arguments of check_jacobians; returns the blocks' tangent sizes.
+std::vector<int> checked_tangent_sizes(int residual_dim, const std::vector<const double*>& parameters,
+                                       const std::vector<int>& block_ambient_sizes,
+                                       const std::vector<std::shared_ptr<const Manifold>>& manifolds,
+                                       const JacobianCheckOptions& options) {
   const std::size_t n = parameters.size();
   if (residual_dim < 1) {
     throw InvalidArgument("check_jacobians: residual_dim " + std::to_string(residual_dim) + ", expected >= 1");
@@ -30,20 +29,89 @@ JacobianCheckResult check_jacobians(const ResidualEvaluator& evaluate, int resid
   if (!(options.step > 0.0) || !std::isfinite(options.step)) {
     throw InvalidArgument("check_jacobians: step " + format_double(options.step) + ", expected a positive finite number");
   }
-  std::vector<int> ambient(n), tangent(n);
+  std::vector<int> tangent(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (parameters[i] == nullptr) {
       throw InvalidArgument("check_jacobians: parameter block " + std::to_string(i) + " is a null pointer");
     }
-    ambient[i] = block_ambient_sizes[i];
-    tangent[i] = manifolds[i] ? manifolds[i]->tangent_size() : ambient[i];
-    if (manifolds[i] && manifolds[i]->ambient_size() != ambient[i]) {
+    tangent[i] = manifolds[i] ? manifolds[i]->tangent_size() : block_ambient_sizes[i];
+    if (manifolds[i] && manifolds[i]->ambient_size() != block_ambient_sizes[i]) {
       throw InvalidArgument("check_jacobians: block " + std::to_string(i) + " has ambient size " +
-                            std::to_string(ambient[i]) + " but its manifold expects " +
+                            std::to_string(block_ambient_sizes[i]) + " but its manifold expects " +
                             std::to_string(manifolds[i]->ambient_size()));
     }
   }
+  return tangent;
+}
 
+/// The central-difference Jacobian of the residual in the tangent directions of block i (ambient
+/// size `ambient`, tangent size `tangent`, values `x`), with the other blocks at `perturbed` (whose
+/// entry i is pointed at a perturbed copy meanwhile). False and `failure` if the residual cannot be
+/// evaluated at a perturbed point.
+bool numeric_block_jacobian(const ResidualEvaluator& evaluate, int residual_dim, std::size_t i, int ambient, int tangent,
+                            const std::vector<double>& x, const Manifold* manifold, double h,
+                            std::vector<const double*>& perturbed, Eigen::MatrixXd& num, std::string& failure) {
+  num.resize(residual_dim, tangent);
+  std::vector<double> x_plus(static_cast<std::size_t>(ambient));
+  const double* const original = perturbed[i];
+  perturbed[i] = x_plus.data();
+  for (int k = 0; k < tangent; ++k) {
+    Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
+    Eigen::VectorXd rp(residual_dim), rm(residual_dim);
+    for (int sign = 0; sign < 2; ++sign) {
+      delta(k) = sign == 0 ? h : -h;
+      if (manifold) {
+        manifold->plus(x.data(), delta.data(), x_plus.data());
+      } else {
+        for (int a = 0; a < ambient; ++a) x_plus[static_cast<std::size_t>(a)] = x[static_cast<std::size_t>(a)] + delta(a);
+      }
+      if (!evaluate(perturbed.data(), sign == 0 ? rp.data() : rm.data(), nullptr)) {
+        failure = "the residual could not be evaluated at a perturbed point (block " + std::to_string(i) +
+                  ", direction " + std::to_string(k) + ")";
+        return false;
+      }
+    }
+    num.col(k) = (rp - rm) / (2.0 * h);
+  }
+  perturbed[i] = original;
+  return true;
+}
+
+/// Compares block `block`'s analytic and numeric Jacobians entry by entry: the maxima and `ok` of
+/// `result`, every entry appended to `entries`.
+void compare_block(int block, const RowMajor& analytic, const Eigen::MatrixXd& numeric,
+                   const JacobianCheckOptions& options, JacobianCheckResult& result,
+                   std::vector<JacobianEntryError>& entries) {
+  for (int r = 0; r < static_cast<int>(analytic.rows()); ++r) {
+    for (int c = 0; c < static_cast<int>(analytic.cols()); ++c) {
+      JacobianEntryError e;
+      e.block = block;
+      e.row = r;
+      e.col = c;
+      e.analytic = analytic(r, c);
+      e.numeric = numeric(r, c);
+      e.abs_error = std::abs(e.analytic - e.numeric);
+      const double scale = std::max(std::abs(e.analytic), std::abs(e.numeric));
+      e.rel_error = scale > 0.0 ? e.abs_error / scale : 0.0;
+      e.excess = e.abs_error - (options.absolute_tolerance + options.relative_tolerance * scale);
+      if (!(e.excess <= 0.0)) result.ok = false;  // NaN fails too
+      result.max_abs_error = std::max(result.max_abs_error, e.abs_error);
+      result.max_rel_error = std::max(result.max_rel_error, e.rel_error);
+      entries.push_back(e);
+    }
+  }
+}
+
+}  // namespace
+
+JacobianCheckResult check_jacobians(const ResidualEvaluator& evaluate, int residual_dim,
+                                    const std::vector<const double*>& parameters,
+                                    const std::vector<int>& block_ambient_sizes,
+                                    const std::vector<std::shared_ptr<const Manifold>>& manifolds,
+                                    const JacobianCheckOptions& options) {
+  const std::vector<int> tangent =
+      checked_tangent_sizes(residual_dim, parameters, block_ambient_sizes, manifolds, options);
+  const std::size_t n = parameters.size();
   JacobianCheckResult result;
   // Analytic Jacobians at x.
   std::vector<RowMajor> jac(n);
@@ -58,55 +126,19 @@ JacobianCheckResult check_jacobians(const ResidualEvaluator& evaluate, int resid
     result.message = "the residual could not be evaluated at the given parameters";
     return result;
   }
-
   // Numeric Jacobians: perturb one block at a time on a copy.
-  std::vector<std::vector<double>> copies(n);
   std::vector<const double*> perturbed(parameters);
-  for (std::size_t i = 0; i < n; ++i) copies[i].assign(parameters[i], parameters[i] + ambient[i]);
   std::vector<JacobianEntryError> entries;
-  const double h = options.step;
   for (std::size_t i = 0; i < n; ++i) {
-    Eigen::MatrixXd num(residual_dim, tangent[i]);
-    std::vector<double> x_plus(static_cast<std::size_t>(ambient[i]));
-    perturbed[i] = x_plus.data();
-    for (int k = 0; k < tangent[i]; ++k) {
-      Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent[i]);
-      Eigen::VectorXd rp(residual_dim), rm(residual_dim);
-      for (int sign = 0; sign < 2; ++sign) {
-        delta(k) = sign == 0 ? h : -h;
-        if (manifolds[i]) {
-          manifolds[i]->plus(copies[i].data(), delta.data(), x_plus.data());
-        } else {
-          for (int a = 0; a < ambient[i]; ++a) x_plus[static_cast<std::size_t>(a)] = copies[i][static_cast<std::size_t>(a)] + delta(a);
-        }
-        if (!evaluate(perturbed.data(), sign == 0 ? rp.data() : rm.data(), nullptr)) {
-          result.ok = false;
-          result.message = "the residual could not be evaluated at a perturbed point (block " + std::to_string(i) +
-                           ", direction " + std::to_string(k) + ")";
-          return result;
-        }
-      }
-      num.col(k) = (rp - rm) / (2.0 * h);
+    const int ambient = block_ambient_sizes[i];
+    const std::vector<double> x(parameters[i], parameters[i] + ambient);
+    Eigen::MatrixXd num;
+    if (!numeric_block_jacobian(evaluate, residual_dim, i, ambient, tangent[i], x, manifolds[i].get(), options.step,
+                                perturbed, num, result.message)) {
+      result.ok = false;
+      return result;
     }
-    perturbed[i] = parameters[i];
-    for (int r = 0; r < residual_dim; ++r) {
-      for (int c = 0; c < tangent[i]; ++c) {
-        JacobianEntryError e;
-        e.block = static_cast<int>(i);
-        e.row = r;
-        e.col = c;
-        e.analytic = jac[i](r, c);
-        e.numeric = num(r, c);
-        e.abs_error = std::abs(e.analytic - e.numeric);
-        const double scale = std::max(std::abs(e.analytic), std::abs(e.numeric));
-        e.rel_error = scale > 0.0 ? e.abs_error / scale : 0.0;
-        e.excess = e.abs_error - (options.absolute_tolerance + options.relative_tolerance * scale);
-        if (!(e.excess <= 0.0)) result.ok = false;  // NaN fails too
-        result.max_abs_error = std::max(result.max_abs_error, e.abs_error);
-        result.max_rel_error = std::max(result.max_rel_error, e.rel_error);
-        entries.push_back(e);
-      }
-    }
+    compare_block(static_cast<int>(i), jac[i], num, options, result, entries);
     result.analytic.emplace_back(jac[i]);
     result.numeric.push_back(std::move(num));
   }
