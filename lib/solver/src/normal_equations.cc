@@ -145,20 +145,28 @@ struct GroupBlocks {
   bool all3 = true;  // every variable block is 3-wide
 };
 
-/// Reads the parameter blocks of residual block r of chunk c into `group`.
-void read_group_blocks(const Program& p, int c, int r, GroupBlocks& group) {
-  group.num_blocks = p.residual_num_blocks(r);
-  group.width = 0;
-  group.all3 = true;
-  for (int k = 0; k < group.num_blocks; ++k) {
+/// Reads the parameter blocks of residual block r of chunk c into `group`; true if they are the
+/// cached_nb blocks `cached` holds (the slots of the previous group then serve).
+bool read_group_blocks(const Program& p, int c, int r, GroupBlocks& group, const int* cached, int cached_nb) {
+  // Summed in locals: the stores through the int arrays could alias the int fields of `group`.
+  const int nb = p.residual_num_blocks(r);
+  int width = 0;
+  bool all3 = true;
+  bool same = nb == cached_nb;
+  for (int k = 0; k < nb; ++k) {
     const int local = p.block_local_var(r, k);
     group.locals[k] = local;
+    same = same && cached[k] == local;
     const int t = local < 0 ? 0 : p.var_tangent_size(p.chunk_var(c, local));
     group.tangents[k] = t;
-    group.offsets[k] = group.width;
-    group.width += t;
-    group.all3 = group.all3 && (local < 0 || t == 3);
+    group.offsets[k] = width;
+    width += t;
+    all3 = all3 && (local < 0 || t == 3);
   }
+  group.num_blocks = nb;
+  group.width = width;
+  group.all3 = all3;
+  return same;
 }
 
 /// The number of residual blocks from position q < q_end on (dims: their dimensions from q on)
@@ -174,15 +182,6 @@ int group_size(const Program& p, int q, int q_end, const int* dims, int m, const
     ++ng;
   }
   return ng;
-}
-
-/// True if the group is on the blocks `cached` (of cached_nb entries) holds.
-bool same_blocks(const GroupBlocks& group, const int* cached, int cached_nb) {
-  if (group.num_blocks != cached_nb) return false;
-  for (int k = 0; k < group.num_blocks; ++k) {
-    if (cached[k] != group.locals[k]) return false;
-  }
-  return true;
 }
 
 /// slots[a · nb + b]: the slot block of the pair (a, b) of the group's blocks, −1 for a pair with a
@@ -473,18 +472,19 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   int cached_nb = -1;
   const double* res = scratch.residuals.data();
   const double* jac = scratch.jacobians.data();
+  double* const partials = partials_.data();
+  const std::int64_t* const gradient_offsets = chunk_gradient_partial_.data() + p.chunk_var_base(c);
   const int q_begin = p.chunk_begin(c);
   const int q_end = p.chunk_end(c);
   for (int q = q_begin; q < q_end;) {
     const int m = scratch.dims[static_cast<std::size_t>(q - q_begin)];
-    read_group_blocks(p, c, p.chunk_residual(q), group);
+    const bool same = read_group_blocks(p, c, p.chunk_residual(q), group, cached, cached_nb);
     const int ng = group_size(p, q, q_end, scratch.dims.data() + (q - q_begin), m, group);
-    if (!same_blocks(group, cached, cached_nb)) {
+    if (!same) {
       look_up_pair_slots(group, look_up, cached, slots);
       cached_nb = group.num_blocks;
     }
-    add_group(ng, m, group, slots, res, jac, partials_.data(),
-              chunk_gradient_partial_.data() + p.chunk_var_base(c), blocks);
+    add_group(ng, m, group, slots, res, jac, partials, gradient_offsets, blocks);
     res += static_cast<std::int64_t>(m) * ng;
     jac += static_cast<std::int64_t>(m) * group.width * ng;
     q += ng;
@@ -492,7 +492,7 @@ void NormalEquations::accumulate_chunk(int c, ChunkScratch& scratch) {
   flush_chunk(c, blocks);
 }
 
-void NormalEquations::zero_chunk_sums(int c, double* blocks) {
+inline void NormalEquations::zero_chunk_sums(int c, double* blocks) {
   const Program& p = *program_;
   const int base = p.chunk_var_base(c);
   const int nvc = p.chunk_num_vars(c);
@@ -506,7 +506,7 @@ void NormalEquations::zero_chunk_sums(int c, double* blocks) {
   std::fill(blocks, blocks + chunk_blocks_size_[static_cast<std::size_t>(c)], 0.0);
 }
 
-void NormalEquations::fill_slot_table(int c, std::int32_t* table) const {
+inline void NormalEquations::fill_slot_table(int c, std::int32_t* table) const {
   // Only the slots are written: no other pair is ever looked up.
   const int base = program_->chunk_var_base(c);
   const int nvc = program_->chunk_num_vars(c);
@@ -517,7 +517,7 @@ void NormalEquations::fill_slot_table(int c, std::int32_t* table) const {
   }
 }
 
-void NormalEquations::flush_chunk(int c, const double* blocks) {
+inline void NormalEquations::flush_chunk(int c, const double* blocks) {
   // An owned block goes straight into H (store_block), a shared one to its partial.
   const Program& p = *program_;
   const int base = p.chunk_var_base(c);

@@ -99,13 +99,14 @@ class NormalEquations {
   ///    in chunk order (an owned block has none).
   void build_reduction_lists(const std::vector<int>& slot_entry);
 
-  // The parts of accumulate_chunk.
+  // The parts of accumulate_chunk (inline: defined and used in normal_equations.cc only, where the
+  // compiler folds them into accumulate_chunk as they were written there).
   /// Zeroes chunk c's gradient partials and its slot blocks (`blocks`, the thread's buffer).
-  void zero_chunk_sums(int c, double* blocks);
+  inline void zero_chunk_sums(int c, double* blocks);
   /// table[local i · nvc + local j]: the slot block of each slot of chunk c.
-  void fill_slot_table(int c, std::int32_t* table) const;
+  inline void fill_slot_table(int c, std::int32_t* table) const;
   /// Writes chunk c's owned slot blocks into H and copies its shared ones to their partials.
-  void flush_chunk(int c, const double* blocks);
+  inline void flush_chunk(int c, const double* blocks);
   /// Offset in the chunk's slot-block buffer of the slot (local_i, local_j) of chunk c
   /// (local_i ≤ local_j).
   std::int64_t slot_offset(int c, int local_i, int local_j) const;
