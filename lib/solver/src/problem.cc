@@ -103,7 +103,7 @@ ResidualBlockId Problem::add_residual_block(std::shared_ptr<const ResidualFuncti
   check_sqrt_information(sqrt_information, dim);
   ResidualInfo info;
   info.function = std::move(function);
-  info.weighting = share_weighting(std::move(sqrt_information), std::move(loss));
+  info.weighting = share_weighting(sqrt_information, loss);
   store_name(info, std::move(name));
   info.dim = dim;
   info.first_block = static_cast<int>(block_ids_.size());
@@ -185,7 +185,7 @@ void Problem::check_sqrt_information(const Eigen::MatrixXd& sqrt_information, in
   }
 }
 
-int Problem::share_weighting(Eigen::MatrixXd sqrt_information, std::shared_ptr<const LossFunction> loss) {
+int Problem::share_weighting(Eigen::MatrixXd& sqrt_information, std::shared_ptr<const LossFunction>& loss) {
   // Shared with one of the last few runs of blocks when equal (one copy per sensor, not per
   // reading; a quadrature rule's weights alternate, hence more than the last one).
   const std::shared_ptr<const Eigen::MatrixXd>* stored_sqrt_information = nullptr;

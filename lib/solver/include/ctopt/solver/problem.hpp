@@ -228,8 +228,9 @@ class Problem {
   void check_block_sizes(const ResidualFunction& function, const std::vector<ParameterBlockId>& blocks) const;
   void check_sqrt_information(const Eigen::MatrixXd& sqrt_information, int dim) const;
   /// The index in weightings_ of (S, ρ): one of the last kWeightingLookBack entries if equal
-  /// (sharing the stored S of an equal one with another ρ), else a new entry.
-  int share_weighting(Eigen::MatrixXd sqrt_information, std::shared_ptr<const LossFunction> loss);
+  /// (sharing the stored S of an equal one with another ρ), else a new entry, into which S and ρ
+  /// are moved.
+  int share_weighting(Eigen::MatrixXd& sqrt_information, std::shared_ptr<const LossFunction>& loss);
   /// Sets the name fields of `info` from `name` (a text name is appended to names_).
   void store_name(ResidualInfo& info, ResidualBlockName name);
   /// The empty matrix standing for S = identity.
