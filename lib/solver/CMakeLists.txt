@@ -9,10 +9,16 @@ set(CTOPT_SOLVER_SOURCES
   src/problem.cc
   src/residual_block_name.cc
   src/thread_pool.cc
+  src/ordering.cc
   src/program.cc
   src/normal_equations.cc
   src/linear_solver.cc
   src/eigen_ldlt_solver.cc
+  src/levenberg_marquardt_policy.cc
+  src/termination.cc
+  src/rank_check.cc
+  src/iteration_log.cc
+  src/minimizer.cc
   src/solver.cc
   src/summary.cc
   src/covariance.cc)
