@@ -6,6 +6,7 @@ ctopt_add_test(expr_integral_test SOURCES integral_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_shared_test SOURCES shared_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_segment_cache_test SOURCES segment_cache_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_segment_test SOURCES segment_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_parameters_test SOURCES parameters_test.cc DEPS ctopt::expr)
 
 # Compile-fail tests: each snippet must be rejected by the compiler with the named static_assert
 # message (the control case ok.cc must compile with the same command line).

@@ -80,6 +80,12 @@ ParameterBlockId Problem::add_parameter_block(double* values, int ambient_size,
   return ParameterBlockId{index};
 }
 
+std::optional<ParameterBlockId> Problem::find_parameter_block(const double* values) const {
+  const auto it = index_of_pointer_.find(values);
+  if (it == index_of_pointer_.end()) return std::nullopt;
+  return ParameterBlockId{it->second};
+}
+
 void Problem::set_parameter_block_constant(ParameterBlockId id) { parameter(id).constant = true; }
 void Problem::set_parameter_block_variable(ParameterBlockId id) { parameter(id).constant = false; }
 bool Problem::is_parameter_block_constant(ParameterBlockId id) const { return parameter(id).constant; }

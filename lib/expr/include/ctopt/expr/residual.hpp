@@ -2,8 +2,7 @@
 /// ctopt/expr/residual.hpp — an expression as a solver residual block.
 ///
 ///     auto e = y - normalize(C_SB * rotate(q_at_t, b_I));          // Eq. (44)
-///     ResidualBlock block = make_residual_block(e, sqrt_information, loss);
-///     registry.add(problem, block);                                // adds the touched blocks once
+///     add_residual(problem, e, sqrt_information, loss);            // adds the touched blocks once
 ///
 /// ExpressionResidual<E> implements ctopt::ResidualFunction for a scalar- or vector-valued expression
 /// E: parameters[i] / jacobians[i] belong to the i-th DISTINCT design variable of E (first-use order,
@@ -16,11 +15,14 @@
 ///
 /// make_residual_block(e, S, ρ) packages the function, the memory of the touched blocks, their
 /// charts (ChartManifold: the same chart as the leaf) and S, ρ; make_residual_block(y, h, S, ρ) is
-/// the same for the error y − h. ParameterBlockRegistry adds each distinct memory block to a Problem
-/// once (or uses the id given by register_block) and then the residual block.
+/// the same for the error y − h. add_residual(problem, block) adds each distinct memory block to the
+/// Problem once, as a parameter block with its leaf's chart (the Problem knows which memory is which
+/// block: Problem::find_parameter_block), and then the residual block; add_residual(problem, e, S, ρ)
+/// makes the block too. ParameterBlockRegistry is the former, registry-based way of doing the same.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -192,18 +194,49 @@ ResidualBlock make_residual_block(Y&& measurement, H&& prediction, Eigen::Matrix
                              std::move(loss));
 }
 
-/// Adds expression residual blocks to a Problem, adding each distinct design-variable memory as a
-/// parameter block once (with its leaf's chart), or using ids registered beforehand.
+/// The parameter block of a design variable in `problem`: the block added at its memory, or a new
+/// block with the variable's chart (ChartManifold) if none was added there yet.
+inline ParameterBlockId parameter_block_for(Problem& problem, const VariableSlot& v) {
+  if (const std::optional<ParameterBlockId> id = problem.find_parameter_block(v.data)) return *id;
+  return problem.add_parameter_block(v.data, v.ambient_size, std::make_shared<ChartManifold>(v));
+}
+
+/// Adds the residual block to `problem`, and every design variable it touches that the problem does
+/// not have yet as a parameter block with its leaf's chart (spline vertices, group and vector
+/// variables each get the right update rule). `name` (optional: a string or ResidualBlockName::lazy)
+/// names the block in the solver's failure messages (Problem::add_residual_block).
+inline ResidualBlockId add_residual(Problem& problem, const ResidualBlock& block, ResidualBlockName name = {}) {
+  std::vector<ParameterBlockId> ids;
+  ids.reserve(block.variables.size());
+  for (const VariableSlot& v : block.variables) ids.push_back(parameter_block_for(problem, v));
+  return problem.add_residual_block(block.function, std::move(ids), block.sqrt_information, block.loss,
+                                    std::move(name));
+}
+
+/// make_residual_block(error, S, loss) added to `problem` in one call (see the overload above):
+///
+///     expr::add_residual(problem, reading.rate - q.angular_velocity_body(reading.t) - b, S_gyro);
+template <Expression E>
+ResidualBlockId add_residual(Problem& problem, E&& error, Eigen::MatrixXd sqrt_information = {},
+                             std::shared_ptr<const LossFunction> loss = nullptr, ResidualBlockName name = {}) {
+  return add_residual(problem, make_residual_block(std::forward<E>(error), std::move(sqrt_information), std::move(loss)),
+                      std::move(name));
+}
+
+/// Adds expression residual blocks to a Problem through a map of its own from memory to block —
+/// the former way, kept for existing code; add_residual (above) does the same with the problem's
+/// own lookup and needs no registry. register_block declares a block added to the problem by hand
+/// (it is then used for that memory even where the problem's lookup would find another).
 class ParameterBlockRegistry {
  public:
   /// Declares that `data` is already the parameter block `id` of the problem.
   void register_block(double* data, ParameterBlockId id) { ids_[data] = id; }
-  /// The id of `data`, adding it to the problem (with the variable's chart) on first sight.
+  /// The id of `data`: the registered one, else the problem's block at that memory, else a new
+  /// block with the variable's chart (parameter_block_for).
   ParameterBlockId block_for(Problem& problem, const VariableSlot& v) {
     const auto it = ids_.find(v.data);
     if (it != ids_.end()) return it->second;
-    const ParameterBlockId id =
-        problem.add_parameter_block(v.data, v.ambient_size, std::make_shared<ChartManifold>(v));
+    const ParameterBlockId id = parameter_block_for(problem, v);
     ids_.emplace(v.data, id);
     return id;
   }

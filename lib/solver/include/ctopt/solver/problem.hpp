@@ -90,6 +90,10 @@ class Problem {
   ParameterBlockId add_parameter_block(double* values, int ambient_size,
                                        std::shared_ptr<const Manifold> manifold = nullptr);
 
+  /// The block added at `values`, or std::nullopt if no block was added there (the lookup
+  /// add_parameter_block uses to reject a pointer added twice).
+  std::optional<ParameterBlockId> find_parameter_block(const double* values) const;
+
   /// Holds the block at its current value during solve(). Throws on an unknown id.
   void set_parameter_block_constant(ParameterBlockId id);
   /// Lets the block vary again (the default). Throws on an unknown id.

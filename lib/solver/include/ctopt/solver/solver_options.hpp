@@ -52,7 +52,8 @@ enum class Algorithm { kGaussNewton, kLevenbergMarquardt };
 /// The LM damping matrix D in (H + λ D) δ = −g.
 enum class Damping { kScaledDiagonal, kIdentity };
 
-/// Options of solve(); see the header comment for the exact meaning of each rule.
+/// Options of solve(); see the header comment for the exact meaning of each rule. Every member has a
+/// default, so designated initializers name only what they change: SolverOptions{.max_iterations = 30}.
 struct SolverOptions {
   Algorithm algorithm = Algorithm::kLevenbergMarquardt;           ///< Levenberg–Marquardt or Gauss–Newton
   LinearSolverType linear_solver = default_linear_solver_type();  ///< sparse Cholesky backend
@@ -60,7 +61,7 @@ struct SolverOptions {
   double function_tolerance = 1e-10;   ///< relative cost change
   double parameter_tolerance = 1e-10;  ///< relative step norm
   double gradient_tolerance = 1e-12;   ///< max-norm of the gradient
-  std::optional<double> max_wall_time_seconds;  ///< optional budget for the whole solve
+  std::optional<double> max_wall_time_seconds{};  ///< optional budget for the whole solve
 
   // Levenberg–Marquardt
   Damping damping = Damping::kScaledDiagonal;  ///< D in (H + λ D) δ = −g
@@ -82,7 +83,7 @@ struct SolverOptions {
   /// If set, a Ceres-style iteration log is written here.
   std::ostream* log = nullptr;
   /// Called after each iteration, in order.
-  std::vector<IterationCallback> callbacks;
+  std::vector<IterationCallback> callbacks{};
 };
 
 }  // namespace ctopt
