@@ -26,7 +26,16 @@ option(CTOPT_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (GPL supernodal module) as de
 option(CTOPT_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 option(CTOPT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CTOPT_WERROR "Treat warnings as errors" OFF)
-set(CTOPT_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the test executables only (e.g. -O0)")
+# The test executables' own code is compiled at -O1 in the optimized build types: they build 20-27 %
+# faster than at -O3 (docs/BUILDING.md) and compute the same bits (no -ffast-math; x86-64 without
+# FMA contraction), while the libraries they test keep the build type's flags.
+if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
+  set(_ctopt_test_options_default "-O1")
+else()
+  set(_ctopt_test_options_default "")
+endif()
+set(CTOPT_TEST_COMPILE_OPTIONS "${_ctopt_test_options_default}" CACHE STRING
+    "Extra compile options for the test executables only (default -O1 in optimized builds; the test script's sanitizer build uses -O0)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -49,6 +58,9 @@ endif()
 if(CTOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # What the tests read to run a smaller case under the sanitizers (g++ defines __SANITIZE_ADDRESS__,
+  # clang does not: one macro for both compilers).
+  add_compile_definitions(CTOPT_SANITIZED=1)
 endif()
 
 add_subdirectory(lib/core)

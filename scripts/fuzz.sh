@@ -1,16 +1,35 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target (tests/fuzz) for SECONDS each (default 60) under ASan/UBSan.
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets without the fuzz_ prefix; default: all)
+# Usage: scripts/fuzz.sh [--build-dir DIR] [SECONDS] [TARGET...]   (targets without the fuzz_ prefix;
+# default: all)
 #
-# Builds with clang in build/fuzz (CTOPT_BUILD_FUZZERS=ON, every library instrumented for coverage
-# and built with ASan/UBSan), seeds each run with tests/fuzz/corpus/<target>/ (copied into
-# build/fuzz/corpus/<target>/, which keeps what the fuzzer finds between runs), gives the
-# command-line targets a dictionary of the command's flags taken from its --help, and writes crash,
-# timeout and leak files to build/fuzz/artifacts/. Exits 1 if any target found something, naming
-# the file; once the bug is fixed, copy that file to tests/fuzz/regressions/<target>/, where every
-# test build replays it (ctest -R fuzz_replay). The CI (scripts/test.sh) runs this with 30 s.
+# Without --build-dir it configures and builds with clang in build/fuzz (CTOPT_BUILD_FUZZERS=ON, every
+# library instrumented for coverage and built with ASan/UBSan). --build-dir DIR uses an existing
+# build of that kind instead (configured with clang, CTOPT_SANITIZE=ON and CTOPT_BUILD_FUZZERS=ON, as
+# scripts/test.sh's sanitizer build build/sanitize is) and only builds the fuzz targets in it.
+# Each run is seeded with tests/fuzz/corpus/<target>/ (copied into DIR/corpus/<target>/, which keeps
+# what the fuzzer finds between runs); the command-line targets get a dictionary of the command's
+# flags taken from its --help; crash, timeout and leak files go to DIR/artifacts/. Exits 1 if any
+# target found something, naming the file; once the bug is fixed, copy that file to
+# tests/fuzz/regressions/<target>/, where every test build replays it (ctest -R fuzz_replay).
+# The CI (scripts/test.sh) runs this with 30 s on its sanitizer build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+build=build/fuzz
+configure=1
+if [[ ${1:-} == --build-dir ]]; then
+  if [[ $# -lt 2 || -z $2 ]]; then
+    echo "fuzz.sh: --build-dir needs a folder" >&2
+    exit 2
+  fi
+  build=$2
+  configure=0
+  shift 2
+  if ! grep -q '^CTOPT_BUILD_FUZZERS:BOOL=ON$' "$build/CMakeCache.txt" 2>/dev/null; then
+    echo "fuzz.sh: --build-dir '$build': expected a configured build with CTOPT_BUILD_FUZZERS=ON (clang, CTOPT_SANITIZE=ON)" >&2
+    exit 2
+  fi
+fi
 seconds=${1:-60}
 if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds < 1)); then
   echo "fuzz.sh: SECONDS '$seconds': expected a whole number of seconds >= 1" >&2
@@ -40,16 +59,19 @@ if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
-CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" \
-  -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
-  -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
-cmake --build build/fuzz -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli
-mkdir -p build/fuzz/artifacts build/fuzz/dict
+if ((configure)); then
+  CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" \
+    -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
+    -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
+fi
+cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli
+mkdir -p "$build/artifacts" "$build/dict"
+build_abs=$(cd "$build" && pwd)
 # One target: its dictionary (command-line targets), then libFuzzer for $seconds; the exit status says
 # whether it found something. Up to $jobs targets run at once, each on one core.
 run_target() {
   # Absolute paths: the command-line targets work in a sandbox directory of their own.
-  local t=$1 corpus=$PWD/build/fuzz/corpus/$1 dict=()
+  local t=$1 corpus=$build_abs/corpus/$1 dict=()
   mkdir -p "$corpus"
   cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null || true
   [ -d tests/fuzz/regressions/$t ] && cp -n tests/fuzz/regressions/$t/* "$corpus"/ 2>/dev/null || true
@@ -60,34 +82,34 @@ run_target() {
       echo '"\x0a"'
       for sub in "" merge plot approximation; do
         [[ $command != attitude && -n $sub ]] && continue
-        build/fuzz/app/ctopt "$command" $sub --help 2>/dev/null | grep -oE -- '--[a-z][a-z-]*' || true
+        "$build/app/ctopt" "$command" $sub --help 2>/dev/null | grep -oE -- '--[a-z][a-z-]*' || true
       done | sort -u | sed 's/.*/"&"/'
       printf '"%s"\n' spline.json times.txt imu.csv out.json out.csv default fig5 fig16 merge plot approximation \
         gyro,sun,tam sun,tam spl4 spl6,MEKF splVan batch madgwick huber cauchy value,omega_body nan inf -1 0 1e308
-    } > build/fuzz/dict/$t.dict
-    dict=(-dict="$PWD/build/fuzz/dict/$t.dict")
+    } >"$build/dict/$t.dict"
+    dict=(-dict="$build_abs/dict/$t.dict")
   fi
   local rc=0
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "build/fuzz/tests/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
-    -rss_limit_mb=2048 -artifact_prefix="$PWD/build/fuzz/artifacts/${t}-" -print_final_stats=1 >"build/fuzz/$t.log" 2>&1 || rc=$?
-  echo $rc >"build/fuzz/$t.rc"
+    "$build/tests/fuzz/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
+    -rss_limit_mb=2048 -artifact_prefix="$build_abs/artifacts/${t}-" -print_final_stats=1 >"$build/$t.log" 2>&1 || rc=$?
+  echo $rc >"$build/$t.rc"
 }
 
-echo "fuzz.sh: ${#targets[@]} targets for ${seconds} s each, $jobs at a time (logs in build/fuzz/<target>.log)"
+echo "fuzz.sh: ${#targets[@]} targets for ${seconds} s each, $jobs at a time (logs in $build/<target>.log)"
 for t in "${targets[@]}"; do
-  rm -f "build/fuzz/$t.rc"
+  rm -f "$build/$t.rc"
   while (($(jobs -rp | wc -l) >= jobs)); do wait -n || true; done
   run_target "$t" &
 done
 wait
 failed=0
 for t in "${targets[@]}"; do
-  if [[ $(cat "build/fuzz/$t.rc" 2>/dev/null) == 0 ]]; then
-    echo "fuzz_$t: no failure in ${seconds} s, $(grep -E '^stat::number_of_executed_units' "build/fuzz/$t.log" | awk '{print $2}') inputs"
+  if [[ $(cat "$build/$t.rc" 2>/dev/null) == 0 ]]; then
+    echo "fuzz_$t: no failure in ${seconds} s, $(grep -E '^stat::number_of_executed_units' "$build/$t.log" | awk '{print $2}') inputs"
   else
-    echo "fuzz_$t: FOUND a failure, see build/fuzz/$t.log and build/fuzz/artifacts/${t}-*" >&2
-    tail -40 "build/fuzz/$t.log" >&2
+    echo "fuzz_$t: FOUND a failure, see $build/$t.log and $build/artifacts/${t}-*" >&2
+    tail -40 "$build/$t.log" >&2
     failed=1
   fi
 done

@@ -16,7 +16,7 @@ for arg in "$@"; do
 done
 
 packages=(
-  g++ cmake make pkg-config
+  g++ cmake make ninja-build pkg-config
   ccache               # compiler cache: the test command's builds share the library objects
   libeigen3-dev        # Eigen
   libsuitesparse-dev   # CHOLMOD

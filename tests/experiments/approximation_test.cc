@@ -46,7 +46,7 @@ TEST(SinusoidAttitude, RotatesByTheSineAngleAboutTheFixedAxis) {
 }
 
 TEST(ApproximationStudy, ErrorDecreasesWithSOverNForEveryOrderOnTheSinusoid) {
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CTOPT_SANITIZED
   const std::vector<int> orders{2, 5, 9};
 #else
   const std::vector<int> orders{2, 3, 4, 5, 6, 7, 8, 9};
@@ -173,7 +173,7 @@ TEST(ApproximationStudy, OrderTwoMatchesTheAsymptoticClosedForm) {
 /// simulated spacecraft trajectory (T = 0.2 h, N = 1, so 2 s knots).
 TEST(ApproximationStudy, SpacecraftTrajectoryAtSOverN360IsBelow1e4DegForOrdersFromFour) {
   ApproximationStudyConfig c;
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CTOPT_SANITIZED
   c.orders = {4};
 #else
   c.orders = {4, 5, 6, 7, 8, 9};

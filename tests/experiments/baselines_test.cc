@@ -21,7 +21,7 @@ namespace {
 
 using test_support::expect_invalid;
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 constexpr int kSplVanSeeds = 1;  // the sanitizer build checks memory on one seed; Release makes the claims
 constexpr int kMekfSeeds = 2;
 #else

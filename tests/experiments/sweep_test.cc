@@ -878,7 +878,7 @@ TEST(SweepPresets, EveryPresetRunsShortenedWithSplines) {
     c.seeds = 1;
     c.test_max_duration = 90.0;  // 0.025 h: Fig. 12's widest spacing still fits
     if (c.sweep) c.sweep = thin_sweep(*c.sweep, 2);
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CTOPT_SANITIZED
     c.estimators.resize(1);  // one estimator per preset under the sanitizers
     if (!c.sensors.gyro && !c.sensors.sun) continue;  // TAM only (tam, fig8): slowest to converge
 #endif

@@ -19,19 +19,23 @@ foreach(_dir ${PROJECT_SOURCE_DIR}/lib/core/include ${PROJECT_SOURCE_DIR}/lib/li
 endforeach()
 add_test(NAME expr_compile_ok COMMAND ${CMAKE_CXX_COMPILER} ${_expr_cf_flags}
          ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/ok.cc)
-function(expr_compile_fail name regex)
+# The message is matched in g++'s form ("static assertion failed: MESSAGE") and in clang's
+# ("static_assert failed due to requirement '...' "MESSAGE""), so that both the Release build (g++)
+# and the sanitizer build (clang) run these tests.
+function(expr_compile_fail name message)
   add_test(NAME expr_compile_fail_${name} COMMAND ${CMAKE_CXX_COMPILER} ${_expr_cf_flags}
            ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cc)
-  set_tests_properties(expr_compile_fail_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+  set_tests_properties(expr_compile_fail_${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "(static assertion failed: |static_assert failed.*\")${message}")
 endfunction()
-expr_compile_fail(sum_dimension "static assertion failed: ctopt::expr: operands of \\+ must have the same dimensions")
-expr_compile_fail(matrix_vector_dimension "static assertion failed: ctopt::expr: matrix \\* vector needs matrix columns == vector rows")
-expr_compile_fail(cross_dimension "static assertion failed: ctopt::expr: cross\\(a, b\\) needs two 3-vectors")
-expr_compile_fail(rotate_dimension "static assertion failed: ctopt::expr: rotate\\(q, x\\) needs a 3-vector x")
-expr_compile_fail(group_plus "static assertion failed: ctopt::expr: operator\\+ is not defined for group elements")
-expr_compile_fail(vector_times_vector "static assertion failed: ctopt::expr: vector \\* vector is ambiguous")
-expr_compile_fail(group_spline_derivative_order "static assertion failed: ctopt::expr: group-spline derivative<K> supports K = 1 .* 3 \\(K = 0: value\\(t\\)\\)")
-expr_compile_fail(omega_needs_rotation "static assertion failed: ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline")
+expr_compile_fail(sum_dimension "ctopt::expr: operands of \\+ must have the same dimensions")
+expr_compile_fail(matrix_vector_dimension "ctopt::expr: matrix \\* vector needs matrix columns == vector rows")
+expr_compile_fail(cross_dimension "ctopt::expr: cross\\(a, b\\) needs two 3-vectors")
+expr_compile_fail(rotate_dimension "ctopt::expr: rotate\\(q, x\\) needs a 3-vector x")
+expr_compile_fail(group_plus "ctopt::expr: operator\\+ is not defined for group elements")
+expr_compile_fail(vector_times_vector "ctopt::expr: vector \\* vector is ambiguous")
+expr_compile_fail(group_spline_derivative_order "ctopt::expr: group-spline derivative<K> supports K = 1 .* 3 \\(K = 0: value\\(t\\)\\)")
+expr_compile_fail(omega_needs_rotation "ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline")
 ctopt_add_test(expr_spline_leaf_s3_test SOURCES spline_leaf_s3_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_spline_leaf_so3_se3_test SOURCES spline_leaf_so3_se3_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_spline_leaf_r3_s1_test SOURCES spline_leaf_r3_s1_test.cc DEPS ctopt::expr)

@@ -16,7 +16,7 @@
 #include "ctopt/expr/spline.hpp"
 #include "ctopt/lie/se3.hpp"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(CTOPT_SANITIZED) || defined(__SANITIZE_THREAD__)
 #define CTOPT_COUNT_MALLOC 0
 #else
 #define CTOPT_COUNT_MALLOC 1

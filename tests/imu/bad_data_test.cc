@@ -26,7 +26,7 @@
 namespace ctopt::imu {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 // The sanitizer build checks memory and undefined behaviour on 20 s (the bounds below hold there too,
 // checked in Release); the measured factors quoted are the Release build's 40 s.
 constexpr double kDuration = 20.0;

@@ -9,7 +9,7 @@
 namespace ctopt::imu {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 constexpr double kDuration = 40.0;
 #else
 constexpr double kDuration = 180.0;

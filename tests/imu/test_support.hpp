@@ -15,7 +15,7 @@ namespace ctopt::imu::test {
 /// The must-show recording of accuracy_test.cc and comparison_test.cc: 3 min at 100 Hz (seed 11) with
 /// consumer-MEMS noise and bias, optionally with the 30° magnetic disturbance for 20 s and the
 /// 2 m/s² acceleration bursts; by default 40 s with a 5 s disturbance under ASan.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 inline constexpr double kStandardDuration = 40.0;     ///< s
 inline constexpr double kStandardDisturbance = 5.0;   ///< s
 #else

@@ -11,7 +11,7 @@
 namespace ctopt::imu {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 constexpr double kDuration = 40.0;
 constexpr double kWindow = 16.0;
 #else

@@ -32,7 +32,7 @@
 namespace ctopt::spacecraft {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 // The sanitizer build checks memory and undefined behaviour on two seeds (ten take minutes there);
 // the accuracy claims are made by the Release build's ten.
 constexpr int kSeeds = 2;

@@ -534,7 +534,7 @@ TEST(AttitudeSweep, MergeErrorsNameTheFileExitOneForDataTwoForUsage) {
 TEST(AttitudePresetsWithBaselines, EveryPresetRunsShortenedWithItsOwnEstimators) {
   std::size_t run = 0;
   for (const spacecraft::ExperimentPreset& p : spacecraft::experiment_presets()) {
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CTOPT_SANITIZED
     if (!p.config.sensors.gyro && !p.config.sensors.sun) {
       ++run;
       continue;

@@ -23,7 +23,7 @@ namespace ctopt::spacecraft {
 namespace {
 
 constexpr std::uint64_t kSeed = 3;
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 // The sanitizer build checks memory and undefined behaviour on the MEKF and splVan (the fastest); the
 // claims for spl4 are made by the Release build.
 const char* const kEstimators[] = {"splVan", "MEKF"};

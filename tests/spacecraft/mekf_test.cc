@@ -195,7 +195,7 @@ TEST(MekfJacobians, DynamicsProcessNoiseAtRestIsTheClosedForm) {
 
 // ---- tracking --------------------------------------------------------------------------------------
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CTOPT_SANITIZED)
 constexpr int kTrackingSeeds = 1;
 #else
 constexpr int kTrackingSeeds = 3;
