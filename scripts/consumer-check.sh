@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Checks that ctopt works as an installed package in someone else's CMake project (tests/consumer/):
 #   1. the CHOLMOD build: `cmake --install` of an existing build directory (default build/release) into
-#      a temporary prefix, then tests/consumer configured against it with find_package(ctopt CONFIG),
-#      built and run;
+#      a prefix in build/consumer-check/ (emptied first), then tests/consumer configured against it
+#      with find_package(ctopt CONFIG), built and run;
 #   2. the Eigen-only build: ctopt configured with -DCTOPT_WITH_CHOLMOD=OFF (libraries only:
 #      CTOPT_BUILD_PROBLEMS/TESTS/BENCH=OFF) in build/eigen-only, installed into a second prefix, and
 #      the same consumer built and run against it; its executable must not link libcholmod.
@@ -17,8 +17,11 @@ if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$PWD"  # the Eigen-only libraries then reuse the Release build's objects
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
-work=$(mktemp -d /tmp/ctopt-consumer.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+# A fixed folder inside the checkout, emptied first: the consumer's compilations then have the same
+# (relative) paths in every run and clone, so that ccache reuses them.
+work=$PWD/build/consumer-check
+rm -rf "$work"
+mkdir -p "$work"
 
 run_consumer() {  # $1 = install prefix, $2 = label, $3 = "cholmod" or "eigen"
   local prefix=$1 label=$2 backend=$3

@@ -7,7 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF >/dev/null
+source scripts/build-env.sh
+ctopt_use_ninja build/release
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
+  "${ctopt_launcher[@]}" >/dev/null
 cmake --build build/release --target ctopt_cli -j "$jobs"
 echo
 if (($#)); then

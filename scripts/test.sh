@@ -1,49 +1,99 @@
 #!/usr/bin/env bash
-# README command 2: install what is missing, check that every public entity of the headers is
-# documented (scripts/api-docs.sh, a few seconds), then build and run the whole test suite twice:
-# a Release build (tests and benchmarks compiled, tests run) and an AddressSanitizer +
-# UndefinedBehaviorSanitizer build with assertions on (libraries at -O1, test executables at -O0 to
-# keep the template-heavy test build short; tests run). Between the two, scripts/consumer-check.sh
-# builds and runs tests/consumer against the installed Release build and an installed Eigen-only build,
-# after the short variant of the benchmarks (bench/run --quick on the Release build, about a minute).
-# Last, scripts/fuzz.sh runs every libFuzzer target for 30 s (clang, ASan/UBSan; CTOPT_FUZZ_SECONDS
-# changes the time, 0 skips the step); the seed corpora and the regression inputs are also replayed
-# by both test builds (ctest -R fuzz_replay).
+# README command 2: install what is missing, then check and test everything, in phases:
+#   1. api-docs   every public entity of the headers documented (scripts/api-docs.sh, seconds)
+#   2. release    Release build of everything (g++, Ninja: libraries, problems, app, tests, benchmarks,
+#                 examples) and all its tests (ctest)
+#   3. bench      the short variant of the benchmarks on that build (bench/run --quick, about a minute)
+#   4. consumer   tests/consumer against the installed Release build and an installed Eigen-only
+#                 build (scripts/consumer-check.sh)
+#   5. sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer's
+#                 coverage instrumentation (libraries at -O1, test executables at -O0): every test
+#                 run again under the sanitizers, and the same build's fuzz targets
+#   6. fuzz       every libFuzzer target for 30 s on that build (CTOPT_FUZZ_SECONDS changes the time,
+#                 0 skips the phase); the seed corpora and the regression inputs are also replayed by
+#                 both test builds (ctest -R fuzz_replay)
+# and a table of each phase's wall time at the end (docs/BUILDING.md has the measured figures).
+#
+#   bash scripts/test.sh            # everything (what CI runs)
+#   bash scripts/test.sh --quick    # phase 2 only: the Release build and its tests, for a fast loop
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+quick=0
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick=1 ;;
+    -h|--help)
+      sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'
+      exit 0 ;;
+    *) echo "test.sh: unknown argument '$arg', expected --quick or --help" >&2; exit 2 ;;
+  esac
+done
+
 bash scripts/install-deps.sh
 
-echo "== API reference (Doxygen; fails on an undocumented public entity) =="
-bash scripts/api-docs.sh
-
 jobs=$(nproc 2>/dev/null || echo 2)
-# ccache (installed above) lets the three builds below share identical compilations, e.g. the
-# libraries of the Eigen-only package check reuse the Release objects; paths relative to the checkout.
-launcher=()
-if command -v ccache >/dev/null; then
-  export CCACHE_BASEDIR="$PWD"
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+source scripts/build-env.sh
+ctopt_use_ninja build/release build/sanitize build/eigen-only
+
+phase_names=()
+phase_seconds=()
+# phase NAME COMMAND...: runs COMMAND with a header, records its wall time.
+phase() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "== $name =="
+  "$@"
+  phase_names+=("$name")
+  phase_seconds+=($((SECONDS - start)))
+}
+report() {
+  echo "== phase times (wall, s) =="
+  local i total=0
+  for i in "${!phase_names[@]}"; do
+    printf '  %-40s %6d\n' "${phase_names[$i]}" "${phase_seconds[$i]}"
+    total=$((total + phase_seconds[i]))
+  done
+  printf '  %-40s %6d\n' "total" "$total"
+}
+
+release_configure() {
+  cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON \
+    -DCTOPT_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON "${ctopt_launcher[@]}" >/dev/null
+}
+sanitize_configure() {
+  # Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache
+  # then must not hash the build folder into the key, or no other checkout would reuse the objects.
+  CC=clang CXX=clang++ CCACHE_NOHASHDIR=1 cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DCTOPT_TEST_COMPILE_OPTIONS=-O0 \
+    -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF \
+    "${ctopt_launcher[@]}" >/dev/null
+}
+sanitize_build() { CCACHE_NOHASHDIR=1 cmake --build build/sanitize -j "$jobs"; }
+sanitize_tests() {
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
+}
+
+if ((!quick)); then
+  phase "api-docs (Doxygen; fails on an undocumented public entity)" bash scripts/api-docs.sh
 fi
-
-echo "== Release build =="
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
-cmake --build build/release -j "$jobs"
-ctest --test-dir build/release --output-on-failure -j "$jobs"
-
-echo "== Benchmarks, short variant (bench/run --quick on the Release build) =="
-bench/run --quick --no-install --build-dir build/release --out build/release/bench-quick
-
-echo "== Installed package in a consumer project (CHOLMOD and Eigen-only) =="
-bash scripts/consumer-check.sh build/release
-
-echo "== Sanitizer build (address, undefined) =="
-cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCTOPT_SANITIZE=ON -DCTOPT_TEST_COMPILE_OPTIONS=-O0 -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-cmake --build build/asan -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$jobs"
-
+phase "release: configure" release_configure
+phase "release: build" cmake --build build/release -j "$jobs"
+phase "release: tests" ctest --test-dir build/release --output-on-failure -j "$jobs"
+if ((quick)); then
+  report
+  exit 0
+fi
+phase "bench: bench/run --quick on the Release build" \
+  bench/run --quick --no-install --build-dir build/release --out build/release/bench-quick
+phase "consumer: installed package, CHOLMOD and Eigen-only" bash scripts/consumer-check.sh build/release
+phase "sanitize: configure (clang, address, undefined, fuzzer-no-link)" sanitize_configure
+phase "sanitize: build" sanitize_build
+phase "sanitize: tests" sanitize_tests
 fuzz_seconds=${CTOPT_FUZZ_SECONDS:-30}
 if [[ $fuzz_seconds != 0 ]]; then
-  echo "== Fuzzing: every libFuzzer target for ${fuzz_seconds} s (clang, address, undefined) =="
-  bash scripts/fuzz.sh "$fuzz_seconds"
+  phase "fuzz: every libFuzzer target for ${fuzz_seconds} s" \
+    bash scripts/fuzz.sh --build-dir build/sanitize "$fuzz_seconds"
 fi
+report

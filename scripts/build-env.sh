@@ -1,0 +1,24 @@
+# Sourced by scripts/quickstart.sh and scripts/test.sh: the build environment both README commands
+# share, so that the second reuses what the first compiled.
+#   - every build with Ninja (Debian's ninja-build; CMAKE_GENERATOR is read by every cmake -S -B here
+#     and in the helper scripts);
+#   - ccache as the compiler launcher when it is installed, with paths relative to the checkout so
+#     that another clone hits the same cache entries: ctopt_launcher holds the cmake argument;
+#   - ctopt_use_ninja DIR...: a build folder configured earlier with another generator (Make, before
+#     these scripts used Ninja) cannot be reconfigured with Ninja, so its CMake cache is removed (the
+#     objects are still in ccache).
+export CMAKE_GENERATOR=Ninja
+ctopt_launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD"
+  ctopt_launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+ctopt_use_ninja() {
+  local dir
+  for dir in "$@"; do
+    if [[ -f $dir/CMakeCache.txt ]] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; then
+      echo "$(basename "$0"): $dir was configured with another generator; removing its CMake cache"
+      rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
+    fi
+  done
+}
