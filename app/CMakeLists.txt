@@ -1,6 +1,6 @@
 # The command-line program `ctopt`: one file per subcommand, dispatched from main.cc.
 # The subcommands live in a small internal library so that tests can call them directly
-# (tests/spline/eval_cli_test.cc); it is not installed.
+# (tests/app/); it is not installed.
 # Options are parsed with CLI11 (Debian: libcli11-dev, header-only), through cli_support.hpp.
 find_package(CLI11 CONFIG REQUIRED)
 add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc attitude_command.cc attitude_merge_command.cc

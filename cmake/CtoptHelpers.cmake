@@ -34,8 +34,9 @@ endfunction()
 
 # ctopt_add_test(<name> SOURCES ... [DEPS ...])
 #   One GoogleTest executable registered with CTest (tests discovered per TEST()). The options in
-#   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (scripts/test.sh compiles the
-#   sanitizer build's tests at -O0: they are template-heavy and run briefly, the libraries keep -O1).
+#   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-O1 by default in optimized
+#   builds, -O0 in scripts/test.sh's sanitizer build: the tests are template-heavy and run briefly,
+#   the libraries they test keep the build type's flags; docs/BUILDING.md).
 function(ctopt_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})

@@ -7,8 +7,9 @@
 #   4. consumer   tests/consumer against the installed Release build and an installed Eigen-only
 #                 build (scripts/consumer-check.sh)
 #   5. sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer's
-#                 coverage instrumentation (libraries at -O1, test executables at -O0): every test
-#                 run again under the sanitizers, and the same build's fuzz targets
+#                 coverage instrumentation (libraries at -O1, test executables at -O0; no benchmarks
+#                 or examples, which the Release build runs): every test run again under the
+#                 sanitizers, and the same build's fuzz targets
 #   6. fuzz       every libFuzzer target for 30 s on that build (CTOPT_FUZZ_SECONDS changes the time,
 #                 0 skips the phase); the seed corpora and the regression inputs are also replayed by
 #                 both test builds (ctest -R fuzz_replay)
@@ -24,7 +25,7 @@ for arg in "$@"; do
   case "$arg" in
     --quick) quick=1 ;;
     -h|--help)
-      sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'
+      awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"
       exit 0 ;;
     *) echo "test.sh: unknown argument '$arg', expected --quick or --help" >&2; exit 2 ;;
   esac
@@ -67,6 +68,7 @@ sanitize_configure() {
   CC=clang CXX=clang++ CCACHE_NOHASHDIR=1 cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DCTOPT_TEST_COMPILE_OPTIONS=-O0 \
     -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF \
+    -DCTOPT_BUILD_EXAMPLES=OFF \
     "${ctopt_launcher[@]}" >/dev/null
 }
 sanitize_build() { CCACHE_NOHASHDIR=1 cmake --build build/sanitize -j "$jobs"; }

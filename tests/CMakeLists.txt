@@ -9,6 +9,7 @@ if(CTOPT_BUILD_PROBLEMS)
   add_subdirectory(spacecraft)
   add_subdirectory(experiments)
   add_subdirectory(imu)
+  add_subdirectory(app)
 endif()
 include(${PROJECT_SOURCE_DIR}/tests/fuzz/replay.cmake)
 

@@ -1,4 +1,5 @@
-// Problem construction and validation, manifolds, loss functions.
+// Problem construction and validation (ctopt/solver/problem.hpp); the manifolds and the loss functions
+// have their own files (manifold_test.cc, loss_function_test.cc).
 #include "ctopt/solver/problem.hpp"
 
 #include <cmath>
@@ -201,60 +202,6 @@ TEST(Problem, EvaluateCostAppliesWeightAndLoss) {
   EXPECT_DOUBLE_EQ(*p.evaluate_cost(), 18.0);
   p.add_residual_block(linear(1, {1}), {a}, {}, std::make_shared<HuberLoss>(1.0));  // s = 9: 2*3-1 = 5
   EXPECT_DOUBLE_EQ(*p.evaluate_cost(), 18.0 + 2.5);
-}
-
-TEST(Manifold, EuclideanAndS3LeftUpdate) {
-  const EuclideanManifold e(2);
-  double x[2] = {1, 2}, d[2] = {0.5, -1}, out[2];
-  e.plus(x, d, out);
-  EXPECT_EQ(out[0], 1.5);
-  EXPECT_EQ(out[1], 1.0);
-
-  const LieGroupManifold<S3> m;
-  EXPECT_EQ(m.ambient_size(), 4);
-  EXPECT_EQ(m.tangent_size(), 3);
-  const S3 q = S3::exp(Eigen::Vector3d(0.3, -0.1, 0.7));
-  const Eigen::Vector3d phi(0.01, 0.2, -0.05);
-  S3::Ambient qa = q.coeffs();
-  m.plus(qa.data(), phi.data(), qa.data());  // aliasing allowed
-  const S3 expected = S3::exp(phi) * q;      // left chart, Algorithm 1 line 7
-  EXPECT_NEAR((qa - expected.coeffs()).norm(), 0.0, 1e-15);
-  EXPECT_NEAR(qa.norm(), 1.0, 1e-15);
-  // Re-projection removes drift of the stored element.
-  S3::Ambient drifted = q.coeffs() * (1.0 + 1e-6);
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  m.plus(drifted.data(), zero.data(), drifted.data());
-  EXPECT_NEAR(drifted.norm(), 1.0, 1e-15);
-}
-
-TEST(LossFunction, DerivativesMatchFiniteDifferences) {
-  const HuberLoss huber(0.7);
-  const CauchyLoss cauchy(1.3);
-  const TrivialLoss trivial;
-  for (const LossFunction* loss : {static_cast<const LossFunction*>(&huber), static_cast<const LossFunction*>(&cauchy),
-                                   static_cast<const LossFunction*>(&trivial)}) {
-    double rho0[3];
-    loss->evaluate(0.0, rho0);
-    EXPECT_EQ(rho0[0], 0.0);
-    EXPECT_EQ(rho0[1], 1.0);
-    for (double s : {0.1, 0.3, 0.8, 2.0, 5.0}) {
-      const double h = 1e-6;
-      double r[3], rp[3], rm[3];
-      loss->evaluate(s, r);
-      loss->evaluate(s + h, rp);
-      loss->evaluate(s - h, rm);
-      EXPECT_NEAR(r[1], (rp[0] - rm[0]) / (2 * h), 1e-7) << "s = " << s;
-      EXPECT_NEAR(r[2], (rp[1] - rm[1]) / (2 * h), 1e-6) << "s = " << s;
-    }
-  }
-  double r[3];
-  huber.evaluate(4.0, r);  // |r| = 2 > 0.7
-  EXPECT_DOUBLE_EQ(r[0], 2 * 0.7 * 2 - 0.49);
-  cauchy.evaluate(4.0, r);
-  EXPECT_DOUBLE_EQ(r[0], 1.69 * std::log1p(4.0 / 1.69));
-  expect_throw_with<InvalidArgument>([] { HuberLoss l(0.0); }, "threshold a = 0 must be finite and > 0");
-  expect_throw_with<InvalidArgument>([] { CauchyLoss l(-1.0); }, "scale b = -1 must be finite and > 0");
-  expect_throw_with<InvalidArgument>([] { CauchyLoss l(std::numeric_limits<double>::quiet_NaN()); }, "scale b = nan");
 }
 
 TEST(Problem, ManyBlocksAreCheap) {
