@@ -24,6 +24,7 @@
 #include "attitude_subcommands.hpp"
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "command_settings.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/core/json.hpp"
@@ -429,6 +430,18 @@ std::string at_value(const sc::ExperimentConfig& config, const std::optional<dou
 }
 
 }  // namespace
+
+sc::ExperimentConfig attitude_config_from_arguments(const std::vector<std::string>& args) {
+  CLI::App app;
+  AttitudeOptions options;
+  define_options(app, options);
+  try {
+    parse_arguments(app, args, "attitude");
+    return make_config(app, options);
+  } catch (const UsageError& e) {
+    throw InvalidArgument(e.what());
+  }
+}
 
 int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (const std::optional<int> code = run_attitude_subcommand(args, out, err)) return *code;

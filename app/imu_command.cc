@@ -16,6 +16,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "command_settings.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/imu/csv.hpp"
@@ -211,43 +212,31 @@ std::string help_text() {
   return app.help();
 }
 
-/// What the run does, from the parsed options (usage errors as UsageError).
-struct ImuJob {
+/// What the run does, from the parsed options (usage errors as UsageError): the files, and the
+/// method and settings (command_settings.hpp).
+struct ImuJob : ImuMethod {
   std::string input, output;
-  bool madgwick = false;
   bool dry_run = false;
-  imu::BadSamplePolicy bad_samples = imu::BadSamplePolicy::kSkip;
-  imu::ImuSettings settings;
-  imu::MadgwickSettings filter;
 };
 
-ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
+/// The method and settings of the parsed options (everything but the files).
+ImuMethod make_method(const CLI::App& app, const ImuOptions& o) {
   const auto given = [&app](const char* name) { return app.count(name) > 0; };
-  ImuJob job;
-  job.dry_run = o.dry_run;
-  if (!given("--input")) throw UsageError("missing --input FILE, expected the IMU recording (CSV) to read");
-  if (!given("--output")) throw UsageError("missing --output FILE, expected the CSV file to write the orientation to");
-  job.input = o.input;
-  job.output = o.output;
-  {
-    std::error_code ec;
-    if (job.input == job.output || std::filesystem::equivalent(job.input, job.output, ec))
-      throw UsageError("--output '" + job.output + "' is the --input file, expected a different file");
-  }
-  job.madgwick = given("--method") && o.method == "madgwick";
-  if (given("--bad-samples")) job.bad_samples = imu::parse_bad_sample_policy(o.bad_samples);
+  ImuMethod m;
+  m.madgwick = given("--method") && o.method == "madgwick";
+  if (given("--bad-samples")) m.bad_samples = imu::parse_bad_sample_policy(o.bad_samples);
   const auto only_with = [&given](const auto& flags, const char* method, const char* other) {
     for (const char* flag : flags)
       if (given(flag))
         throw UsageError(std::string(flag) + " applies to --method " + method + " only, expected no " + flag +
                          " with --method " + other);
   };
-  if (job.madgwick)
+  if (m.madgwick)
     only_with(kBatchOnly, "batch", "madgwick");
   else
     only_with(kFilterOnly, "madgwick", "batch");
 
-  imu::ImuSettings& s = job.settings;
+  imu::ImuSettings& s = m.settings;
   s = imu::ImuSettings::consumer_mems();
   const auto number = [&](const char* flag, const std::string& text, double& field) {
     if (given(flag)) field = *to_double(text);
@@ -270,15 +259,32 @@ ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
   if (given("--max-iterations")) s.max_iterations = static_cast<int>(*to_integer(o.max_iterations));
   if (given("--threads")) s.threads = static_cast<int>(*to_integer(o.threads));
   s.use_magnetometer = !o.no_mag;
-  if (!job.madgwick && !(s.window_overlap < s.window_length))
+  if (!m.madgwick && !(s.window_overlap < s.window_length))
     throw UsageError("--window-overlap " + d(s.window_overlap) + " s: not shorter than --window-length " +
                      d(s.window_length) + " s, expected an overlap in [0, " + d(s.window_length) + " s[");
-  if (!job.madgwick) s.validate();  // what the flags above cannot see (InvalidArgument, exit 2)
+  if (!m.madgwick) s.validate();  // what the flags above cannot see (InvalidArgument, exit 2)
 
-  number("--beta", o.beta, job.filter.beta);
-  number("--zeta", o.zeta, job.filter.zeta);
-  job.filter.use_magnetometer = s.use_magnetometer;
-  job.filter.validate();
+  number("--beta", o.beta, m.filter.beta);
+  number("--zeta", o.zeta, m.filter.zeta);
+  m.filter.use_magnetometer = s.use_magnetometer;
+  m.filter.validate();
+  return m;
+}
+
+ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
+  const auto given = [&app](const char* name) { return app.count(name) > 0; };
+  ImuJob job;
+  job.dry_run = o.dry_run;
+  if (!given("--input")) throw UsageError("missing --input FILE, expected the IMU recording (CSV) to read");
+  if (!given("--output")) throw UsageError("missing --output FILE, expected the CSV file to write the orientation to");
+  job.input = o.input;
+  job.output = o.output;
+  {
+    std::error_code ec;
+    if (job.input == job.output || std::filesystem::equivalent(job.input, job.output, ec))
+      throw UsageError("--output '" + job.output + "' is the --input file, expected a different file");
+  }
+  static_cast<ImuMethod&>(job) = make_method(app, o);
   return job;
 }
 
@@ -352,6 +358,18 @@ std::string samples_cell(const imu::ImuRecording& raw, const imu::ScreenedRecord
 }
 
 }  // namespace
+
+ImuMethod imu_method_from_arguments(const std::vector<std::string>& args) {
+  CLI::App app;
+  ImuOptions options;
+  define_options(app, options);
+  try {
+    parse_arguments(app, args, "imu");
+    return make_method(app, options);
+  } catch (const UsageError& e) {
+    throw InvalidArgument(e.what());
+  }
+}
 
 int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (asks_for_help(args)) {
