@@ -84,6 +84,7 @@ if(CTOPT_BUILD_EXAMPLES)
   enable_testing()
   add_subdirectory(examples)
 endif()
+add_subdirectory(python)  # the Python package ctopt: option CTOPT_BUILD_PYTHON (python/CMakeLists.txt)
 
 # ---- install / package config --------------------------------------------------------------
 install(TARGETS ctopt_umbrella EXPORT ctoptTargets)

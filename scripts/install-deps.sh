@@ -27,6 +27,11 @@ packages=(
   python3-matplotlib   # ctopt attitude plot (scripts/plot_results.py)
   doxygen              # API reference and its documentation check (scripts/api-docs.sh)
   clang libclang-rt-14-dev  # libFuzzer and clang's sanitizer runtimes (scripts/fuzz.sh, tests/fuzz)
+  # The Python package ctopt (python/, docs/PYTHON.md; CMake option CTOPT_BUILD_PYTHON): the module's
+  # headers, numpy, pybind11 and the pytest suite; venv, setuptools and wheel for
+  # `pip install --no-build-isolation ./python` in a virtual environment.
+  python3-dev python3-numpy pybind11-dev python3-pytest
+  python3-venv python3-setuptools python3-wheel
 )
 
 if ((bench)); then

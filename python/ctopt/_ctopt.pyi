@@ -1,0 +1,53 @@
+# Type stubs of the compiled module ctopt._ctopt (python/src/); the public names are re-exported by
+# ctopt (ctopt/__init__.pyi). The submodules spacecraft, imu and _bench are internal: use
+# ctopt.spacecraft and ctopt.imu.
+from collections.abc import Sequence
+from typing import overload
+
+import numpy as np
+import numpy.typing as npt
+
+
+__version__: str
+SPLINE_GROUPS: tuple[str, ...]
+QUANTITIES: tuple[str, ...]
+MIN_ORDER: int
+MAX_ORDER: int
+
+_Array = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+
+class Spline:
+    """A Lie-group B-spline g(t) of order O (Eq. 12); see help(ctopt.Spline)."""
+
+    def __init__(self, group: str, order: int, knots: _ArrayLike, control_vertices: _ArrayLike) -> None: ...
+    @property
+    def group(self) -> str: ...
+    @property
+    def order(self) -> int: ...
+    @property
+    def knots(self) -> _Array: ...
+    @property
+    def control_vertices(self) -> _Array: ...
+    @property
+    def num_control_vertices(self) -> int: ...
+    @property
+    def vertex_size(self) -> int: ...
+    @property
+    def t_min(self) -> float: ...
+    @property
+    def t_max(self) -> float: ...
+    @overload
+    def evaluate(self, times: _ArrayLike, what: str = "value") -> _Array: ...
+    @overload
+    def evaluate(self, times: _ArrayLike, what: Sequence[str]) -> dict[str, _Array]: ...
+    def save(self, path: str) -> None: ...
+    @staticmethod
+    def load(path: str) -> Spline: ...
+    @staticmethod
+    def fit(group: str, order: int, knots: _ArrayLike, times: _ArrayLike, samples: _ArrayLike,
+            accel_penalty: float = 10000.0, associate_signs: bool = True) -> Spline: ...
+    def __eq__(self, other: object) -> bool: ...
+
+def uniform_knots(t_begin: float, t_end: float, order: int, *, spacing: float | None = None,
+                  segments: int | None = None) -> _Array: ...

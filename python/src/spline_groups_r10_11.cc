@@ -1,0 +1,11 @@
+// python/src/spline_groups_r10_11.cc — TypedSplineHandle<Rn<n>> (spline_handle_impl.hpp) and
+// LieSpline<Rn<n>, O> for O = 2 … 16, for n = 10, 11 (the library compiles only R3).
+#include "ctopt/spline/lie_spline_impl.hpp"
+#include "spline_handle_impl.hpp"
+
+namespace ctopt::python {
+
+CTOPT_PYTHON_SPLINE_GROUP(, Rn<10>)
+CTOPT_PYTHON_SPLINE_GROUP(, Rn<11>)
+
+}  // namespace ctopt::python
