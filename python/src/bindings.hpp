@@ -10,5 +10,7 @@ namespace ctopt::python {
 void bind_errors(pybind11::module_& m);
 /// ctopt.Spline and the knot helpers (spline_binding.cc).
 void bind_spline(pybind11::module_& m);
+/// ctopt._ctopt.spacecraft, wrapped by ctopt/spacecraft.py (spacecraft_binding.cc).
+void bind_spacecraft(pybind11::module_& m);
 
 }  // namespace ctopt::python

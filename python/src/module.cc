@@ -14,4 +14,7 @@ PYBIND11_MODULE(_ctopt, m) {
   m.attr("__version__") = ctopt::version();
   ctopt::python::bind_errors(m);
   ctopt::python::bind_spline(m);
+  pybind11::module_ spacecraft =
+      m.def_submodule("spacecraft", "Compiled part of ctopt.spacecraft (use ctopt.spacecraft).");
+  ctopt::python::bind_spacecraft(spacecraft);
 }
