@@ -75,10 +75,11 @@ pybind11_add_module(ctopt_python MODULE NO_EXTRAS
   src/spline_groups_r12_13.cc
   src/spline_groups_r14_15_16.cc
   src/spline_binding.cc
-  src/spacecraft_binding.cc)
+  src/spacecraft_binding.cc
+  src/imu_binding.cc)
 set(_ctopt_python_package ${CMAKE_CURRENT_BINARY_DIR}/ctopt)
 set_target_properties(ctopt_python PROPERTIES OUTPUT_NAME _ctopt LIBRARY_OUTPUT_DIRECTORY ${_ctopt_python_package})
-target_link_libraries(ctopt_python PRIVATE ctopt::ctopt ctopt::spacecraft_experiments ctopt_app_commands)
+target_link_libraries(ctopt_python PRIVATE ctopt::ctopt ctopt::spacecraft_experiments ctopt::imu ctopt_app_commands)
 target_compile_definitions(ctopt_python PRIVATE CTOPT_PYTHON_VERSION="${PROJECT_VERSION}")
 # The static libraries end up in a shared object: every one must be position-independent. The
 # ctopt modules are (ctopt_add_module); the command library of app/ is set here.
@@ -87,7 +88,7 @@ set_target_properties(ctopt_app_commands PROPERTIES POSITION_INDEPENDENT_CODE ON
 # The pure-Python layer, copied into the build tree's package (CMake re-runs when one changes).
 set(_ctopt_python_sources
   ctopt/__init__.py ctopt/__init__.pyi ctopt/_options.py ctopt/_records.py
-  ctopt/spacecraft.py ctopt/spacecraft.pyi ctopt/_ctopt.pyi ctopt/py.typed)
+  ctopt/spacecraft.py ctopt/spacecraft.pyi ctopt/imu.py ctopt/imu.pyi ctopt/_ctopt.pyi ctopt/py.typed)
 foreach(file IN LISTS _ctopt_python_sources)
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
   list(APPEND _ctopt_python_installed ${CMAKE_CURRENT_BINARY_DIR}/${file})

@@ -1,4 +1,5 @@
 # Type stubs of the package ctopt (docs/PYTHON.md).
+from . import imu as imu
 from . import spacecraft as spacecraft
 from ._ctopt import MAX_ORDER as MAX_ORDER
 from ._ctopt import MIN_ORDER as MIN_ORDER

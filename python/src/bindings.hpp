@@ -12,5 +12,7 @@ void bind_errors(pybind11::module_& m);
 void bind_spline(pybind11::module_& m);
 /// ctopt._ctopt.spacecraft, wrapped by ctopt/spacecraft.py (spacecraft_binding.cc).
 void bind_spacecraft(pybind11::module_& m);
+/// ctopt._ctopt.imu, wrapped by ctopt/imu.py (imu_binding.cc).
+void bind_imu(pybind11::module_& m);
 
 }  // namespace ctopt::python

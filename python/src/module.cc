@@ -17,4 +17,6 @@ PYBIND11_MODULE(_ctopt, m) {
   pybind11::module_ spacecraft =
       m.def_submodule("spacecraft", "Compiled part of ctopt.spacecraft (use ctopt.spacecraft).");
   ctopt::python::bind_spacecraft(spacecraft);
+  pybind11::module_ imu = m.def_submodule("imu", "Compiled part of ctopt.imu (use ctopt.imu).");
+  ctopt::python::bind_imu(imu);
 }
