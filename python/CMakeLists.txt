@@ -53,10 +53,10 @@ endif()
 if(NOT _ctopt_python_missing STREQUAL "")
   message(FATAL_ERROR "CTOPT_BUILD_PYTHON is ON, but ${_ctopt_python_missing}")
 endif()
-message(STATUS "ctopt: Python package for ${Python_EXECUTABLE} (Python ${Python_VERSION}, pybind11 ${pybind11_VERSION})")
-
 set(CTOPT_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where `cmake --install` puts the Python package ctopt, relative to the prefix")
+message(STATUS "ctopt: Python package for ${Python_EXECUTABLE} (Python ${Python_VERSION}, pybind11 ${pybind11_VERSION}), "
+               "installed into <prefix>/${CTOPT_PYTHON_INSTALL_DIR}")
 
 # The instantiations of the spline groups are spread over several files (spline_groups_*.cc) so
 # that they compile in parallel; each takes well under a minute.
@@ -94,8 +94,10 @@ foreach(file IN LISTS _ctopt_python_sources)
   list(APPEND _ctopt_python_installed ${CMAKE_CURRENT_BINARY_DIR}/${file})
 endforeach()
 
-install(TARGETS ctopt_python LIBRARY DESTINATION ${CTOPT_PYTHON_INSTALL_DIR}/ctopt)
-install(FILES ${_ctopt_python_installed} DESTINATION ${CTOPT_PYTHON_INSTALL_DIR}/ctopt)
+# Component python: `cmake --install <build> --component python` installs the package alone
+# (python/tests/test_install.py does that into a temporary prefix).
+install(TARGETS ctopt_python LIBRARY DESTINATION ${CTOPT_PYTHON_INSTALL_DIR}/ctopt COMPONENT python)
+install(FILES ${_ctopt_python_installed} DESTINATION ${CTOPT_PYTHON_INSTALL_DIR}/ctopt COMPONENT python)
 
 # ---- tests: pytest (Debian: python3-pytest), one CTest test per file -------------------------
 if(CTOPT_BUILD_TESTS)
@@ -114,7 +116,7 @@ if(CTOPT_BUILD_TESTS)
       set_tests_properties(python.${test_name} PROPERTIES WILL_FAIL ON)
     endif()
     set_tests_properties(python.${test_name} PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;CTOPT_CLI=$<TARGET_FILE:ctopt_cli>;CTOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;CTOPT_CLI=$<TARGET_FILE:ctopt_cli>;CTOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};CTOPT_BUILD_DIR=${CMAKE_BINARY_DIR};CTOPT_PYTHON_INSTALL_DIR=${CTOPT_PYTHON_INSTALL_DIR}"
       TIMEOUT 900)
   endforeach()
 endif()
