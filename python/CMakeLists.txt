@@ -76,7 +76,8 @@ pybind11_add_module(ctopt_python MODULE NO_EXTRAS
   src/spline_groups_r14_15_16.cc
   src/spline_binding.cc
   src/spacecraft_binding.cc
-  src/imu_binding.cc)
+  src/imu_binding.cc
+  src/bench_binding.cc)
 set(_ctopt_python_package ${CMAKE_CURRENT_BINARY_DIR}/ctopt)
 set_target_properties(ctopt_python PROPERTIES OUTPUT_NAME _ctopt LIBRARY_OUTPUT_DIRECTORY ${_ctopt_python_package})
 target_link_libraries(ctopt_python PRIVATE ctopt::ctopt ctopt::spacecraft_experiments ctopt::imu ctopt_app_commands)

@@ -14,5 +14,7 @@ void bind_spline(pybind11::module_& m);
 void bind_spacecraft(pybind11::module_& m);
 /// ctopt._ctopt.imu, wrapped by ctopt/imu.py (imu_binding.cc).
 void bind_imu(pybind11::module_& m);
+/// ctopt._ctopt._bench, the C++ timings of python/bench/overhead.py (bench_binding.cc).
+void bind_bench(pybind11::module_& m);
 
 }  // namespace ctopt::python

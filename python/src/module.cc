@@ -19,4 +19,7 @@ PYBIND11_MODULE(_ctopt, m) {
   ctopt::python::bind_spacecraft(spacecraft);
   pybind11::module_ imu = m.def_submodule("imu", "Compiled part of ctopt.imu (use ctopt.imu).");
   ctopt::python::bind_imu(imu);
+  pybind11::module_ bench =
+      m.def_submodule("_bench", "C++ timings for python/bench/overhead.py (internal; docs/PERFORMANCE.md).");
+  ctopt::python::bind_bench(bench);
 }
