@@ -4,7 +4,7 @@ PYTHONPATH=<prefix>/CTOPT_PYTHON_INSTALL_DIR, from there and not from the build 
 directory under /usr/local is on the interpreter's default path.
 
 Environment (set by python/CMakeLists.txt): CTOPT_BUILD_DIR, the CMake build; CTOPT_PYTHON_INSTALL_DIR,
-its install directory relative to the prefix.
+its install directory relative to the prefix; CTOPT_CMAKE, the cmake that configured it (default: cmake).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import pytest
 
 BUILD_DIR = os.environ.get("CTOPT_BUILD_DIR")
 INSTALL_DIR = os.environ.get("CTOPT_PYTHON_INSTALL_DIR")
+CMAKE = os.environ.get("CTOPT_CMAKE", "cmake")
 
 pytestmark = pytest.mark.skipif(BUILD_DIR is None or INSTALL_DIR is None,
                                 reason="CTOPT_BUILD_DIR and CTOPT_PYTHON_INSTALL_DIR are set by CTest only")
@@ -41,8 +42,9 @@ def test_default_install_dir_is_on_the_interpreters_path():
 
 def test_installed_package_imports_from_the_prefix(tmp_path):
     prefix = tmp_path / "prefix"
-    subprocess.run(["cmake", "--install", BUILD_DIR, "--prefix", str(prefix), "--component", "python"], check=True,
-                   capture_output=True, text=True)
+    r = subprocess.run([CMAKE, "--install", BUILD_DIR, "--prefix", str(prefix), "--component", "python"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
     package = prefix / INSTALL_DIR / "ctopt"
     for name in ("__init__.py", "__init__.pyi", "spacecraft.py", "imu.py", "_ctopt.pyi", "py.typed"):
         assert (package / name).is_file(), name
