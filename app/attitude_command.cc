@@ -68,7 +68,7 @@ seed at one value).
               "unit": "h", "deg", "s" or "", "log_scale": true/false, "values": [...]},
    "config": {every setting, the unit in the key name: "sensors", "sensor_period_s",
               "duration_s", "duration_h", "readings_per_sensor", "estimators",
-              "knot_spacing_s" (one per estimator), "noise_factor", "thruster_factor",
+              "knot_spacing_s" (one per estimator, null without knots), "noise_factor", "thruster_factor",
               "prior_error_deg", "initial_bias_deg_per_h", "made_window_s",
               "made_window_fraction", "accel_penalty", "loss", "loss_scale", "seeds",
               "first_seed", "threads", "test_max_duration_h", "truth_period_s",

@@ -87,7 +87,7 @@ TEST(SplVanExperiment, WithoutTheGyroscopeIsRejectedBeforeAnyWork) {
 TEST(SplVanExperiment, KnotsAreTheSensorTimes) {
   ExperimentConfig config = preset_config("default");
   config.estimators = {"splVan"};
-  EXPECT_EQ(effective_knot_spacing(config, "splVan"), config.sensor_period);
+  EXPECT_EQ(effective_knot_spacing(config, *make_estimator("splVan")), config.sensor_period);
   EXPECT_NO_THROW(validate_experiment(config));
   config.knot_spacing = 0.5;
   expect_invalid([&] { validate_experiment(config); },

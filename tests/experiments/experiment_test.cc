@@ -89,6 +89,9 @@ class FakeEstimator final : public Estimator {
   FakeEstimator(std::string name, const TruthBook& book, Recorded& recorded, std::uint64_t first_seed)
       : name_(std::move(name)), book_(book), recorded_(recorded), first_seed_(first_seed) {}
   std::string name() const override { return name_; }
+  std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+    return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+  }
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override {
     const SimulatedData& data = book_.find(readings);
     {
@@ -147,6 +150,9 @@ EstimatorFactory accept_all() {
     if (name == "unknown") throw InvalidArgument("unknown estimator 'unknown', expected one of spl2 ... spl16");
     struct Null final : Estimator {
       std::string name() const override { return "null"; }
+    std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+      return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+    }
       EstimateResult estimate(const SensorReadings&, const EstimatorSettings&) const override { return {}; }
     };
     return std::make_unique<Null>();
@@ -164,7 +170,7 @@ TEST(ExperimentConfig, TheDefaultAndBoundaryValuesAreAccepted) {
   c.thruster_factor = 0.0;
   c.accel_penalty = 0.0;
   c.first_seed = kMaxSeed - 3;  // last seed 2^53
-  EXPECT_NO_THROW(validate_experiment(c, accept_all()));
+  EXPECT_NO_THROW(validate_experiment(c));  // the real spl2
   c.prior_error_deg = 0.0;
   c.knot_spacing = c.duration;
   EXPECT_NO_THROW(validate_experiment(c, accept_all()));
@@ -207,10 +213,6 @@ TEST(ExperimentConfig, EveryBadSettingIsRejectedNamingFlagValueAndRange) {
   rejects([](auto& c) { c.sensors = SensorSet{}; }, "--sensors (none): no bearing sensor");
   rejects([](auto& c) { c.estimators.clear(); }, "--estimators: no estimator given, expected a comma-separated list of splO");
   rejects([](auto& c) { c.estimators = {"spl4", "spl6", "spl4"}; }, "--estimators 'spl4': given twice");
-  rejects([](auto& c) { c.estimators = {"spl1"}; },
-          "--estimators 'spl1': spline order 1 is outside 2 ... 16, expected splO with O = 2 ... 16");
-  rejects([](auto& c) { c.estimators = {"spl4", "spl17"}; }, "--estimators 'spl17': spline order 17 is outside 2 ... 16");
-  rejects([](auto& c) { c.estimators = {"spl123456789"}; }, "--estimators 'spl123456789': spline order");
   rejects([](auto& c) { c.estimators = {"unknown"}; },
           "--estimators 'unknown': unknown estimator 'unknown', expected one of spl2 ... spl16");
   rejects([](auto& c) { c.thruster_factor = -0.5; }, "--thruster-factor -0.5: out of range, expected a finite number >= 0");
@@ -228,6 +230,14 @@ TEST(ExperimentConfig, EveryBadSettingIsRejectedNamingFlagValueAndRange) {
 TEST(ExperimentConfig, TheRealFactoryRejectsUnknownNames) {
   ExperimentConfig c = short_config({"spl4", "mekf?"});
   expect_invalid([&] { validate_experiment(c); }, "--estimators 'mekf?': ");
+  // The names are the factory's business (make_estimator), not the runner's.
+  for (const auto& [names, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"spl1"}, "--estimators 'spl1': spline order 1 is outside 2 ... 16, expected splO with O = 2 ... 16"},
+           {{"spl4", "spl17"}, "--estimators 'spl17': spline order 17 is outside 2 ... 16"},
+           {{"spl123456789"}, "--estimators 'spl123456789': spline order"}}) {
+    c.estimators = names;
+    expect_invalid([&] { validate_experiment(c); }, message);
+  }
   c.estimators = {"spl2", "spl16"};
   EXPECT_NO_THROW(validate_experiment(c));
 }
@@ -250,17 +260,19 @@ TEST(ExperimentConfig, SensorAndEstimatorLists) {
   expect_invalid([] { parse_estimator_list(""); }, "--estimators: empty list");
 }
 
-TEST(ExperimentConfig, KnotSpacingDefaultsOfSectionIVE) {
-  EXPECT_EQ(default_knot_spacing("spl2", 1.5), 1.5);
-  EXPECT_EQ(default_knot_spacing("splVan", 1.5), 1.5);
-  EXPECT_EQ(default_knot_spacing("spl4", 1.5), 3.0);
-  EXPECT_EQ(default_knot_spacing("spl16", 1.5), 3.0);
+TEST(ExperimentConfig, KnotSpacingDefaultsOfSectionIVEComeFromTheEstimators) {
+  // The runner asks each estimator (Estimator::knot_spacing); it knows no estimator by name.
   ExperimentConfig c;
-  EXPECT_EQ(effective_knot_spacing(c, "spl2"), 1.0);
-  EXPECT_EQ(effective_knot_spacing(c, "spl6"), 2.0);
+  c.sensor_period = 1.5;
+  const auto spacing = [&](const char* name) { return effective_knot_spacing(c, *make_estimator(name)); };
+  EXPECT_EQ(spacing("spl2"), 1.5);
+  EXPECT_EQ(spacing("splVan"), 1.5);
+  EXPECT_EQ(spacing("spl4"), 3.0);
+  EXPECT_EQ(spacing("spl16"), 3.0);
+  EXPECT_EQ(spacing("MEKF"), std::nullopt);  // a filter has no knots
   c.knot_spacing = 0.5;
-  EXPECT_EQ(effective_knot_spacing(c, "spl2"), 0.5);
-  EXPECT_EQ(effective_knot_spacing(c, "spl6"), 0.5);
+  EXPECT_EQ(spacing("spl2"), 0.5);
+  EXPECT_EQ(spacing("spl6"), 0.5);
 }
 
 TEST(ExperimentConfig, SimulationConfigInTheSimulatorsUnits) {
@@ -380,7 +392,7 @@ TEST(ExperimentRunner, MadeOfTheRotatedTruthIsTheRotationAngle) {
     EXPECT_EQ(s.model.thruster_factor, 0.5);
     EXPECT_EQ(s.prior_attitude_mean.coeffs(), d.prior_attitude_mean.coeffs());
     EXPECT_NEAR(angular_distance_deg(s.prior_attitude_mean, d.truth.front().attitude), 120.0, 1e-6);
-    EXPECT_EQ(s.knot_spacing, 2.0);
+    EXPECT_EQ(s.knot_spacing, 0.0);  // the configured value: each estimator resolves its default
     EXPECT_EQ(s.accel_penalty, 123.0);
     EXPECT_EQ(s.loss, RobustLoss::kCauchy);
     EXPECT_EQ(s.loss_scale, 3.0);
@@ -409,6 +421,39 @@ TEST(ExperimentRunner, NonConvergedSeedsAreFailedAndLeftOutOfMeanAndStd) {
   EXPECT_FALSE(never.mean_deg.has_value());
   EXPECT_FALSE(never.std_deg.has_value());
   EXPECT_TRUE(r.estimators[2].failed.empty());  // other estimators are unaffected
+}
+
+TEST(ExperimentConfig, EstimatorChecksGoThroughTheInterfaceNotTheName) {
+  // An estimator the runner has never heard of, with no knots and estimates only at the sensor
+  // times, gets the filter's checks; one named "MEKF" that says otherwise gets a spline's.
+  struct Custom final : Estimator {
+    Custom(bool knots, bool discrete) : knots_(knots), discrete_(discrete) {}
+    std::string name() const override { return "custom"; }
+    EstimateResult estimate(const SensorReadings&, const EstimatorSettings&) const override { return {}; }
+    std::optional<double> knot_spacing(const EstimatorSettings& s, double period) const override {
+      if (!knots_) return std::nullopt;
+      return s.knot_spacing > 0.0 ? s.knot_spacing : 2.0 * period;
+    }
+    bool estimates_only_at_sensor_times() const override { return discrete_; }
+    bool knots_, discrete_;
+  };
+  const auto factory = [](bool knots, bool discrete) -> EstimatorFactory {
+    return [=](std::string_view) { return std::make_unique<Custom>(knots, discrete); };
+  };
+  ExperimentConfig c = short_config({"filterlike"});
+  c.sensor_period = 15.0;  // a spline's default spacing 30 s > T = 20 s
+  c.made_window = 4.0;     // ]16, 20] s holds no sensor time (0, 15 s)
+  expect_invalid([&] { validate_experiment(c, factory(false, true)); },
+                 "--made-window 4 s: holds no sensor time (every 15 s up to the duration T = 20 s");
+  expect_invalid([&] { validate_experiment(c, factory(false, true)); },
+                 "when filterlike is among the estimators (it estimates only at the sensor times)");
+  EXPECT_NO_THROW(validate_experiment(c, factory(false, false)));  // continuous, no knots: fine
+  c.estimators = {"MEKF"};
+  expect_invalid([&] { validate_experiment(c, factory(true, false)); },
+                 "--knot-spacing (default for MEKF: 30 s, from --sensor-period 15 s): longer than the duration");
+  c.made_window = 10.0;
+  c.estimators = {"filterlike"};
+  EXPECT_NO_THROW(validate_experiment(c, factory(false, true)));
 }
 
 TEST(ExperimentRunner, ADomainErrorInTheMetricIsAFailedSeed) {
@@ -530,7 +575,7 @@ TEST(ExperimentResultsJson, HasExactlyTheSpecifiedLayout) {
                                       "prior_bias_sigma_deg_per_h", "initial_guess"}));
   for (const char* key : {"readings_per_sensor", "made_window_fraction", "test_max_duration_h"})
     EXPECT_TRUE(config.find(key)->is_null()) << key;
-  EXPECT_EQ(config, experiment_config_json(c));
+  EXPECT_EQ(config, experiment_config_json(c, fake.factory()));
   EXPECT_EQ(write_json(config.find("sensors")->as_array(), -1), "[\"gyro\",\"sun\",\"tam\"]");
   EXPECT_EQ(config.find("duration_s")->as_number(), 20.0);
   EXPECT_EQ(config.find("duration_h")->as_number(), 0.00555555555556);  // 20 s, 12 digits

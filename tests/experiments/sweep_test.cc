@@ -89,6 +89,9 @@ class FakeEstimator final : public Estimator {
   FakeEstimator(std::string name, const SweepBook& book, Seen& seen)
       : name_(std::move(name)), book_(book), seen_(seen) {}
   std::string name() const override { return name_; }
+  std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+    return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+  }
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override {
     const SimulatedData& data = book_.find(readings);
     {
@@ -132,6 +135,9 @@ EstimatorFactory any_name() {
   return [](std::string_view) -> std::unique_ptr<Estimator> {
     struct Null final : Estimator {
       std::string name() const override { return "null"; }
+    std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+      return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+    }
       EstimateResult estimate(const SensorReadings&, const EstimatorSettings&) const override { return {}; }
     };
     return std::make_unique<Null>();
@@ -479,7 +485,7 @@ TEST(SweepResultsJson, ParameterValuesShardAndTheSweptConfigMembersNull) {
   }
   // The duration sweep: duration null in config, the values in hours.
   ExperimentConfig t = sweep_config(SweepParameter::kDuration, {0.005, 0.01}, {"rot1"});
-  const JsonValue tc = experiment_config_json(t);
+  const JsonValue tc = experiment_config_json(t, any_name());
   EXPECT_TRUE(tc.find("duration_h")->is_null());
   EXPECT_EQ(tc.find("made_window_s")->as_number(), 10.0);
 }
@@ -867,7 +873,7 @@ TEST(SweepValidation, AFiltersMadeWindowMustHoldASensorTime) {
   c.duration = 725.0;  // ]720, 725] holds none
   expect_invalid([&] { validate_experiment(c); },
                  "--made-window 5 s: holds no sensor time (every 10 s up to the duration T = 725 s (--duration 0.201389 h)), expected a window of at least "
-                 "the sensor period when MEKF is among the estimators");
+                 "the sensor period when MEKF is among the estimators (it estimates only at the sensor times)");
   c.estimators = {"spl4"};  // a continuous estimate is defined at every truth time
   EXPECT_NO_THROW(validate_experiment(c));
 }

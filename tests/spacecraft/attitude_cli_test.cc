@@ -115,6 +115,8 @@ TEST(AttitudeCommand, UsageErrorsExitTwoNamingTheFlagTheValueAndTheRange) {
       {{"--estimators", "spl4,spl17"}, "--estimators 'spl17': spline order 17 is outside 2 ... 16"},
       {{"--estimators", "mekf"}, "--estimators 'mekf': unknown estimator 'mekf'"},
       {{"--sensors", "sun,tam", "--estimators", "splVan"}, "--estimators 'splVan': splVan needs the gyroscope"},
+      {{"--sensors", "tam", "--estimators", "spl4,spl2"}, "--estimators 'spl2': spl2 cannot use the dynamics model"},
+      {{"--preset", "fig8", "--estimators", "spl2"}, "--estimators 'spl2': spl2 cannot use the dynamics model"},
       {{"--knot-spacing", "2", "--estimators", "splVan"}, "--estimators 'splVan': splVan: knot spacing 2 s, expected the sensor period 1 s"},
       {{"--estimators", "spl4,spl4"}, "--estimators 'spl4,spl4': estimator 'spl4' given twice"},
       {{"--seeds", "0"}, "--seeds 0: out of range, expected an integer >= 1"},

@@ -163,14 +163,12 @@ TEST(SplineEstimator, NoisyDataGivesAnAccuracyOfTheSensorLevel) {
 }
 
 TEST(SplineEstimator, DefaultKnotSpacingFollowsSectionIVE) {
-  SensorReadings r;
-  r.sensor_period = 0.5;
   const EstimatorSettings s;
-  EXPECT_EQ(SplineEstimator(2).knot_spacing(r, s), 0.5);
-  EXPECT_EQ(SplineEstimator(4).knot_spacing(r, s), 1.0);
+  EXPECT_EQ(SplineEstimator(2).knot_spacing(s, 0.5), 0.5);
+  EXPECT_EQ(SplineEstimator(4).knot_spacing(s, 0.5), 1.0);
   EstimatorSettings given;
   given.knot_spacing = 3.0;
-  EXPECT_EQ(SplineEstimator(4).knot_spacing(r, given), 3.0);
+  EXPECT_EQ(SplineEstimator(4).knot_spacing(given, 0.5), 3.0);
 }
 
 // ---- the problem builder --------------------------------------------------------------------
@@ -377,13 +375,36 @@ TEST(SplineEstimator, RejectsImpossibleConfigurations) {
   expect_invalid([] { SplineEstimator bad(17); }, "spline order 17 is not supported, expected 2..16");
 }
 
+TEST(SplineEstimator, LinearSplineWithTheDynamicsModelIsAConfigurationError) {
+  // spl2's angular acceleration is zero inside a segment: Euler's equation cannot constrain it.
+  // Before any work, from estimate() and from the data-free check alike; with the gyro it is fine.
+  const Scenario sc = principal_axis_scenario();
+  const SplineEstimator spl2(2);
+  const std::string message =
+      "spl2 cannot use the dynamics model (the model of the estimators without the gyro): a linear spline's "
+      "angular acceleration is zero inside a segment and undefined at the knots";
+  for (const SensorSet sensors : {SensorSet{false, false, true}, SensorSet{false, true, true}}) {
+    expect_invalid([&] { (void)spl2.estimate(sc.readings(), sc.settings(sensors)); }, message);
+    expect_invalid([&] { spl2.check_configuration(sc.settings(sensors), 1.0); },
+                   "expected gyro among the sensors, or a spline order >= 3");
+  }
+  EXPECT_NO_THROW(spl2.check_configuration(sc.settings({true, false, true}), 1.0));
+  EXPECT_NO_THROW(SplineEstimator(3).check_configuration(sc.settings({false, false, true}), 1.0));
+}
+
 TEST(EstimatorRegistry, KnowsEveryOrderTheMekfAndNothingElse) {
   EXPECT_EQ(make_estimator("spl2")->name(), "spl2");
   EXPECT_EQ(make_estimator("spl16")->name(), "spl16");
   EXPECT_EQ(known_estimator_names().size(), 17u);  // spl2 … spl16, splVan, MEKF
-  for (const char* bad : {"spl1", "spl17", "spl04", "spl", "spl4x", "SPL4", "mekf", ""}) {
+  for (const char* bad : {"spl04", "spl", "spl4x", "SPL4", "mekf", ""}) {
     expect_invalid([&] { (void)make_estimator(bad); },
                    std::string("unknown estimator '") + bad + "', expected one of spl2, spl3");
+  }
+  // A well-formed order outside the range says so.
+  for (const char* bad : {"spl1", "spl17"}) {
+    expect_invalid([&] { (void)make_estimator(bad); },
+                   std::string("spline order ") + (bad + 3) + " is outside 2 ... 16, expected splO with O = 2 ... 16 "
+                   "(unknown estimator '" + bad + "', expected one of spl2, spl3");
   }
 }
 

@@ -232,9 +232,10 @@ TEST(VandersteenEstimator, NeedsTheGyroscope) {
 TEST(VandersteenEstimator, KnotsAreTheSensorTimes) {
   Case c(0, 60.0);
   const VandersteenEstimator est;
-  EXPECT_EQ(est.knot_spacing(c.data.readings, c.settings), 1.0);
+  EXPECT_EQ(est.knot_spacing(c.settings, c.data.readings.sensor_period), 1.0);
   c.settings.knot_spacing = 1.0;  // the sensor period itself is accepted
-  EXPECT_EQ(est.knot_spacing(c.data.readings, c.settings), 1.0);
+  EXPECT_NO_THROW(est.check_configuration(c.settings, c.data.readings.sensor_period));
+  EXPECT_EQ(est.knot_spacing(c.settings, c.data.readings.sensor_period), 1.0);
   c.settings.knot_spacing = 2.0;
   expect_invalid([&] { (void)est.estimate(c.data.readings, c.settings); },
                  "splVan: knot spacing 2 s, expected the sensor period 1 s (splVan's knots are the sensor times");

@@ -15,7 +15,6 @@
 #include "ctopt/core/format.hpp"
 #include "ctopt/experiments/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/metric.hpp"
-#include "ctopt/spline/order_dispatch.hpp"
 #include "worker_queue.hpp"
 
 namespace ctopt::spacecraft {
@@ -43,22 +42,6 @@ std::string duration_text(const ExperimentConfig& config) {
   return "the duration T = " + seconds(T) + " (--duration " + hours_text(T) + " h)";
 }
 
-/// The digits of the order O of a name "splO" (only digits after "spl"), nullopt for other names.
-std::optional<std::string_view> spline_order_digits(std::string_view name) {
-  if (name.size() <= 3 || name.substr(0, 3) != "spl") return std::nullopt;
-  const std::string_view digits = name.substr(3);
-  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    return std::nullopt;
-  return digits;
-}
-
-/// True if the decimal digits are an order in 2 ... 16.
-bool valid_order(std::string_view digits) {
-  int order = 0;
-  const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), order);
-  return r.ec == std::errc() && order >= kMinOrder && order <= kMaxOrder;
-}
-
 std::vector<std::string_view> split_list(std::string_view list) {
   std::vector<std::string_view> items;
   std::size_t start = 0;
@@ -75,17 +58,18 @@ void check_positive(const std::string& flag, double value, const std::string& un
     reject(flag + " " + format_double(value) + unit, "out of range, expected " + what + " > 0");
 }
 
-void check_estimators(const ExperimentConfig& config, const EstimatorFactory& factory) {
+/// The estimators of config.estimators, made once by the factory: a name twice, a name the
+/// factory rejects or a null estimator are rejected naming `--estimators`.
+std::vector<std::unique_ptr<Estimator>> make_estimators(const ExperimentConfig& config,
+                                                        const EstimatorFactory& factory) {
   if (config.estimators.empty())
     reject("--estimators",
            "no estimator given, expected a comma-separated list of splO with O = 2 ... 16, splVan or MEKF");
+  std::vector<std::unique_ptr<Estimator>> estimators;
   for (std::size_t i = 0; i < config.estimators.size(); ++i) {
     const std::string& name = config.estimators[i];
     for (std::size_t j = 0; j < i; ++j)
       if (config.estimators[j] == name) reject("--estimators '" + name + "'", "given twice");
-    if (const auto digits = spline_order_digits(name); digits && !valid_order(*digits))
-      reject("--estimators '" + name + "'",
-             "spline order " + std::string(*digits) + " is outside 2 ... 16, expected splO with O = 2 ... 16");
     std::unique_ptr<Estimator> estimator;
     try {
       estimator = factory(name);
@@ -93,16 +77,51 @@ void check_estimators(const ExperimentConfig& config, const EstimatorFactory& fa
       reject("--estimators '" + name + "'", e.what());
     }
     if (!estimator) reject("--estimators '" + name + "'", "the estimator factory knows no such estimator");
-    // What the estimator itself rejects whatever the data (e.g. splVan without the gyro).
-    EstimatorSettings settings;
-    settings.sensors = config.sensors;
-    settings.knot_spacing = effective_knot_spacing(config, name);
-    settings.accel_penalty = config.accel_penalty;
+    estimators.push_back(std::move(estimator));
+  }
+  return estimators;
+}
+
+/// The settings every estimator's configuration check sees (no data yet).
+EstimatorSettings check_settings(const ExperimentConfig& config) {
+  EstimatorSettings settings;
+  settings.sensors = config.sensors;
+  settings.knot_spacing = config.knot_spacing;
+  settings.accel_penalty = config.accel_penalty;
+  return settings;
+}
+
+/// The estimator-dependent checks of one (point) configuration, through the Estimator interface
+/// only: what the estimator itself rejects whatever the data (e.g. splVan without the gyro, spl2
+/// with the dynamics model), a knot spacing longer than the duration for an estimator with knots,
+/// and a MADE window without a sensor time for an estimator that estimates only at the sensor
+/// times (a filter).
+void check_point_estimators(const ExperimentConfig& config, const std::vector<std::unique_ptr<Estimator>>& estimators) {
+  const EstimatorSettings settings = check_settings(config);
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    const Estimator& estimator = *estimators[i];
+    const std::string& name = config.estimators[i];
     try {
-      estimator->check_configuration(settings, config.sensor_period);
+      estimator.check_configuration(settings, config.sensor_period);
     } catch (const InvalidArgument& e) {
       reject("--estimators '" + name + "'", e.what());
     }
+    const std::optional<double> h = estimator.knot_spacing(settings, config.sensor_period);
+    if (h && *h > config.duration) {
+      if (config.knot_spacing > 0.0)
+        reject("--knot-spacing " + seconds(config.knot_spacing),
+               "longer than " + duration_text(config) + ", expected a spacing in ]0, " + seconds(config.duration) + "]");
+      reject("--knot-spacing (default for " + name + ": " + seconds(*h) + ", from --sensor-period " +
+                 seconds(config.sensor_period) + ")",
+             "longer than " + duration_text(config) + ", give a --knot-spacing <= " + seconds(config.duration));
+    }
+    // An estimate only at the sensor times k × period <= T: the MADE window must hold one.
+    if (estimator.estimates_only_at_sensor_times() && std::isfinite(config.duration / config.sensor_period) &&
+        std::floor(config.duration / config.sensor_period) * config.sensor_period <= config.duration - config.made_window)
+      reject("--made-window " + seconds(config.made_window),
+             "holds no sensor time (every " + seconds(config.sensor_period) + " up to " + duration_text(config) +
+                 "), expected a window of at least the sensor period when " + name +
+                 " is among the estimators (it estimates only at the sensor times)");
   }
 }
 
@@ -111,19 +130,6 @@ void check_knot_spacing(const ExperimentConfig& config) {
   if (!std::isfinite(s) || s < 0.0)
     reject("--knot-spacing " + seconds(s),
            "out of range, expected a finite number of seconds > 0 (0 = the default per estimator)");
-  for (const std::string& name : config.estimators) {
-    if (name == "MEKF") continue;  // a filter: no knots
-    const double h = effective_knot_spacing(config, name);
-    if (h > config.duration) {
-      if (s > 0.0)
-        reject("--knot-spacing " + seconds(s), "longer than " + duration_text(config) +
-                                                   ", expected a spacing in ]0, " + seconds(config.duration) + "]");
-      reject("--knot-spacing (default for " + name + ": " + seconds(h) + ", from --sensor-period " +
-                 seconds(config.sensor_period) + ")",
-             "longer than " + duration_text(config) + ", give a --knot-spacing <= " +
-                 seconds(config.duration));
-    }
-  }
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -166,7 +172,7 @@ SeedOutcome run_seed(const RunTask& task, std::size_t point, std::optional<doubl
   for (const std::string& name : config.estimators) {
     SeedEstimate e;
     std::ostringstream log;
-    EstimatorSettings settings = estimator_settings(config, data, name);
+    EstimatorSettings settings = estimator_settings(config, data);
     if (task.hooks.capture_solver_logs) settings.log = &log;
     std::shared_ptr<const AttitudeTrajectory> trajectory;
     const auto start = std::chrono::steady_clock::now();
@@ -199,11 +205,11 @@ SeedOutcome run_seed(const RunTask& task, std::size_t point, std::optional<doubl
 
 /// Estimator k's results over the runs of one point (in seed order).
 EstimatorResults collect(const ExperimentConfig& point, std::optional<double> value, std::size_t k,
-                         const std::vector<SeedOutcome>& runs) {
+                         const Estimator& estimator, const std::vector<SeedOutcome>& runs) {
   EstimatorResults r;
   r.value = value;
   r.estimator = point.estimators[k];
-  r.knot_spacing = effective_knot_spacing(point, r.estimator);
+  r.knot_spacing = effective_knot_spacing(point, estimator);
   for (const SeedOutcome& s : runs) {
     const SeedEstimate& e = s.estimates[k];
     r.made_deg.push_back(e.made_deg);
@@ -272,14 +278,6 @@ void validate_point(const ExperimentConfig& config) {
   if (!std::isfinite(config.accel_penalty) || config.accel_penalty < 0.0)
     reject("--accel-penalty " + format_double(config.accel_penalty), "out of range, expected a finite number >= 0");
   if (config.loss != RobustLoss::kNone) check_positive("--loss-scale", config.loss_scale, "", "a finite number (sigma)");
-  // A filter estimates only at the sensor times k × period <= T: its MADE window must hold one.
-  if (std::find(config.estimators.begin(), config.estimators.end(), "MEKF") != config.estimators.end() &&
-      std::isfinite(config.duration / config.sensor_period) &&
-      std::floor(config.duration / config.sensor_period) * config.sensor_period <= config.duration - config.made_window)
-    reject("--made-window " + seconds(config.made_window),
-           "holds no sensor time (every " + seconds(config.sensor_period) + " up to " + duration_text(config) +
-               "), expected a window of at least the sensor period when MEKF is among the estimators (a filter "
-               "estimates only at the sensor times)");
   check_positive("--prior-bias-sigma", config.prior_bias_sigma_deg_per_h, " deg/h", "a finite number of deg/h");
   // Whatever else the simulator would reject (e.g. its step limit), before any work.
   validate_simulation_config(simulation_config(config));
@@ -332,13 +330,8 @@ EstimatorFactory default_estimator_factory() {
   return [](std::string_view name) { return make_estimator(name); };
 }
 
-double default_knot_spacing(std::string_view estimator, double sensor_period) {
-  const bool linear = estimator == "spl2" || estimator == "splVan";
-  return linear ? sensor_period : 2.0 * sensor_period;
-}
-
-double effective_knot_spacing(const ExperimentConfig& config, std::string_view estimator) {
-  return config.knot_spacing > 0.0 ? config.knot_spacing : default_knot_spacing(estimator, config.sensor_period);
+std::optional<double> effective_knot_spacing(const ExperimentConfig& config, const Estimator& estimator) {
+  return estimator.knot_spacing(check_settings(config), config.sensor_period);
 }
 
 SensorSet parse_sensor_list(std::string_view list) {
@@ -383,15 +376,17 @@ std::vector<std::string> parse_estimator_list(std::string_view list) {
 
 void validate_experiment(const ExperimentConfig& config, const EstimatorFactory& factory) {
   validate_base(config);
+  const std::vector<std::unique_ptr<Estimator>> estimators = make_estimators(config, factory);
   for (std::size_t p = 0; p < num_points(config); ++p) {
     try {
-      validate_point(point_config(config, p));
+      const ExperimentConfig point = point_config(config, p);
+      validate_point(point);
+      check_point_estimators(point, estimators);
     } catch (const InvalidArgument& e) {
       if (!config.sweep) throw;
       throw InvalidArgument(point_prefix(config, p) + e.what());
     }
   }
-  check_estimators(config, factory);
 }
 
 std::size_t num_points(const ExperimentConfig& config) { return config.sweep ? config.sweep->values.size() : 1; }
@@ -483,14 +478,13 @@ SimulationConfig simulation_config(const ExperimentConfig& config) {
   return s;
 }
 
-EstimatorSettings estimator_settings(const ExperimentConfig& config, const SimulatedData& data,
-                                     std::string_view estimator) {
+EstimatorSettings estimator_settings(const ExperimentConfig& config, const SimulatedData& data) {
   EstimatorSettings s;
   s.sensors = config.sensors;
   s.noise = data.noise;
   s.model = data.config.model;
   s.prior_attitude_mean = data.prior_attitude_mean;
-  s.knot_spacing = effective_knot_spacing(config, estimator);
+  s.knot_spacing = config.knot_spacing;
   s.accel_penalty = config.accel_penalty;
   s.loss = config.loss;
   s.loss_scale = config.loss_scale;
@@ -549,6 +543,7 @@ MadeStatistics made_statistics(const std::vector<std::optional<double>>& values)
 ExperimentResults run_experiment(const ExperimentConfig& config, const RunHooks& hooks,
                                  const EstimatorFactory& factory) {
   validate_experiment(config, factory);
+  const std::vector<std::unique_ptr<Estimator>> estimators = make_estimators(config, factory);
   const auto start = std::chrono::steady_clock::now();
   const std::size_t num = num_points(config);
   std::vector<ExperimentConfig> points;
@@ -596,7 +591,7 @@ ExperimentResults run_experiment(const ExperimentConfig& config, const RunHooks&
     runs.reserve(per_point);
     for (std::size_t j = 0; j < per_point; ++j) runs.push_back(std::move(*outcomes[p * per_point + j]));
     for (std::size_t k = 0; k < config.estimators.size(); ++k)
-      results.estimators.push_back(collect(points[p], point_value(config, p), k, runs));
+      results.estimators.push_back(collect(points[p], point_value(config, p), k, *estimators[k], runs));
   }
   results.first_seed = std::move(first_seed);
   results.wall_seconds = seconds_since(start);

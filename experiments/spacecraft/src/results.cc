@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <sstream>
 
 #include "ctopt/core/error.hpp"
@@ -50,14 +52,15 @@ JsonValue estimator_json(const EstimatorResults& r) {
   return JsonValue(std::move(entry));  // throws for a series name used twice
 }
 
-/// The "config" members of one plain (point) configuration.
-JsonValue::Object point_config_json(const ExperimentConfig& c) {
+/// The "config" members of one plain (point) configuration whose estimators use the knot spacings
+/// `spacing` (one per estimator, nullopt without knots).
+JsonValue::Object point_config_json(const ExperimentConfig& c, const std::vector<std::optional<double>>& spacing) {
   std::vector<std::string> sensors;
   if (c.sensors.gyro) sensors.emplace_back("gyro");
   if (c.sensors.sun) sensors.emplace_back("sun");
   if (c.sensors.tam) sensors.emplace_back("tam");
-  std::vector<double> spacing;
-  for (const std::string& name : c.estimators) spacing.push_back(effective_knot_spacing(c, name));
+  JsonValue::Array spacing_json;
+  for (const std::optional<double>& h : spacing) spacing_json.push_back(optional_number(h));
   const EstimatorSettings estimator_defaults;
   const SimulationConfig simulation_defaults;
   return JsonValue::Object{
@@ -66,7 +69,7 @@ JsonValue::Object point_config_json(const ExperimentConfig& c) {
       {"duration_s", c.duration},
       {"duration_h", converted(c.duration / 3600.0)},
       {"estimators", string_array(c.estimators)},
-      {"knot_spacing_s", JsonValue::number_array(spacing)},
+      {"knot_spacing_s", JsonValue(std::move(spacing_json))},
       {"noise_factor", c.noise_factor},
       {"thruster_factor", c.thruster_factor},
       {"prior_error_deg", c.prior_error_deg},
@@ -115,14 +118,14 @@ std::string failed_cell(const EstimatorResults& r) {
   return cell + ")";
 }
 
-}  // namespace
-
-JsonValue experiment_config_json(const ExperimentConfig& c) {
+/// experiment_config_json with the knot spacings of point p given by spacing(p).
+JsonValue config_json(const ExperimentConfig& c,
+                      const std::function<std::vector<std::optional<double>>(std::size_t)>& spacing) {
   // Every member as all points have it, null where the points differ (the swept setting and what
   // derives from it).
-  JsonValue::Object object = point_config_json(point_config(c, 0));
+  JsonValue::Object object = point_config_json(point_config(c, 0), spacing(0));
   for (std::size_t p = 1; p < num_points(c); ++p) {
-    const JsonValue::Object other = point_config_json(point_config(c, p));
+    const JsonValue::Object other = point_config_json(point_config(c, p), spacing(p));
     for (std::size_t i = 0; i < object.size(); ++i)
       if (!(object[i].second == other[i].second)) object[i].second = JsonValue();
   }
@@ -135,8 +138,22 @@ JsonValue experiment_config_json(const ExperimentConfig& c) {
   return JsonValue(std::move(object));
 }
 
+}  // namespace
+
+JsonValue experiment_config_json(const ExperimentConfig& c, const EstimatorFactory& factory) {
+  std::vector<std::unique_ptr<Estimator>> estimators;
+  for (const std::string& name : c.estimators) estimators.push_back(factory(name));
+  return config_json(c, [&](std::size_t p) {
+    const ExperimentConfig point = point_config(c, p);
+    std::vector<std::optional<double>> spacing;
+    for (const auto& e : estimators) spacing.push_back(e ? effective_knot_spacing(point, *e) : std::nullopt);
+    return spacing;
+  });
+}
+
 JsonValue experiment_results_json(const ExperimentResults& results) {
   const ExperimentConfig& c = results.config;
+  const std::size_t k = c.estimators.size();
   JsonValue::Array estimators;
   for (const EstimatorResults& r : results.estimators) estimators.push_back(estimator_json(r));
   JsonValue::Array seeds;
@@ -144,7 +161,15 @@ JsonValue experiment_results_json(const ExperimentResults& results) {
   return JsonValue(JsonValue::Object{
       {"preset", c.preset ? JsonValue(*c.preset) : JsonValue()},
       {"parameter", c.sweep ? parameter_json(*c.sweep) : JsonValue()},
-      {"config", experiment_config_json(c)},
+      {"config", config_json(c,
+                             [&](std::size_t p) {
+                               std::vector<std::optional<double>> spacing;
+                               for (std::size_t e = 0; e < k; ++e)
+                                 spacing.push_back(p * k + e < results.estimators.size()
+                                                       ? results.estimators[p * k + e].knot_spacing
+                                                       : std::nullopt);
+                               return spacing;
+                             })},
       {"shard", c.shard ? JsonValue(JsonValue::Object{{"index", c.shard->index}, {"count", c.shard->count}})
                         : JsonValue()},
       {"seed_numbers", JsonValue(std::move(seeds))},

@@ -1,5 +1,6 @@
 // The estimator registry and the spline estimator pipeline (ctopt/spacecraft/estimator.hpp,
 // ctopt/spacecraft/spline_estimator.hpp, src/spline_pipeline.hpp).
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -83,13 +84,24 @@ SplineEstimator::SplineEstimator(int order) : order_(order) { check_supported_or
 
 std::string SplineEstimator::name() const { return "spl" + std::to_string(order_); }
 
-double SplineEstimator::knot_spacing(const SensorReadings& readings, const EstimatorSettings& settings) const {
+std::optional<double> SplineEstimator::knot_spacing(const EstimatorSettings& settings, double sensor_period) const {
   if (settings.knot_spacing > 0.0) return settings.knot_spacing;
-  return (order_ == 2 ? 1.0 : 2.0) * readings.sensor_period;
+  return (order_ == 2 ? 1.0 : 2.0) * sensor_period;
+}
+
+void SplineEstimator::check_configuration(const EstimatorSettings& settings, double /*sensor_period*/) const {
+  if (order_ == 2 && !settings.sensors.gyro) {
+    throw InvalidArgument(
+        "spl2 cannot use the dynamics model (the model of the estimators without the gyro): a linear spline's "
+        "angular acceleration is zero inside a segment and undefined at the knots, so Euler's equation (Eq. 54) "
+        "does not constrain it; expected gyro among the sensors, or a spline order >= 3");
+  }
 }
 
 EstimateResult SplineEstimator::estimate(const SensorReadings& readings, const EstimatorSettings& settings) const {
-  return detail::estimate_with_spline(order_, knot_spacing(readings, settings), GyroTerm::kRate, readings, settings);
+  check_configuration(settings, readings.sensor_period);
+  return detail::estimate_with_spline(order_, *knot_spacing(settings, readings.sensor_period), GyroTerm::kRate,
+                                      readings, settings);
 }
 
 namespace detail {
@@ -191,6 +203,14 @@ std::unique_ptr<Estimator> make_estimator(std::string_view name) {
   if (name == VandersteenEstimator::kName) return std::make_unique<VandersteenEstimator>();
   std::string known;
   for (const std::string& n : known_estimator_names()) known += (known.empty() ? "" : ", ") + n;
+  // "splO" with a well-formed order outside 2 … 16 gets its own message (the family is known).
+  if (name.size() > 3 && name.substr(0, 3) == "spl" && name[3] != '0' &&
+      std::all_of(name.begin() + 3, name.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    throw InvalidArgument("spline order " + std::string(name.substr(3)) + " is outside " + std::to_string(kMinOrder) +
+                          " ... " + std::to_string(kMaxOrder) + ", expected splO with O = " +
+                          std::to_string(kMinOrder) + " ... " + std::to_string(kMaxOrder) + " (unknown estimator '" +
+                          std::string(name) + "', expected one of " + known + ")");
+  }
   throw InvalidArgument("unknown estimator '" + std::string(name) + "', expected one of " + known);
 }
 

@@ -26,13 +26,14 @@ void VandersteenEstimator::check_configuration(const EstimatorSettings& settings
   }
 }
 
-double VandersteenEstimator::knot_spacing(const SensorReadings& readings, const EstimatorSettings& settings) const {
-  check_configuration(settings, readings.sensor_period);
-  return readings.sensor_period;
+std::optional<double> VandersteenEstimator::knot_spacing(const EstimatorSettings& /*settings*/,
+                                                         double sensor_period) const {
+  return sensor_period;
 }
 
 EstimateResult VandersteenEstimator::estimate(const SensorReadings& readings, const EstimatorSettings& settings) const {
-  const double spacing = knot_spacing(readings, settings);
+  check_configuration(settings, readings.sensor_period);
+  const double spacing = readings.sensor_period;
   return detail::estimate_with_spline(2, spacing, GyroTerm::kVandersteenStep, readings, settings);
 }
 

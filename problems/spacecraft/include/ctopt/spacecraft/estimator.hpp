@@ -21,6 +21,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -124,6 +125,16 @@ class Estimator {
   /// spacing, …) on readings every `sensor_period` s, whatever the data: the data-free part of
   /// estimate()'s configuration checks. The default accepts everything.
   virtual void check_configuration(const EstimatorSettings& /*settings*/, double /*sensor_period*/) const {}
+  /// The knot spacing, s, that estimate() uses with `settings` on readings every `sensor_period` s
+  /// (settings.knot_spacing, or the estimator's default for 0); nullopt for an estimator without
+  /// knots (a filter), the default.
+  virtual std::optional<double> knot_spacing(const EstimatorSettings& /*settings*/, double /*sensor_period*/) const {
+    return std::nullopt;
+  }
+  /// True if the estimate exists only at the sensor times (a filter: its trajectory's
+  /// AttitudeTrajectory::sample_times), so that a metric window must hold a sensor time; false
+  /// (the default) for an estimate defined at every time in [0, T].
+  virtual bool estimates_only_at_sensor_times() const { return false; }
 };
 
 /// The estimator called `name`: "splO" for O = 2 … 16 (ctopt/spacecraft/spline_estimator.hpp),

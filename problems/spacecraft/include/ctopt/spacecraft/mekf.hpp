@@ -100,6 +100,8 @@ class MekfEstimator final : public Estimator {
   std::string name() const override { return "MEKF"; }
   /// Runs the filter over the readings (see header).
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override;
+  /// True: the filter estimates at its filter times, the sensor times, only.
+  bool estimates_only_at_sensor_times() const override { return true; }
 
  private:
   GyroHold hold_;

@@ -27,7 +27,11 @@
 /// with a finite cost; numerical failures anywhere in the pipeline (a DomainError or an
 /// InvalidArgument from the fit or the solver) come back as converged = false with the reason.
 /// Configuration errors (no bearing sensor, a knot spacing longer than T, bad σ's, …) throw
-/// ctopt::InvalidArgument before any work. The splVan baseline (vandersteen_estimator.hpp) runs the
+/// ctopt::InvalidArgument before any work. A linear spline (O = 2) cannot use the dynamics model:
+/// its angular acceleration is zero inside a segment and undefined at the knots, so Euler's
+/// equation (Eq. 54) has nothing to act on and the dynamics-based problem is not a model of the
+/// motion (Section V.B; measured before this check: 100 iterations without convergence on every
+/// seed tried); spl2 without the gyro is therefore a configuration error, like splVan without it. The splVan baseline (vandersteen_estimator.hpp) runs the
 /// same pipeline at order 2 with its own gyro term (src/spline_pipeline.hpp).
 #pragma once
 
@@ -42,12 +46,16 @@ class SplineEstimator final : public Estimator {
   explicit SplineEstimator(int order);
   /// "spl<O>".
   std::string name() const override;
-  /// The pipeline of the header comment.
+  /// The pipeline of the header comment (check_configuration first).
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override;
+  /// Throws ctopt::InvalidArgument naming the estimator for O = 2 without the gyro among
+  /// settings.sensors (the dynamics model needs an angular acceleration; see header).
+  void check_configuration(const EstimatorSettings& settings, double sensor_period) const override;
   /// The spline order O.
   int order() const { return order_; }
-  /// The knot spacing used for `readings` (settings.knot_spacing or the Section IV.E default).
-  double knot_spacing(const SensorReadings& readings, const EstimatorSettings& settings) const;
+  /// The knot spacing used on readings every `sensor_period` s: settings.knot_spacing if > 0, else
+  /// the default of Section IV.E (the sensor period for O = 2, twice it otherwise).
+  std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override;
 
  private:
   int order_;

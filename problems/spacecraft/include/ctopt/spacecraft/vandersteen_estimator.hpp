@@ -59,9 +59,9 @@ class VandersteenEstimator final : public Estimator {
   /// settings.sensors, or with a settings.knot_spacing > 0 that differs from `sensor_period` by more
   /// than 1e-9 of it.
   void check_configuration(const EstimatorSettings& settings, double sensor_period) const override;
-  /// The knot spacing used for `readings`: readings.sensor_period (after the knot-spacing check of
-  /// check_configuration).
-  double knot_spacing(const SensorReadings& readings, const EstimatorSettings& settings) const;
+  /// The knot spacing used: always `sensor_period` (knots at the sensor times; check_configuration
+  /// rejects any other settings.knot_spacing).
+  std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override;
 };
 
 }  // namespace ctopt::spacecraft

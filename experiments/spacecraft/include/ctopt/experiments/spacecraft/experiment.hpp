@@ -88,7 +88,7 @@ struct ExperimentConfig {
   /// Estimator names for make_estimator ("spl2" … "spl16", "splVan", "MEKF"), in output order
   /// (`--estimators`).
   std::vector<std::string> estimators{"spl2", "spl4", "spl6", "splVan", "MEKF"};
-  /// Knot spacing, s; 0 = the default of Section IV.E per estimator (default_knot_spacing).
+  /// Knot spacing, s; 0 = each estimator's default (Section IV.E, Estimator::knot_spacing).
   double knot_spacing = 0.0;
   double noise_factor = 1.0;            ///< F, scales every sensor σ and σ_u (--noise-factor)
   double thruster_factor = 0.0;         ///< f_τ of Eq. (61), 1 = 100 % (--thruster-factor)
@@ -158,13 +158,10 @@ EstimatorFactory default_estimator_factory();
 /// The largest seed number an experiment may use: 2⁵³, so that every seed is exact in JSON.
 inline constexpr std::uint64_t kMaxSeed = std::uint64_t{1} << 53;
 
-/// The knot spacing Section IV.E prescribes for `estimator` when none is given: the sensor period
-/// for the linear splines ("spl2", and Vandersteen's "splVan"), twice it for every other estimator.
-double default_knot_spacing(std::string_view estimator, double sensor_period);
-
-/// The knot spacing `estimator` runs with under `config`: config.knot_spacing if positive,
-/// default_knot_spacing otherwise. (The MEKF ignores it; its results report this value all the same.)
-double effective_knot_spacing(const ExperimentConfig& config, std::string_view estimator);
+/// The knot spacing `estimator` runs with under the (point) configuration `config`, as the
+/// estimator itself resolves it (Estimator::knot_spacing with config.knot_spacing, 0 = its default,
+/// and config.sensor_period): nullopt for an estimator without knots (the MEKF).
+std::optional<double> effective_knot_spacing(const ExperimentConfig& config, const Estimator& estimator);
 
 /// Parses a comma-separated sensor list of "gyro", "sun", "tam" (any order, each at most once,
 /// not empty). Throws ctopt::InvalidArgument naming `--sensors`, the list, the offending item and the
@@ -188,16 +185,16 @@ std::vector<std::string> parse_estimator_list(std::string_view list);
 /// estimators. Then at every point (point_config; with a sweep the message starts with
 /// "sweep value <name> = <v>: "): a duration, sensor period, MADE window or noise factor that is
 /// not finite and > 0; a sensor period or MADE window longer than the duration; no bearing sensor
-/// (sun or TAM); a negative or non-finite knot spacing, or an effective knot spacing longer than
-/// the duration; a thruster factor or acceleration penalty that is negative or not finite; a prior
-/// error outside [0, 180] deg; a non-finite initial bias; whatever the simulator rejects. Last, the
-/// estimators: a MADE window without a sensor time when the "MEKF" (a filter, estimating only at
-/// the sensor times) is among them; a name twice, an order outside 2 … 16 ("splO"), a name the factory rejects (the
-/// factory is called once per estimator name) or an estimator whose Estimator::check_configuration
-/// rejects the sensors or the effective knot spacing (splVan without the gyro, or with a knot
-/// spacing other than the sensor period; the message then starts with "`--estimators` 'NAME'" and
-/// continues with the estimator's own). The knot spacing is not checked for the "MEKF", which has
-/// no knots.
+/// (sun or TAM); a negative or non-finite knot spacing; a thruster factor or acceleration penalty
+/// that is negative or not finite; a prior error outside [0, 180] deg; a non-finite initial bias;
+/// whatever the simulator rejects. The estimators are made once by the factory (a name twice, a
+/// name the factory rejects — e.g. "spl17": "spline order 17 is outside 2 ... 16" — or a null
+/// estimator are rejected first) and checked at every point through the Estimator interface only:
+/// what Estimator::check_configuration rejects (splVan without the gyro or with a knot spacing other
+/// than the sensor period, spl2 with the dynamics model; the message then starts with
+/// "`--estimators` 'NAME'" and continues with the estimator's own), an Estimator::knot_spacing
+/// longer than the duration (none for an estimator without knots, the MEKF), and a MADE window
+/// without a sensor time for an estimator whose estimates_only_at_sensor_times() (the MEKF).
 void validate_experiment(const ExperimentConfig& config,
                          const EstimatorFactory& factory = default_estimator_factory());
 
@@ -206,12 +203,11 @@ void validate_experiment(const ExperimentConfig& config,
 /// the SimulationConfig defaults).
 SimulationConfig simulation_config(const ExperimentConfig& config);
 
-/// The settings of `estimator` under `config` on `data`: sensors and acceleration penalty from
-/// config, noise = data.noise, model = data.config.model, prior_attitude_mean =
-/// data.prior_attitude_mean, knot spacing = effective_knot_spacing(config, estimator) (so the spacing
-/// the results report is the one used); the prior σ's and the rest stay at their defaults.
-EstimatorSettings estimator_settings(const ExperimentConfig& config, const SimulatedData& data,
-                                     std::string_view estimator);
+/// The settings of every estimator under `config` on `data`: sensors, knot spacing (0 = each
+/// estimator's default, Estimator::knot_spacing), acceleration penalty, loss, bias prior σ, initial
+/// guess and record_iterates from config, noise = data.noise, model = data.config.model,
+/// prior_attitude_mean = data.prior_attitude_mean; the rest stays at the defaults.
+EstimatorSettings estimator_settings(const ExperimentConfig& config, const SimulatedData& data);
 
 /// Extra per-seed values of one estimate as (name, value) pairs, e.g. the time per iteration or
 /// the MADE after every iteration (what Fig. 13 and 14 plot). Each name becomes a member of the
@@ -280,7 +276,8 @@ struct RunHooks {
 struct EstimatorResults {
   std::optional<double> value;               ///< the sweep value of the point; nullopt without a sweep
   std::string estimator;                        ///< estimator name, e.g. "spl6", "splVan", "MEKF"
-  double knot_spacing = 0.0;                 ///< effective knot spacing, s
+  /// The knot spacing the estimator used, s (effective_knot_spacing); nullopt without knots (MEKF).
+  std::optional<double> knot_spacing;
   std::vector<std::optional<double>> made_deg;  ///< MADE per seed, deg; nullopt for failed seeds
   std::vector<std::string> failures;         ///< per seed: why it failed, "" if it did not
   std::vector<int> iterations;               ///< per seed (failed seeds included)

@@ -35,7 +35,7 @@
 /// curves over the intervals of their captions (T ∈ [0, 2] h, F ∈ [1, 100], thruster 0 … 100 %,
 /// period up to 32 s); Fig. 15's spacings run from a quarter of the sensor period to 32 s. The
 /// dynamics-model presets have no linear splines (Sec. V.B: their angular acceleration is zero or
-/// undefined; our spl2 runs the dynamics form but does not converge). fig12 uses the acceleration
+/// undefined; spl2 with the dynamics model is a usage error, Estimator::check_configuration). fig12 uses the acceleration
 /// penalty λ = 1e6 of the rough fit for every order, as the paper needed it for orders >= 12 above
 /// 80 s: measured on 4 seeds at 6.26, 20, 45, 80 and 90 s, 1e6 gives every order 3 ... 13 the same
 /// MADE(T) as the default 1e4 (to all printed digits) and spl12/spl13 fewer iterations at 6.26 s.

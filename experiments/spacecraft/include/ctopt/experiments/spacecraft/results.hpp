@@ -16,7 +16,7 @@
 ///                 "duration_s": 720, "duration_h": 0.2,
 ///                 "readings_per_sensor": null,          // T = this × period if set (Fig. 7, 11)
 ///                 "estimators": ["spl2", "spl4", "spl6", "splVan", "MEKF"],
-///                 "knot_spacing_s": [1, 2, 2, 1, 2],    // effective, one per estimator
+///                 "knot_spacing_s": [1, 2, 2, 1, null], // used, one per estimator (null: no knots)
 ///                 "noise_factor": 1, "thruster_factor": 0, "prior_error_deg": 120,
 ///                 "initial_bias_deg_per_h": 0, "made_window_s": 100,
 ///                 "made_window_fraction": null,         // ΔT = this × T if set (1/8, 1)
@@ -71,8 +71,10 @@
 namespace ctopt::spacecraft {
 
 /// The "config" member of the results document (see header): for a sweep, each member as every
-/// point has it, or null where the points differ.
-JsonValue experiment_config_json(const ExperimentConfig& config);
+/// point has it, or null where the points differ. The knot spacings are those the estimators the
+/// factory makes resolve (Estimator::knot_spacing; null for one without knots).
+JsonValue experiment_config_json(const ExperimentConfig& config,
+                                 const EstimatorFactory& factory = default_estimator_factory());
 
 /// The results document (see header for the exact layout).
 JsonValue experiment_results_json(const ExperimentResults& results);
