@@ -73,7 +73,7 @@ seed at one value).
               "made_window_fraction", "accel_penalty", "loss", "loss_scale", "seeds",
               "first_seed", "threads", "test_max_duration_h", "truth_period_s",
               "prior_attitude_sigma_deg",
-              "prior_bias_sigma_deg_per_h", "initial_guess" ("section-iv-e" or
+              "prior_bias_sigma_deg_per_h", "initial_guess" ("search", "section-iv-e" or
               "constant-at-prior"); null where the sweep's values differ},
    "shard": null or {"index": K, "count": N}, "seed_numbers": [the seeds of this file],
    "results": [{"value": the sweep value or null, "estimator": "spl4",
@@ -95,7 +95,8 @@ unknown sensor, estimator or preset, no bearing sensor).
 /// The option texts, bound to CLI11 and converted after parsing.
 struct AttitudeOptions {
   std::string sensors, sensor_period, duration, estimators, knot_spacing, noise_factor, thruster_factor,
-      prior_error, initial_bias, made_window, accel_penalty, loss, loss_scale, prior_bias_sigma, seeds, first_seed, threads, preset, json, dump,
+      prior_error, initial_bias, made_window, accel_penalty, loss, loss_scale, prior_bias_sigma, initial_guess, seeds,
+      first_seed, threads, preset, json, dump,
       sweep_points, shard, test_max_duration;
   bool list_presets = false;
   bool verbose = false;
@@ -200,6 +201,18 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
       "standard deviation of the estimators' gyro-bias prior on each axis,\ndeg/h, > 0 (default: " +
           d(def.prior_bias_sigma_deg_per_h) + ")",
       number_check("--prior-bias-sigma", positive, "a number of deg/h > 0"));
+  add("--initial-guess", o.initial_guess, "KIND",
+      "where the batch estimators start: search (q-method with sun and TAM,\n"
+      "else the initial-state search over the rigid-body model), section-iv-e\n"
+      "(the paper's: q-method, gyro integration in sub-batches or the prior\n"
+      "mean), constant-at-prior (default: " + std::string(sc::to_string(def.initial_guess)) + ")",
+      library_check([](const std::string& t) {
+        try {
+          sc::parse_initial_guess(t);
+        } catch (const InvalidArgument& e) {
+          throw InvalidArgument("--initial-guess '" + t + "': " + e.what());
+        }
+      }));
   add("--seeds", o.seeds, "N", "number of seeds (simulated runs), >= 1 (default: " + std::to_string(def.seeds) + ")",
       integer_check("--seeds", 1, 2147483647, "an integer >= 1"));
   add("--first-seed", o.first_seed, "K",
@@ -268,6 +281,7 @@ sc::ExperimentConfig make_config(const CLI::App& app, const AttitudeOptions& o) 
   if (given("--loss")) c.loss = sc::parse_robust_loss(o.loss);
   if (given("--loss-scale")) c.loss_scale = *to_double(o.loss_scale);
   if (given("--prior-bias-sigma")) c.prior_bias_sigma_deg_per_h = *to_double(o.prior_bias_sigma);
+  if (given("--initial-guess")) c.initial_guess = sc::parse_initial_guess(o.initial_guess);
   if (given("--seeds")) c.seeds = static_cast<int>(*to_integer(o.seeds));
   if (given("--first-seed")) c.first_seed = static_cast<std::uint64_t>(*to_integer(o.first_seed));
   if (given("--threads")) c.threads = static_cast<int>(*to_integer(o.threads));

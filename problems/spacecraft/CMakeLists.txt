@@ -21,6 +21,7 @@ ctopt_add_module(NAME spacecraft
     src/metric.cc
     src/qmethod.cc
     src/initialization.cc
+    src/initial_state_search.cc
     src/screening.cc
     src/estimator.cc
     src/vandersteen_estimator.cc

@@ -15,3 +15,4 @@ target_compile_definitions(spacecraft_plot_cli_test PRIVATE CTOPT_CLI_PATH="$<TA
 add_dependencies(spacecraft_plot_cli_test ctopt_cli)
 ctopt_add_test(spacecraft_mekf_test SOURCES mekf_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_initial_state_search_test SOURCES initial_state_search_test.cc DEPS ctopt::spacecraft)

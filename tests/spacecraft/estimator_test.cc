@@ -129,6 +129,7 @@ TEST(SplineEstimator, GyroAndOneBearingSensorInitializesByIntegrationInSubBatche
   EstimatorSettings s = sc.settings({true, false, true}, 60.0);
   s.prior_bias_sigma = 1e-3;
   s.init_subbatch = 100.0;
+  s.initial_guess = InitialGuess::kSectionIVE;  // the paper's initialization (the default searches)
   std::ostringstream log;
   s.log = &log;
   const EstimateResult r = SplineEstimator(4).estimate(sc.readings(), s);

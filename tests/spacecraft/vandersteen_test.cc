@@ -196,10 +196,12 @@ TEST(VandersteenEstimator, NoiseFreeDataRecoveredFromThe120DegreePrior) {
 }
 
 TEST(VandersteenEstimator, GyroAndOneBearingSensorInitializeLikeSpl2InSubBatches) {
-  // Gyro + TAM: gyro integration in three 100 s sub-batches, two intermediate splVan solves.
+  // Gyro + TAM with the paper's initialization: gyro integration in three 100 s sub-batches, two
+  // intermediate splVan solves.
   Case c(2, 300.0);
   c.settings.sensors = {true, false, true};
   c.settings.init_subbatch = 100.0;
+  c.settings.initial_guess = InitialGuess::kSectionIVE;
   std::ostringstream log;
   c.settings.log = &log;
   const EstimateResult r = make_estimator("splVan")->estimate(c.data.readings, c.settings);
@@ -209,6 +211,17 @@ TEST(VandersteenEstimator, GyroAndOneBearingSensorInitializeLikeSpl2InSubBatches
   for (std::size_t pos = log.str().find("iter"); pos != std::string::npos; pos = log.str().find("iter", pos + 1))
     if (pos == 0 || log.str()[pos - 1] == '\n') ++solves;
   EXPECT_EQ(solves, 3u);
+  // By default the initial-state search gives the start: one solve, the same estimate.
+  c.settings.initial_guess = InitialGuess::kInitialStateSearch;
+  log.str("");
+  const EstimateResult searched = make_estimator("splVan")->estimate(c.data.readings, c.settings);
+  ASSERT_TRUE(searched.converged) << searched.message;
+  EXPECT_NEAR(made(c.data.truth, *searched.trajectory, 300.0, 100.0), made(c.data.truth, *r.trajectory, 300.0, 100.0),
+              1e-6);
+  solves = 0;
+  for (std::size_t pos = log.str().find("iter"); pos != std::string::npos; pos = log.str().find("iter", pos + 1))
+    if (pos == 0 || log.str()[pos - 1] == '\n') ++solves;
+  EXPECT_EQ(solves, 1u);
 }
 
 // ---- configuration errors -------------------------------------------------------------------

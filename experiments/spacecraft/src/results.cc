@@ -84,7 +84,7 @@ JsonValue::Object point_config_json(const ExperimentConfig& c, const std::vector
       {"truth_period_s", simulation_defaults.truth_period},
       {"prior_attitude_sigma_deg", converted(estimator_defaults.prior_attitude_sigma / kDegree)},
       {"prior_bias_sigma_deg_per_h", c.prior_bias_sigma_deg_per_h},
-      {"initial_guess", c.initial_guess == InitialGuess::kConstantAtPrior ? "constant-at-prior" : "section-iv-e"},
+      {"initial_guess", to_string(c.initial_guess)},
   };
 }
 

@@ -9,6 +9,7 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/spacecraft/estimator.hpp"
+#include "ctopt/spacecraft/initial_state_search.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
 #include "ctopt/spacecraft/mekf.hpp"
 #include "ctopt/spacecraft/spline_estimator.hpp"
@@ -76,9 +77,34 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
     throw InvalidArgument("spline estimator: init_subbatch = " + format_double(s.init_subbatch) +
                           " s, expected a finite value > 0");
   }
+  if (!std::isfinite(s.prior_rate_sigma) || !(s.prior_rate_sigma > 0.0)) {
+    throw InvalidArgument("spline estimator: prior_rate_sigma = " + format_double(s.prior_rate_sigma) +
+                          " rad/s, expected a finite value > 0");
+  }
+  try {
+    check_search_options(s.search);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("spline estimator: ") + e.what());
+  }
 }
 
 }  // namespace
+
+const char* to_string(InitialGuess guess) {
+  switch (guess) {
+    case InitialGuess::kInitialStateSearch: return "search";
+    case InitialGuess::kSectionIVE: return "section-iv-e";
+    case InitialGuess::kConstantAtPrior: return "constant-at-prior";
+  }
+  return "search";
+}
+
+InitialGuess parse_initial_guess(std::string_view text) {
+  for (const InitialGuess g : {InitialGuess::kInitialStateSearch, InitialGuess::kSectionIVE, InitialGuess::kConstantAtPrior})
+    if (text == to_string(g)) return g;
+  throw InvalidArgument("unknown initial guess '" + std::string(text) +
+                        "', expected search, section-iv-e or constant-at-prior");
+}
 
 SplineEstimator::SplineEstimator(int order) : order_(order) { check_supported_order(order); }
 
@@ -133,10 +159,14 @@ EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_ter
   };
   try {
     AttitudeSequence init;
-    const InitializationStrategy strategy = settings.initial_guess == InitialGuess::kConstantAtPrior
-                                                ? InitializationStrategy::kConstant
-                                                : initialization_strategy(settings.sensors);
+    InitializationStrategy strategy = initialization_strategy(settings.sensors);
+    if (settings.initial_guess == InitialGuess::kConstantAtPrior) strategy = InitializationStrategy::kConstant;
+    if (settings.initial_guess == InitialGuess::kInitialStateSearch && strategy != InitializationStrategy::kQMethod)
+      strategy = InitializationStrategy::kInitialStateSearch;
     switch (strategy) {
+      case InitializationStrategy::kInitialStateSearch:
+        init = search_initial_state(readings, settings, T, settings.search).sequence;
+        break;
       case InitializationStrategy::kQMethod:
         init = qmethod_sequence(readings, settings.noise, T);
         break;

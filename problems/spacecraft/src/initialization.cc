@@ -27,6 +27,7 @@ const char* to_string(InitializationStrategy strategy) {
   switch (strategy) {
     case InitializationStrategy::kQMethod: return "q-method";
     case InitializationStrategy::kGyroIntegration: return "gyro integration";
+    case InitializationStrategy::kInitialStateSearch: return "initial-state search";
     default: return "constant";
   }
 }

@@ -71,6 +71,7 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
     }
   } else {
     check_positive(s.model.torque_noise_density, "model.torque_noise_density");
+    check_positive(s.prior_rate_sigma, "prior_rate_sigma");
     const Eigen::Matrix3d& inertia = s.model.inertia;
     const bool symmetric =
         (inertia - inertia.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * inertia.cwiseAbs().maxCoeff();
@@ -162,7 +163,8 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
     x.covariance.bottomRightCorner<3, 3>() = (sb * sb) * Eigen::Matrix3d::Identity();
   } else {
     x.additive.setZero();  // ω̂(0) = 0
-    x.covariance.bottomRightCorner<3, 3>() = (kInitialRateSigma * kInitialRateSigma) * Eigen::Matrix3d::Identity();
+    const double sr = settings.prior_rate_sigma;
+    x.covariance.bottomRightCorner<3, 3>() = (sr * sr) * Eigen::Matrix3d::Identity();
   }
   // σ_v² = σ_g² · period: the per-reading σ at the sensor period as a rate-noise density.
   const double sigma_v = gyro_form ? settings.noise.gyro_rate * std::sqrt(readings.sensor_period) : 0.0;

@@ -61,14 +61,14 @@ struct MeanState {
 
 }  // namespace
 
-DynamicsPropagation::DynamicsPropagation(const SpacecraftModel& model)
-    : model_(model), inertia_inverse_(model.inertia.inverse()), noise_density_(Matrix6d::Zero()) {
+DynamicsPropagation::DynamicsPropagation(const SpacecraftModel& model, double max_substep)
+    : model_(model), max_substep_(max_substep), inertia_inverse_(model.inertia.inverse()), noise_density_(Matrix6d::Zero()) {
   const double qd = model.torque_noise_density * model.torque_noise_density;
   noise_density_.bottomRightCorner<3, 3>() = qd * inertia_inverse_ * inertia_inverse_.transpose();
 }
 
-int DynamicsPropagation::substeps(double dt) {
-  const double ratio = dt / kMaxSubstep;
+int DynamicsPropagation::substeps(double dt, double max_substep) {
+  const double ratio = dt / max_substep;
   return std::max(1, static_cast<int>(std::ceil(ratio - 1e-12 * ratio)));
 }
 
@@ -80,7 +80,8 @@ Matrix6d DynamicsPropagation::error_jacobian(const Eigen::Vector3d& omega) const
   return f;
 }
 
-Propagation DynamicsPropagation::step(const S3& attitude, const Eigen::Vector3d& omega, double t, double dt) const {
+Propagation DynamicsPropagation::step(const S3& attitude, const Eigen::Vector3d& omega, double t, double dt,
+                                      bool process_noise) const {
   const Eigen::Matrix3d& inertia = model_.inertia;
   // q̇ = −½ (V ω) q (Eq. 36), ω̇ = I⁻¹ (u − ω × I ω) (Eq. 52 with w = 0).
   const auto derivative = [&](const MeanState& x, const Eigen::Vector3d& torque) {
@@ -92,7 +93,7 @@ Propagation DynamicsPropagation::step(const S3& attitude, const Eigen::Vector3d&
   };
   Propagation p;
   MeanState x{attitude.coeffs(), omega};
-  const int n = dt > 0.0 ? substeps(dt) : 0;
+  const int n = dt > 0.0 ? substeps(dt, max_substep_) : 0;
   const double h = n > 0 ? dt / n : 0.0;
   for (int j = 0; j < n; ++j) {
     const double t0 = t + j * h;
@@ -108,11 +109,13 @@ Propagation DynamicsPropagation::step(const S3& attitude, const Eigen::Vector3d&
     const Matrix6d a = error_jacobian(0.5 * (x.omega + next.omega)) * h;
     const Matrix6d a2 = a * a;
     const Matrix6d phi = Matrix6d::Identity() + a + a2 / 2.0 + a2 * a / 6.0 + a2 * a2 / 24.0;
-    const Matrix6d am = a * noise_density_;  // F M h
-    const Matrix6d q_h = h * (noise_density_ + (am + am.transpose()) / 2.0 +
-                              (a * am + 2.0 * am * a.transpose() + (a * am).transpose()) / 6.0);
     p.transition = phi * p.transition;
-    p.process_noise = phi * p.process_noise * phi.transpose() + q_h;
+    if (process_noise) {
+      const Matrix6d am = a * noise_density_;  // F M h
+      const Matrix6d q_h = h * (noise_density_ + (am + am.transpose()) / 2.0 +
+                                (a * am + 2.0 * am * a.transpose() + (a * am).transpose()) / 6.0);
+      p.process_noise = phi * p.process_noise * phi.transpose() + q_h;
+    }
     x = next;
   }
   p.attitude = S3::project(x.q);

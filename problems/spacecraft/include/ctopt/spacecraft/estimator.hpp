@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/spacecraft/initial_state_search_options.hpp"
 #include "ctopt/spacecraft/model.hpp"
 #include "ctopt/spacecraft/readings.hpp"
 #include "ctopt/spacecraft/robust_loss.hpp"
@@ -45,13 +46,24 @@ inline constexpr double kDegreePerHour = kDegree / 3600.0;
 
 /// Where a batch estimator's nonlinear solve starts.
 enum class InitialGuess {
+  /// The default: Davenport's q-method with both bearing sensors; with one, the best minimum of
+  /// the multi-start continuation search over the rigid-body model's initial state
+  /// (ctopt/spacecraft/initial_state_search.hpp), gyro or dynamics form; roughly fitted (Section
+  /// III.G). docs/SPACECRAFT.md, "Initialization", measures what it buys over kSectionIVE.
+  kInitialStateSearch,
   /// The sequence of Section IV.E for the sensors used (q-method, gyro integration in sub-batches,
-  /// or the prior mean), roughly fitted (Section III.G).
+  /// or the prior mean), roughly fitted (Section III.G): the paper's initialization.
   kSectionIVE,
   /// The prior mean μ_A at every time, roughly fitted: the "very bad initialization" of Fig. 14
   /// (constant, 120° off the initial attitude in the default configuration).
   kConstantAtPrior,
 };
+
+/// "search", "section-iv-e", "constant-at-prior" (the names of `ctopt attitude --initial-guess`).
+const char* to_string(InitialGuess guess);
+/// The InitialGuess called `text` (one of to_string's names); throws ctopt::InvalidArgument naming
+/// the text and the names.
+InitialGuess parse_initial_guess(std::string_view text);
 
 /// The estimator configuration (Section IV.E; see header).
 struct EstimatorSettings {
@@ -72,7 +84,14 @@ struct EstimatorSettings {
   int max_iterations = 100;              ///< of each solve
   std::ostream* log = nullptr;           ///< if set, the solver's iteration log of every solve
   /// Where batch estimators start (ignored by filters).
-  InitialGuess initial_guess = InitialGuess::kSectionIVE;
+  InitialGuess initial_guess = InitialGuess::kInitialStateSearch;
+  /// The tuning of the initial-state search (InitialGuess::kInitialStateSearch with one bearing
+  /// sensor; ctopt/spacecraft/initial_state_search.hpp).
+  InitialStateSearchOptions search;
+  /// σ of each component of the body rate ω_b(0), rad/s (1 deg/s; the simulated spacecraft turns at
+  /// 0.5 deg/s): the dynamics-form MEKF's initial-rate prior N(0, σ² 1) and the span (± 3σ) of the
+  /// initial-state search's rate grid. The spline problems have no rate prior (Section IV.B).
+  double prior_rate_sigma = 1.0 * kDegree;
   /// Batch estimators: keep the estimate after every iteration of the final solve in
   /// EstimateResult::iterates (for Fig. 14's MADE over iterations). Ignored by filters.
   bool record_iterates = false;

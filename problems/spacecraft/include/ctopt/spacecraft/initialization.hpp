@@ -27,14 +27,15 @@
 
 namespace ctopt::spacecraft {
 
-/// Which of the three strategies of Section IV.E applies.
-enum class InitializationStrategy { kQMethod, kGyroIntegration, kConstant };
+/// The three strategies of Section IV.E, and the initial-state search that replaces the last two by
+/// default (ctopt/spacecraft/initial_state_search.hpp; EstimatorSettings::initial_guess).
+enum class InitializationStrategy { kQMethod, kGyroIntegration, kConstant, kInitialStateSearch };
 
-/// The strategy for a sensor set: q-method with sun and TAM, gyro integration with the gyro and one
-/// bearing sensor, constant otherwise.
+/// The strategy of Section IV.E for a sensor set: q-method with sun and TAM, gyro integration with
+/// the gyro and one bearing sensor, constant otherwise.
 InitializationStrategy initialization_strategy(const SensorSet& sensors);
 
-/// "q-method", "gyro integration", "constant".
+/// "q-method", "gyro integration", "constant", "initial-state search".
 const char* to_string(InitializationStrategy strategy);
 
 /// A time-stamped attitude sequence (sorted times).

@@ -27,7 +27,7 @@
 ///
 ///     q̂(0) = prior_attitude_mean, P_δθ = prior_attitude_sigma² 1,
 ///     gyro form:     b̂(0) = prior_bias_mean, P_Δb = prior_bias_sigma² 1,
-///     dynamics form: ω̂(0) = 0, P_δω = kInitialRateSigma² 1 = (1 deg/s)² 1 per axis (the truth has
+///     dynamics form: ω̂(0) = 0, P_δω = prior_rate_sigma² 1 = (1 deg/s)² 1 per axis by default (the truth has
 ///                    |ω(0)| = 0.5 deg/s in a random direction),
 ///
 /// and at each filter time propagates to it, then processes the readings at that time one vector at a
@@ -88,7 +88,8 @@ enum class GyroHold {
 /// The multiplicative extended Kalman filter (see header).
 class MekfEstimator final : public Estimator {
  public:
-  /// σ of the dynamics form's initial body rate ω(0) ~ N(0, σ² 1) per axis, rad/s (1 deg/s).
+  /// The default σ of the dynamics form's initial body rate ω(0) ~ N(0, σ² 1) per axis, rad/s
+  /// (1 deg/s; EstimatorSettings::prior_rate_sigma sets it).
   static constexpr double kInitialRateSigma = 1.0 * kDegree;
 
   /// The filter with the given gyro hold (the standard one by default).

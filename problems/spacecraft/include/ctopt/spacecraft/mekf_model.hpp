@@ -104,19 +104,26 @@ Propagation propagate_gyro(const S3& attitude, const Eigen::Vector3d& omega_hat,
 /// Dynamics form: Euler's equation (Eq. 52) with the known torque of `model` (see header).
 class DynamicsPropagation {
  public:
-  /// Longest RK4 substep, s.
+  /// Longest RK4 substep of the filter, s.
   static constexpr double kMaxSubstep = 0.1;
-  /// For model.inertia symmetric positive definite (not checked here; the estimator checks it).
-  explicit DynamicsPropagation(const SpacecraftModel& model);
-  /// The step from (attitude, omega) at time t over dt ≥ 0 (⌈dt / kMaxSubstep⌉ substeps).
-  Propagation step(const S3& attitude, const Eigen::Vector3d& omega, double t, double dt) const;
+  /// For model.inertia symmetric positive definite (not checked here; the estimator checks it), with
+  /// RK4 substeps of at most max_substep > 0 s (the filter's kMaxSubstep by default; the
+  /// initial-state search of ctopt/spacecraft/initial_state_search.hpp uses longer ones).
+  explicit DynamicsPropagation(const SpacecraftModel& model, double max_substep = kMaxSubstep);
+  /// The step from (attitude, omega) at time t over dt ≥ 0 (⌈dt / max_substep⌉ substeps); with
+  /// process_noise = false Q is left zero (its Taylor series is not evaluated).
+  Propagation step(const S3& attitude, const Eigen::Vector3d& omega, double t, double dt,
+                   bool process_noise = true) const;
   /// F(ω̂) of the error state (see header).
   Matrix6d error_jacobian(const Eigen::Vector3d& omega) const;
-  /// The substeps used for a step of length dt.
-  static int substeps(double dt);
+  /// The substeps used for a step of length dt with the filter's kMaxSubstep.
+  static int substeps(double dt) { return substeps(dt, kMaxSubstep); }
+  /// The substeps used for a step of length dt with substeps of at most max_substep s.
+  static int substeps(double dt, double max_substep);
 
  private:
   SpacecraftModel model_;
+  double max_substep_;
   Eigen::Matrix3d inertia_inverse_;
   Matrix6d noise_density_;  // M = G Q_d Gᵀ
 };

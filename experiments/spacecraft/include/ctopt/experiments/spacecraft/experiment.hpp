@@ -102,8 +102,8 @@ struct ExperimentConfig {
   double loss_scale = 5.0;              ///< scale of the loss, units of the sensor σ (--loss-scale)
   /// σ of the estimators' gyro-bias prior P_b = σ² 1, deg/h (`--prior-bias-sigma`; the paper: 0.2).
   double prior_bias_sigma_deg_per_h = 0.2;
-  /// Where the batch estimators start (Fig. 14: the prior mean, constant).
-  InitialGuess initial_guess = InitialGuess::kSectionIVE;
+  /// Where the batch estimators start (`--initial-guess`; Fig. 14: the prior mean, constant).
+  InitialGuess initial_guess = InitialGuess::kInitialStateSearch;
   /// Ask the batch estimators for their estimate after every iteration (EstimateResult::iterates,
   /// for a series hook such as Fig. 14's); off otherwise, as it costs a copy per iteration.
   bool record_iterates = false;

@@ -27,7 +27,7 @@
 ///                 "truth_period_s": 0.1,                // fixed: the 10 Hz ground truth of MADE
 ///                 "prior_attitude_sigma_deg": 180,                      // fixed
 ///                 "prior_bias_sigma_deg_per_h": 0.2,                    // --prior-bias-sigma
-///                 "initial_guess": "section-iv-e" | "constant-at-prior"},
+///                 "initial_guess": "search" | "section-iv-e" | "constant-at-prior"},
 ///      "shard": null | {"index": K, "count": N},        // --shard K/N
 ///      "seed_numbers": [0, 1, ...],                     // the seeds this file holds, ascending
 ///      "results": [{"value": null,          // the swept parameter's value; null for one run
