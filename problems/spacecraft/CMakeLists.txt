@@ -19,6 +19,8 @@ ctopt_add_module(NAME spacecraft
     src/trajectory.cc
     src/sampled_trajectory.cc
     src/metric.cc
+    src/attitude_covariance.cc
+    src/uncertainty.cc
     src/qmethod.cc
     src/initialization.cc
     src/initial_state_search.cc

@@ -587,7 +587,8 @@ TEST(ExperimentResultsJson, HasExactlyTheSpecifiedLayout) {
   ASSERT_EQ(results.size(), 2u);
   for (const JsonValue& e : results)
     EXPECT_EQ(keys(e), (std::vector<std::string>{"value", "estimator", "made_deg", "mean_deg", "std_deg", "failed",
-                                                 "iterations", "solve_seconds"}));
+                                                 "iterations", "solve_seconds", "sigma_deg", "nees",
+                                                 "worst_axis_sigma_deg", "worst_axis_inertial"}));
   const JsonValue& flaky = results[1];
   EXPECT_TRUE(flaky.find("value")->is_null());
   EXPECT_EQ(flaky.find("estimator")->as_string(), "flaky");
@@ -640,6 +641,43 @@ TEST(ExperimentResultsTable, MaxDegIsTheWorstConvergedSeed) {
   r.made_deg = {0.5, std::nullopt, 3.25, 1.0};
   ASSERT_TRUE(r.max_deg().has_value());
   EXPECT_EQ(*r.max_deg(), 3.25);
+}
+
+TEST(ExperimentResultsTable, WarnsWhenAnAxisIsNotObservableAndNamesIt) {
+  // Gyro + sun alone: the rotation about the sun line is not observable in 0.05 h (issue 24: it
+  // was reported as an 85 deg MADE with "failed 0" and nothing else). With the TAM too: no warning.
+  ExperimentConfig c;
+  c.estimators = {"spl4"};
+  c.seeds = 2;
+  c.duration = 180.0;
+  c.made_window = 60.0;
+  c.sensors = {true, true, false};
+  const ExperimentResults r = run_experiment(c);
+  ASSERT_EQ(r.estimators.size(), 1u);
+  for (const auto& sigma : r.estimators[0].sigma_deg) {
+    ASSERT_TRUE(sigma.has_value());
+    EXPECT_GT(*sigma, 10.0);
+  }
+  ASSERT_TRUE(r.estimators[0].unobservable_seed().has_value());
+  const std::string table = format_results_table(r);
+  EXPECT_NE(table.find("warning: spl4: the attitude about the inertial axis ("), std::string::npos) << table;
+  EXPECT_NE(table.find("deg from the sun direction, is not observable with the sensors gyro,sun and T = 0.05 h"),
+            std::string::npos)
+      << table;
+  const JsonValue doc = experiment_results_json(r);
+  const JsonValue& entry = doc.find("results")->as_array()[0];
+  ASSERT_EQ(entry.find("sigma_deg")->as_array().size(), 2u);
+  EXPECT_EQ(entry.find("sigma_deg")->as_array()[0].as_number(), *r.estimators[0].sigma_deg[0]);
+  EXPECT_EQ(entry.find("worst_axis_inertial")->as_array()[1].as_array().size(), 3u);
+
+  c.sensors = {true, true, true};
+  const ExperimentResults full = run_experiment(c);
+  EXPECT_FALSE(full.estimators[0].unobservable_seed().has_value());
+  EXPECT_EQ(format_results_table(full).find("warning"), std::string::npos) << format_results_table(full);
+  ASSERT_TRUE(full.estimators[0].mean_sigma_deg().has_value());
+  EXPECT_LT(*full.estimators[0].mean_sigma_deg(), 0.1);
+  ASSERT_TRUE(full.estimators[0].mean_nees().has_value());
+  EXPECT_LT(*full.estimators[0].mean_nees(), kInconsistentNees);
 }
 
 std::vector<std::string> read_lines(const std::filesystem::path& path) {

@@ -700,8 +700,9 @@ TEST(Merge, EveryErrorNamesTheFileAndWhatWasExpected) {
         member(o, "results") = JsonValue(std::move(results));
       },
       other + "\"results\"[0] has the members value, estimator, made_deg, mean_deg, std_deg, failed, iterations, "
-              "solve_seconds, expected value, estimator, made_deg, mean_deg, std_deg, failed, iterations, "
-              "solve_seconds, seed_id as in shard0of2.json");
+              "solve_seconds, sigma_deg, nees, worst_axis_sigma_deg, worst_axis_inertial, expected value, estimator, "
+              "made_deg, mean_deg, std_deg, failed, iterations, solve_seconds, sigma_deg, nees, "
+              "worst_axis_sigma_deg, worst_axis_inertial, seed_id as in shard0of2.json");
   // A different thread count is not a different experiment.
   EXPECT_NO_THROW(merge_results(changed_pair(
       [](auto& o) { member(o, "config") = with_member(member(o, "config"), "threads", JsonValue(64.0)); })));

@@ -106,6 +106,56 @@ TEST(Covariance, ErrorPaths) {
   expect_throw_with<InvalidArgument>([&] { compute_covariance(p, {il}); }, "not touched by any residual block");
 }
 
+TEST(LinearMapCovariance, EqualsAHinvATOnALinearProblem) {
+  Chain c(10);
+  solve(c.problem);
+  const Eigen::MatrixXd inv = c.h.inverse();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const auto random = [&](int r, int k) {
+    Eigen::MatrixXd m(r, k);
+    for (Eigen::Index e = 0; e < m.size(); ++e) m.data()[e] = n01(rng);
+    return m;
+  };
+  // y0 = A3 δx3 + A4 δx4 + A8 δx8 (3 rows), y1 = A0 δx0 (1 row).
+  TangentLinearMap y0{3, {{c.ids[3], random(3, 2)}, {c.ids[4], random(3, 2)}, {c.ids[8], random(3, 2)}}};
+  TangentLinearMap y1{1, {{c.ids[0], random(1, 2)}}};
+  Eigen::MatrixXd a0 = Eigen::MatrixXd::Zero(3, 20), a1 = Eigen::MatrixXd::Zero(1, 20);
+  for (const auto& [id, a] : y0.terms) a0.middleCols(2 * static_cast<int>(id.index), 2) = a;
+  a1.leftCols(2) = y1.terms[0].second;
+  const std::vector<Eigen::MatrixXd> cov = compute_linear_map_covariances(c.problem, {y0, y1});
+  ASSERT_EQ(cov.size(), 2u);
+  EXPECT_NEAR((cov[0] - a0 * inv * a0.transpose()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((cov[1] - a1 * inv * a1.transpose()).norm(), 0.0, 1e-12);
+}
+
+TEST(LinearMapCovariance, ErrorPaths) {
+  Chain c(4);
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Ones(2, 2);
+  expect_throw_with<InvalidArgument>([&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{0, {}}}); },
+                                     "map 0: rows = 0, expected at least 1");
+  expect_throw_with<InvalidArgument>([&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{2, {}}}); },
+                                     "map 0: no terms");
+  expect_throw_with<InvalidArgument>(
+      [&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{3, {{c.ids[1], a}}}}); },
+      "the matrix of parameter block 1 is 2 x 2, expected 3 x 2");
+  Eigen::MatrixXd nan = a;
+  nan(0, 1) = std::nan("");
+  expect_throw_with<InvalidArgument>(
+      [&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{2, {{c.ids[1], nan}}}}); },
+      "the matrix of parameter block 1 is not finite");
+  expect_throw_with<InvalidArgument>(
+      [&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{2, {{c.ids[1], a}, {c.ids[1], a}}}}); },
+      "parameter block 1 is listed twice");
+  expect_throw_with<InvalidArgument>(
+      [&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{2, {{ParameterBlockId{9}, a}}}}); },
+      "unknown parameter block id 9");
+  c.problem.set_parameter_block_constant(c.ids[3]);
+  expect_throw_with<InvalidArgument>(
+      [&] { compute_linear_map_covariances(c.problem, {TangentLinearMap{2, {{c.ids[3], a}}}}); },
+      "parameter block 3 is constant");
+}
+
 /// A random sparse SPD matrix (upper CSC) with its dense counterpart.
 SymmetricCscMatrix random_spd(int n, std::mt19937& rng, Eigen::MatrixXd& dense) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -269,7 +269,8 @@ TEST(AttitudeCommand, ShortRealRunPrintsTheTableWritesJsonAndDump) {
   const JsonValue::Array& results = doc.find("results")->as_array();
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(keys(results[0]), (std::vector<std::string>{"value", "estimator", "made_deg", "mean_deg", "std_deg",
-                                                        "failed", "iterations", "solve_seconds"}));
+                                                        "failed", "iterations", "solve_seconds", "sigma_deg", "nees",
+                                                        "worst_axis_sigma_deg", "worst_axis_inertial"}));
   EXPECT_EQ(results[0].find("estimator")->as_string(), "spl4");
   ASSERT_EQ(results[0].find("made_deg")->as_array().size(), 2u);
   for (const JsonValue& m : results[0].find("made_deg")->as_array()) {
@@ -556,7 +557,11 @@ TEST(AttitudePresetsWithBaselines, EveryPresetRunsShortenedWithItsOwnEstimators)
       EXPECT_EQ(results[i].find("estimator")->as_string(), p.config.estimators[i % p.config.estimators.size()]);
       EXPECT_EQ(results[i].find("made_deg")->as_array().size(), 1u);
     }
-    EXPECT_EQ(lines_of(r.out).size(), 2 + results.size()) << r.out;
+    // The title, the header, a row per result, then only warnings (ctopt/experiments/spacecraft/results.hpp).
+    const std::vector<std::string> lines = lines_of(r.out);
+    ASSERT_GE(lines.size(), 2 + results.size()) << r.out;
+    for (std::size_t i = 2 + results.size(); i < lines.size(); ++i)
+      EXPECT_EQ(lines[i].rfind("warning: ", 0), 0u) << r.out;
   }
   EXPECT_EQ(run, spacecraft::experiment_presets().size());
 }

@@ -15,6 +15,7 @@
 #include "ctopt/core/format.hpp"
 #include "ctopt/experiments/spacecraft/presets.hpp"
 #include "ctopt/spacecraft/metric.hpp"
+#include "ctopt/spacecraft/uncertainty.hpp"
 #include "worker_queue.hpp"
 
 namespace ctopt::spacecraft {
@@ -158,6 +159,37 @@ struct RunTask {
   const RunHooks& hooks;
 };
 
+/// The angle between the line of `axis` and the mean of the unit reference directions of `list`
+/// in ]T − window, T], deg in [0, 90]; nullopt if the list has no reading there.
+std::optional<double> angle_to_reference_deg(const Eigen::Vector3d& axis, const std::vector<BearingReading>& list,
+                                             double T, double window) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const BearingReading& b : list)
+    if (b.t > T - window && b.t <= T + 1e-9 && b.reference.norm() > 0.0) sum += b.reference.normalized();
+  if (!(sum.norm() > 0.0)) return std::nullopt;
+  const double c = std::min(1.0, std::abs(axis.dot(sum.normalized())));
+  return std::acos(c) * 180.0 / 3.14159265358979323846;
+}
+
+/// The σ, NEES and worst axis of a converged estimate over the MADE window (uncertainty.hpp).
+void take_uncertainty(const ExperimentConfig& config, const SimulatedData& data, const EstimateResult& r,
+                      SeedEstimate& e) {
+  e.covariance_message = r.covariance_message;
+  if (r.attitude_covariance.empty()) return;
+  const AttitudeUncertainty u = summarize_attitude_uncertainty(r.attitude_covariance, *r.trajectory);
+  e.sigma_deg = u.sigma_deg;
+  e.nees = attitude_nees(data.truth, *r.trajectory, r.attitude_covariance);
+  WorstAxis axis;
+  axis.sigma_deg = u.worst_axis_sigma_deg;
+  axis.inertial = u.worst_axis;
+  if (config.sensors.sun)
+    axis.angle_to_sun_deg = angle_to_reference_deg(u.worst_axis, data.readings.sun, config.duration, config.made_window);
+  if (config.sensors.tam)
+    axis.angle_to_field_deg =
+        angle_to_reference_deg(u.worst_axis, data.readings.tam, config.duration, config.made_window);
+  e.worst_axis = axis;
+}
+
 /// One run: simulates one seed at one point and runs every estimator on it.
 SeedOutcome run_seed(const RunTask& task, std::size_t point, std::optional<double> value, std::size_t index,
                      std::optional<FirstSeedRecord>* keep) {
@@ -187,10 +219,14 @@ SeedOutcome run_seed(const RunTask& task, std::size_t point, std::optional<doubl
         e.failure = "did not converge" + (r.message.empty() ? std::string() : ": " + r.message);
       } else {
         e.made_deg = made(data.truth, *r.trajectory, config.duration, config.made_window);
+        take_uncertainty(config, data, r, e);
         trajectory = r.trajectory;
       }
     } catch (const DomainError& error) {
       e.made_deg.reset();
+      e.sigma_deg.reset();
+      e.nees.reset();
+      e.worst_axis.reset();
       e.failure = error.what();
       if (e.solve_seconds == 0.0) e.solve_seconds = seconds_since(start);
       trajectory.reset();
@@ -217,6 +253,10 @@ EstimatorResults collect(const ExperimentConfig& point, std::optional<double> va
     r.iterations.push_back(e.iterations);
     r.solve_seconds.push_back(e.solve_seconds);
     if (!e.made_deg) r.failed.push_back(s.seed);
+    r.sigma_deg.push_back(e.sigma_deg);
+    r.nees.push_back(e.nees);
+    r.worst_axis.push_back(e.worst_axis);
+    r.covariance_messages.push_back(e.made_deg ? e.covariance_message : std::string());
     for (const auto& named : e.series) {
       const std::string& name = named.first;  // not a structured binding: clang 14 cannot capture those
       const JsonValue& x = named.second;
@@ -452,8 +492,10 @@ Shard parse_shard(std::string_view text) {
 }
 
 const std::vector<std::string>& reserved_result_members() {
-  static const std::vector<std::string> kNames{"value",   "estimator", "made_deg",   "mean_deg",
-                                               "std_deg", "failed",    "iterations", "solve_seconds"};
+  static const std::vector<std::string> kNames{"value",     "estimator",  "made_deg",
+                                               "mean_deg",  "std_deg",    "failed",
+                                               "iterations", "solve_seconds", "sigma_deg",
+                                               "nees",      "worst_axis_sigma_deg", "worst_axis_inertial"};
   return kNames;
 }
 
@@ -491,6 +533,7 @@ EstimatorSettings estimator_settings(const ExperimentConfig& config, const Simul
   s.prior_bias_sigma = config.prior_bias_sigma_deg_per_h * kDegreePerHour;
   s.initial_guess = config.initial_guess;
   s.record_iterates = config.record_iterates;
+  s.uncertainty_window = config.made_window;
   return s;
 }
 
@@ -518,6 +561,18 @@ std::optional<double> EstimatorResults::max_deg() const {
   for (const std::optional<double>& m : made_deg)
     if (m && (!worst || *m > *worst)) worst = m;
   return worst;
+}
+
+std::optional<double> EstimatorResults::mean_sigma_deg() const { return made_statistics(sigma_deg).mean; }
+
+std::optional<double> EstimatorResults::mean_nees() const { return made_statistics(nees).mean; }
+
+std::optional<std::size_t> EstimatorResults::unobservable_seed() const {
+  std::optional<std::size_t> worst;
+  for (std::size_t i = 0; i < worst_axis.size(); ++i)
+    if (worst_axis[i] && (!worst || worst_axis[i]->sigma_deg > worst_axis[*worst]->sigma_deg)) worst = i;
+  if (worst && worst_axis[*worst]->sigma_deg > kUnobservableSigmaDeg) return worst;
+  return std::nullopt;
 }
 
 MadeStatistics made_statistics(const std::vector<std::optional<double>>& values) {

@@ -48,6 +48,20 @@ JsonValue estimator_json(const EstimatorResults& r) {
                           {"failed", JsonValue(std::move(failed))},
                           {"iterations", JsonValue(std::move(iterations))},
                           {"solve_seconds", JsonValue::number_array(r.solve_seconds)}};
+  JsonValue::Array sigma, nees, axis_sigma, axis;
+  for (std::size_t i = 0; i < r.sigma_deg.size(); ++i) {
+    sigma.push_back(optional_number(r.sigma_deg[i]));
+    nees.push_back(optional_number(i < r.nees.size() ? r.nees[i] : std::nullopt));
+    const std::optional<WorstAxis>& w = i < r.worst_axis.size() ? r.worst_axis[i] : std::nullopt;
+    axis_sigma.push_back(w ? JsonValue(w->sigma_deg) : JsonValue());
+    axis.push_back(w ? JsonValue(JsonValue::Array{JsonValue(w->inertial.x()), JsonValue(w->inertial.y()),
+                                                  JsonValue(w->inertial.z())})
+                     : JsonValue());
+  }
+  entry.emplace_back("sigma_deg", JsonValue(std::move(sigma)));
+  entry.emplace_back("nees", JsonValue(std::move(nees)));
+  entry.emplace_back("worst_axis_sigma_deg", JsonValue(std::move(axis_sigma)));
+  entry.emplace_back("worst_axis_inertial", JsonValue(std::move(axis)));
   for (const auto& [name, values] : r.series) entry.emplace_back(name, JsonValue(JsonValue::Array(values)));
   return JsonValue(std::move(entry));  // throws for a series name used twice
 }
@@ -231,6 +245,59 @@ std::string table_title(const ExperimentResults& results) {
   return title;
 }
 
+/// "(0.12, -0.98, 0.15)".
+std::string direction_text(const Eigen::Vector3d& v) {
+  std::ostringstream o;
+  o << "(" << printf_number("%.3f", v.x()) << ", " << printf_number("%.3f", v.y()) << ", "
+    << printf_number("%.3f", v.z()) << ")";
+  return o.str();
+}
+
+/// One warning line per (point, estimator) whose posterior σ on some axis exceeds
+/// kUnobservableSigmaDeg on some seed, naming the axis; then one per (point, estimator) with
+/// converged seeds without a covariance.
+std::string uncertainty_warnings(const ExperimentResults& results) {
+  const ExperimentConfig& c = results.config;
+  std::ostringstream out;
+  for (const EstimatorResults& r : results.estimators) {
+    std::ostringstream at;
+    if (c.sweep && r.value)
+      at << " at " << sweep_parameter_info(c.sweep->parameter).name << " = " << printf_number("%.6g", *r.value);
+    if (const std::optional<std::size_t> i = r.unobservable_seed()) {
+      const WorstAxis& w = *r.worst_axis[*i];
+      std::size_t count = 0;
+      for (const auto& a : r.worst_axis) count += a && a->sigma_deg > kUnobservableSigmaDeg ? 1 : 0;
+      const bool swept_t = c.sweep && c.sweep->parameter == SweepParameter::kDuration && r.value;
+      const double hours = swept_t ? *r.value : point_config(c, 0).duration / 3600.0;
+      out << "warning: " << r.estimator << at.str() << ": the attitude about the inertial axis "
+          << direction_text(w.inertial);
+      if (w.angle_to_sun_deg) out << ", " << printf_number("%.1f", *w.angle_to_sun_deg) << " deg from the sun direction";
+      if (w.angle_to_field_deg)
+        out << ", " << printf_number("%.1f", *w.angle_to_field_deg) << " deg from the magnetic field";
+      out << ", is not observable with the sensors " << format_sensor_list(c.sensors) << " and T = "
+          << printf_number("%.6g", hours) << " h: its posterior sigma is " << printf_number("%.3g", w.sigma_deg)
+          << " deg (seed " << results.seeds.at(*i) << "; " << count << " of " << r.worst_axis.size()
+          << " seeds above " << printf_number("%g", kUnobservableSigmaDeg)
+          << " deg), so the MADE of this row is not an accuracy the sensors support\n";
+    }
+    if (const std::optional<double> nees = r.mean_nees(); nees && *nees > kInconsistentNees)
+      out << "warning: " << r.estimator << at.str() << ": its posterior covariance is far smaller than its error "
+          << "(mean NEES " << printf_number("%.3g", *nees) << " over the seeds, 3 if consistent): its sigma deg "
+          << "understates the error\n";
+    std::size_t missing = 0;
+    std::string why;
+    for (const std::string& m : r.covariance_messages)
+      if (!m.empty()) {
+        ++missing;
+        if (why.empty()) why = m;
+      }
+    if (missing > 0)
+      out << "warning: " << r.estimator << at.str() << ": no posterior covariance on " << missing
+          << " converged seed(s): " << why << "\n";
+  }
+  return out.str();
+}
+
 }  // namespace
 
 std::string format_results_table(const ExperimentResults& results) {
@@ -241,13 +308,15 @@ std::string format_results_table(const ExperimentResults& results) {
   // With a sweep, a first column holding the value of each row's point.
   const std::size_t first = c.sweep ? 1 : 0;
   std::vector<std::string> header{"estimator", "MADE mean deg", "MADE std deg", "MADE max deg", "failed",
-                                  "mean iterations", "mean solve s"};
+                                  "sigma deg", "NEES", "mean iterations", "mean solve s"};
   if (c.sweep) header.insert(header.begin(), std::string(sweep_parameter_info(c.sweep->parameter).column));
   std::vector<std::vector<std::string>> rows{header};
   for (const EstimatorResults& r : results.estimators) {
     std::vector<std::string> row{r.estimator, r.mean_deg ? printf_number("%.4g", *r.mean_deg) : "-",
                                  r.std_deg ? printf_number("%.4g", *r.std_deg) : "-",
                                  r.max_deg() ? printf_number("%.4g", *r.max_deg()) : "-", failed_cell(r),
+                                 r.mean_sigma_deg() ? printf_number("%.4g", *r.mean_sigma_deg()) : "-",
+                                 r.mean_nees() ? printf_number("%.3g", *r.mean_nees()) : "-",
                                  printf_number("%.1f", r.mean_iterations()),
                                  printf_number("%.3g", r.mean_solve_seconds())};
     if (c.sweep) row.insert(row.begin(), r.value ? printf_number("%.6g", *r.value) : "-");
@@ -268,6 +337,7 @@ std::string format_results_table(const ExperimentResults& results) {
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << "\n";
   }
+  out << uncertainty_warnings(results);
   return out.str();
 }
 

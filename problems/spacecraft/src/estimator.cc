@@ -8,6 +8,7 @@
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
+#include "ctopt/solver/covariance.hpp"
 #include "ctopt/spacecraft/estimator.hpp"
 #include "ctopt/spacecraft/initial_state_search.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
@@ -28,13 +29,44 @@ struct SplineSolve {
   AnySpline<S3> attitude;
   Eigen::Vector3d final_bias;
   Summary summary;
+  std::vector<AttitudeCovarianceSample> covariance;  ///< at the requested times
+  std::string covariance_message;                   ///< why covariance is empty, if it is
 };
+
+/// The posterior covariance of q(t) at `times` (ctopt/spacecraft/attitude_covariance.hpp): A H⁻¹ Aᵀ
+/// with A = J_value_phi(t) on the O active attitude vertices. Throws DomainError (H not positive
+/// definite) and InvalidArgument (a vertex that is not a parameter block: a bug).
+template <int O>
+std::vector<AttitudeCovarianceSample> attitude_covariance(SplineAttitudeProblem<O>& problem,
+                                                          const std::vector<double>& times) {
+  const LieSpline<S3, O> q = problem.attitude();
+  const std::vector<double*>& vertices = problem.attitude_variables().vertices();
+  std::vector<TangentLinearMap> maps;
+  maps.reserve(times.size());
+  for (const double t : times) {
+    const auto jacobian = q.J_value_phi(std::clamp(t, q.t_min(), q.t_max()));
+    TangentLinearMap map{3, {}};
+    for (int j = 0; j < O; ++j) {
+      const std::size_t k = static_cast<std::size_t>(jacobian.first_vertex + j);
+      const std::optional<ParameterBlockId> id = problem.registry().find(vertices.at(k));
+      if (!id) throw InvalidArgument("attitude vertex " + std::to_string(k) + " is not a parameter block");
+      map.terms.emplace_back(*id, jacobian.blocks[static_cast<std::size_t>(j)]);
+    }
+    maps.push_back(std::move(map));
+  }
+  const std::vector<Eigen::MatrixXd> cov = compute_linear_map_covariances(problem.problem(), maps);
+  std::vector<AttitudeCovarianceSample> out;
+  // The vertices' chart is S3's φ (exp(φ) rotates by 2|φ|, Eq. 33): δθ = 2φ, Cov(δθ) = 4 Cov(φ).
+  for (std::size_t i = 0; i < times.size(); ++i) out.push_back({times[i], 4.0 * cov[i]});
+  return out;
+}
 
 /// Solves the order-O problem from `init`; with `iterates`, appends the estimate at iteration 0
 /// and after every further iteration (the solver's callbacks see the state after each one).
 SplineSolve solve_spline(int order, const SensorReadings& readings, const EstimatorSettings& settings,
                          SplineGrid grid, const AttitudeSequence& init, SolverOptions options,
-                         std::vector<std::shared_ptr<const AttitudeTrajectory>>* iterates = nullptr) {
+                         std::vector<std::shared_ptr<const AttitudeTrajectory>>* iterates = nullptr,
+                         const std::vector<double>* covariance_times = nullptr) {
   return dispatch_order(order, [&](auto order_constant) {
     constexpr int O = decltype(order_constant)::value;
     SplineAttitudeProblem<O> problem(readings, settings, grid, init.times, init.attitudes);
@@ -45,7 +77,15 @@ SplineSolve solve_spline(int order, const SensorReadings& readings, const Estima
       });
     }
     Summary summary = problem.solve(options);
-    return SplineSolve{AnySpline<S3>(problem.attitude()), problem.bias(grid.t_end), std::move(summary)};
+    SplineSolve out{AnySpline<S3>(problem.attitude()), problem.bias(grid.t_end), std::move(summary), {}, {}};
+    if (covariance_times != nullptr && !covariance_times->empty()) {
+      try {
+        out.covariance = attitude_covariance(problem, *covariance_times);
+      } catch (const DomainError& e) {
+        out.covariance_message = e.what();
+      }
+    }
+    return out;
   });
 }
 
@@ -69,6 +109,13 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
     throw InvalidArgument("spline estimator: max_iterations = " + std::to_string(s.max_iterations) +
                           ", expected at least 1");
   }
+  for (const auto& [value, name] : {std::pair{s.function_tolerance, "function_tolerance"},
+                                    std::pair{s.parameter_tolerance, "parameter_tolerance"},
+                                    std::pair{s.gradient_tolerance, "gradient_tolerance"}}) {
+    if (!std::isfinite(value) || value < 0.0)
+      throw InvalidArgument(std::string("spline estimator: ") + name + " = " + format_double(value) +
+                            ", expected a finite value >= 0");
+  }
   if (s.loss != RobustLoss::kNone && (!std::isfinite(s.loss_scale) || !(s.loss_scale > 0.0))) {
     throw InvalidArgument("spline estimator: loss_scale = " + format_double(s.loss_scale) +
                           " (sigma), expected a finite value > 0");
@@ -76,6 +123,14 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
   if (!std::isfinite(s.init_subbatch) || !(s.init_subbatch > 0.0)) {
     throw InvalidArgument("spline estimator: init_subbatch = " + format_double(s.init_subbatch) +
                           " s, expected a finite value > 0");
+  }
+  if (!std::isfinite(s.uncertainty_window) || s.uncertainty_window < 0.0) {
+    throw InvalidArgument("spline estimator: uncertainty_window = " + format_double(s.uncertainty_window) +
+                          " s, expected a finite value >= 0 (0 = no covariance)");
+  }
+  if (s.uncertainty_samples < 1) {
+    throw InvalidArgument("spline estimator: uncertainty_samples = " + std::to_string(s.uncertainty_samples) +
+                          ", expected at least 1");
   }
   if (!std::isfinite(s.prior_rate_sigma) || !(s.prior_rate_sigma > 0.0)) {
     throw InvalidArgument("spline estimator: prior_rate_sigma = " + format_double(s.prior_rate_sigma) +
@@ -149,8 +204,11 @@ EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_ter
   // iterations at order 4 in the default configuration and does not converge within 100 at orders
   // >= 12 with 2 s knots, whose near-null vertex directions it barely damps; the identity converges
   // in 3 and about 60 (docs/SPACECRAFT.md).
-  options.damping = Damping::kIdentity;
+  options.damping = settings.damping;
   options.max_iterations = settings.max_iterations;
+  options.function_tolerance = settings.function_tolerance;
+  options.parameter_tolerance = settings.parameter_tolerance;
+  options.gradient_tolerance = settings.gradient_tolerance;
   options.log = settings.log;
 
   EstimateResult result;
@@ -193,8 +251,18 @@ EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_ter
         break;
       }
     }
+    const std::vector<double> covariance_times =
+        settings.uncertainty_window > 0.0
+            ? uncertainty_sample_times(readings, settings.sensors, T, settings.uncertainty_window,
+                                       settings.uncertainty_samples)
+            : std::vector<double>{};
     const SplineSolve final_solve = solve_spline(order, readings, settings, {T, spacing, gyro_term}, init, options,
-                                                 settings.record_iterates ? &result.iterates : nullptr);
+                                                 settings.record_iterates ? &result.iterates : nullptr,
+                                                 &covariance_times);
+    result.attitude_covariance = final_solve.covariance;
+    result.covariance_message = final_solve.covariance_message;
+    if (settings.uncertainty_window > 0.0 && covariance_times.empty())
+      result.covariance_message = "no bearing reading in the uncertainty window";
     const Summary& s = final_solve.summary;
     for (const IterationSummary& it : s.iteration_log) {
       if (it.iteration > 0) result.iteration_seconds.push_back(it.iteration_time_seconds);

@@ -149,9 +149,23 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
   const ScreenedReadings screened(input, settings.sensors, settings.bad_readings, "MEKF");
   const SensorReadings& readings = screened.readings();
   check_settings(readings, settings);  // after screening: a used sensor must keep a reading
+  if (!std::isfinite(settings.uncertainty_window) || settings.uncertainty_window < 0.0 ||
+      settings.uncertainty_samples < 1) {
+    throw InvalidArgument("MEKF: uncertainty_window = " + format_double(settings.uncertainty_window) +
+                          " s, uncertainty_samples = " + std::to_string(settings.uncertainty_samples) +
+                          ", expected a finite window >= 0 (0 = no covariance) and at least 1 sample");
+  }
   const SensorSet& used = settings.sensors;
   const bool gyro_form = used.gyro;
   const std::vector<double> times = filter_times(readings, used);
+  // The filter times where P_δθ is kept (ctopt/spacecraft/attitude_covariance.hpp).
+  const std::vector<double> covariance_times =
+      settings.uncertainty_window > 0.0
+          ? uncertainty_sample_times(readings, used, readings.duration, settings.uncertainty_window,
+                                     settings.uncertainty_samples)
+          : std::vector<double>{};
+  std::vector<AttitudeCovarianceSample> covariance;
+  std::size_t next_covariance = 0;
 
   FilterState x;
   x.attitude = settings.prior_attitude_mean;
@@ -217,6 +231,10 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
       }
       out_times.push_back(tk);
       out_attitudes.push_back(x.attitude);
+      while (next_covariance < covariance_times.size() && covariance_times[next_covariance] < tk - kTimeMatch)
+        ++next_covariance;
+      if (next_covariance < covariance_times.size() && std::abs(covariance_times[next_covariance] - tk) <= kTimeMatch)
+        covariance.push_back({tk, x.covariance.topLeftCorner<3, 3>()});
     }
   } catch (const InvalidArgument& e) {  // a non-finite state reached S3 (exp, project)
     failure = std::string("numerical failure after t = ") + format_double(t) + " s: " + e.what();
@@ -228,6 +246,9 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
   if (!out_times.empty())
     result.trajectory = std::make_shared<SampledTrajectory>(std::move(out_times), std::move(out_attitudes));
   result.converged = failure.empty();
+  if (result.converged) result.attitude_covariance = std::move(covariance);
+  if (settings.uncertainty_window > 0.0 && result.attitude_covariance.empty())
+    result.covariance_message = failure.empty() ? "no filter time in the uncertainty window" : "the filter failed";
   result.message = failure.empty() ? "filtered " + std::to_string(times.size()) + " times (" +
                                          (gyro_form ? "gyro" : "dynamics") + " form)"
                                    : "MEKF failed: " + failure;

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -219,6 +220,12 @@ class ParameterBlockRegistry {
   }
   /// Number of known blocks.
   std::size_t size() const { return ids_.size(); }
+  /// The id of `data` if it is a known block (e.g. a spline vertex, for a covariance query).
+  std::optional<ParameterBlockId> find(const double* data) const {
+    const auto it = ids_.find(const_cast<double*>(data));
+    if (it == ids_.end()) return std::nullopt;
+    return it->second;
+  }
 
  private:
   std::unordered_map<double*, ParameterBlockId> ids_;

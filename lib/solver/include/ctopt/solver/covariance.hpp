@@ -8,8 +8,14 @@
 /// matrices are the true ones, H⁻¹ is the (Laplace/Cramér–Rao) covariance of the estimate.
 /// Covariances are in the blocks' TANGENT spaces (local chart; for a group-valued block the
 /// covariance of φ in exp(φ) ḡ). Constant blocks have no tangent variables and are rejected.
+///
+/// compute_linear_map_covariances: the covariance A_i H⁻¹ A_iᵀ of linear functions y_i = A_i δx of
+/// the tangent coordinates (e.g. the attitude of a spline at time t through the Jacobian of its
+/// value with respect to its O active control vertices): one factorization and, per function, one
+/// solve per row of A_i, whatever the number of blocks it touches (no joint covariance is formed).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -53,5 +59,20 @@ class Covariance {
 /// constrained, e.g. a gauge freedom).
 Covariance compute_covariance(const Problem& problem, const std::vector<ParameterBlockId>& blocks,
                               const CovarianceOptions& options = {});
+
+/// A linear function y = Σ_k A_k δx_{b_k} (rows × 1) of the tangent coordinates of variable blocks.
+struct TangentLinearMap {
+  int rows = 0;  ///< dimension of y
+  /// (block b_k, A_k): rows × tangent_size(b_k) each; a block may appear once.
+  std::vector<std::pair<ParameterBlockId, Eigen::MatrixXd>> terms;
+};
+
+/// Cov(y_i) = A_i H⁻¹ A_iᵀ (rows_i × rows_i) for every map, H as in compute_covariance (see the
+/// header). Throws ctopt::InvalidArgument for a map without terms or rows < 1, a term whose matrix
+/// is not rows × tangent_size or not finite, or whose block is unknown, repeated in the map,
+/// constant or touched by no residual; ctopt::DomainError as compute_covariance.
+std::vector<Eigen::MatrixXd> compute_linear_map_covariances(const Problem& problem,
+                                                            const std::vector<TangentLinearMap>& maps,
+                                                            const CovarianceOptions& options = {});
 
 }  // namespace ctopt

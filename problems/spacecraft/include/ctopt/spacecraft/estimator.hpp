@@ -30,6 +30,8 @@
 #include <Eigen/Core>
 
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/solver/solver_options.hpp"
+#include "ctopt/spacecraft/attitude_covariance.hpp"
 #include "ctopt/spacecraft/initial_state_search_options.hpp"
 #include "ctopt/spacecraft/model.hpp"
 #include "ctopt/spacecraft/readings.hpp"
@@ -82,6 +84,15 @@ struct EstimatorSettings {
   /// Length of the gyro-integration sub-batches of the initialization, s (about 10 min).
   double init_subbatch = 600.0;
   int max_iterations = 100;              ///< of each solve
+  /// The stopping rules of every batch solve (ctopt/solver/solver_options.hpp), Ceres' defaults:
+  /// |ΔF| ≤ function_tolerance · F after an accepted step, |δ| ≤ parameter_tolerance (|x| +
+  /// parameter_tolerance), |g|∞ ≤ gradient_tolerance. The Summary names the one that fired.
+  double function_tolerance = 1e-6;
+  double parameter_tolerance = 1e-8;  ///< see function_tolerance
+  double gradient_tolerance = 1e-10;  ///< see function_tolerance
+  /// Levenberg–Marquardt's damping D of the batch solves (Levenberg's identity by default;
+  /// docs/SPACECRAFT.md compares it with Marquardt's scaled diagonal per order).
+  Damping damping = Damping::kIdentity;
   std::ostream* log = nullptr;           ///< if set, the solver's iteration log of every solve
   /// Where batch estimators start (ignored by filters).
   InitialGuess initial_guess = InitialGuess::kInitialStateSearch;
@@ -92,6 +103,14 @@ struct EstimatorSettings {
   /// 0.5 deg/s): the dynamics-form MEKF's initial-rate prior N(0, σ² 1) and the span (± 3σ) of the
   /// initial-state search's rate grid. The spline problems have no rate prior (Section IV.B).
   double prior_rate_sigma = 1.0 * kDegree;
+  /// Posterior attitude covariance (EstimateResult::attitude_covariance, every estimator): sampled
+  /// at the bearing-reading times in ]T − uncertainty_window, T], s, at most uncertainty_samples of
+  /// them (ctopt/spacecraft/attitude_covariance.hpp); 0 = not computed (the default; the experiment
+  /// runner sets its MADE window).
+  double uncertainty_window = 0.0;
+  /// See uncertainty_window; >= 1. A spline estimate costs one factorization of H and 3 solves per
+  /// sample.
+  int uncertainty_samples = 16;
   /// Batch estimators: keep the estimate after every iteration of the final solve in
   /// EstimateResult::iterates (for Fig. 14's MADE over iterations). Ignored by filters.
   bool record_iterates = false;
@@ -126,6 +145,13 @@ struct EstimateResult {
   /// after the rough fit), 1, 2, … of the final solve (a rejected step repeats the previous
   /// estimate). Empty otherwise.
   std::vector<std::shared_ptr<const AttitudeTrajectory>> iterates;
+  /// With EstimatorSettings::uncertainty_window > 0: the posterior attitude covariance at the
+  /// sample times (ctopt/spacecraft/attitude_covariance.hpp); empty if it was not requested or
+  /// could not be computed (then covariance_message says why).
+  std::vector<AttitudeCovarianceSample> attitude_covariance;
+  /// Why attitude_covariance is empty although requested (e.g. "the Hessian is not positive
+  /// definite"); "" otherwise.
+  std::string covariance_message;
   /// The readings left out as bad (non-finite, repeated time; ctopt/spacecraft/screening.hpp);
   /// data.summary() is also appended to message when something was skipped.
   DataReport data;

@@ -60,6 +60,8 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "ctopt/core/json.hpp"
 #include "ctopt/experiments/spacecraft/sweep.hpp"
 #include "ctopt/spacecraft/estimator.hpp"
@@ -221,8 +223,27 @@ using SeriesHook =
     std::function<SeedSeries(const SimulatedData& data, std::string_view estimator, const EstimateResult& result)>;
 
 /// The member names of a JSON results entry that a SeedSeries may not use: "value", "estimator",
-/// "made_deg", "mean_deg", "std_deg", "failed", "iterations", "solve_seconds".
+/// "made_deg", "mean_deg", "std_deg", "failed", "iterations", "solve_seconds", "sigma_deg", "nees",
+/// "worst_axis_sigma_deg", "worst_axis_inertial".
 const std::vector<std::string>& reserved_result_members();
+
+/// A posterior attitude σ above this on some axis, deg, is reported as not observable
+/// (format_results_table's warning; ctopt/spacecraft/uncertainty.hpp).
+inline constexpr double kUnobservableSigmaDeg = 10.0;
+
+/// A mean NEES over the seeds above this (3 for a consistent estimator: 10 times that) is reported
+/// as a posterior covariance that understates the error (format_results_table's warning).
+inline constexpr double kInconsistentNees = 30.0;
+
+/// The least determined attitude axis of one estimate over the MADE window
+/// (summarize_attitude_uncertainty), with its angles to the reference directions of the used
+/// bearing sensors (the mean inertial sun direction and magnetic field over the window).
+struct WorstAxis {
+  double sigma_deg = 0.0;                                   ///< posterior σ about the axis, deg
+  Eigen::Vector3d inertial = Eigen::Vector3d::UnitX();      ///< unit axis, inertial frame
+  std::optional<double> angle_to_sun_deg;    ///< angle between the axis line and s_I, 0 … 90; nullopt without sun
+  std::optional<double> angle_to_field_deg;  ///< same for B_I; nullopt without TAM
+};
 
 /// One estimator on one seed.
 struct SeedEstimate {
@@ -232,6 +253,12 @@ struct SeedEstimate {
   double solve_seconds = 0.0;      ///< wall time of the estimate, s
   std::string solver_log;          ///< the solver's iteration log (RunHooks::capture_solver_logs)
   SeedSeries series;               ///< RunHooks::series of this estimate (empty without the hook)
+  /// The posterior attitude σ over the MADE window (ctopt/spacecraft/uncertainty.hpp), deg; nullopt
+  /// for a failed seed or when the estimator gave no covariance (covariance_message says why).
+  std::optional<double> sigma_deg;
+  std::optional<double> nees;          ///< NEES over the window against the truth (3 if consistent)
+  std::optional<WorstAxis> worst_axis; ///< the least determined axis (with sigma_deg)
+  std::string covariance_message;      ///< EstimateResult::covariance_message
 };
 
 /// Everything computed for one run (one seed at one point), estimators in config order.
@@ -283,6 +310,13 @@ struct EstimatorResults {
   std::vector<int> iterations;               ///< per seed (failed seeds included)
   std::vector<double> solve_seconds;         ///< per seed (failed seeds included)
   std::vector<std::uint64_t> failed;         ///< seed numbers without a MADE, ascending
+  /// Per seed: the posterior attitude σ over the MADE window, deg; the NEES; the least determined
+  /// axis (SeedEstimate); nullopt where there is none.
+  std::vector<std::optional<double>> sigma_deg;
+  std::vector<std::optional<double>> nees;  ///< see sigma_deg
+  std::vector<std::optional<WorstAxis>> worst_axis;  ///< see sigma_deg
+  /// Per seed: why the seed has no σ although it converged ("" otherwise).
+  std::vector<std::string> covariance_messages;
   /// Mean of the MADE over the converged seeds, deg (nullopt if every seed failed).
   std::optional<double> mean_deg;
   /// Sample standard deviation (n − 1 in the denominator) of the MADE over the n converged seeds,
@@ -298,6 +332,13 @@ struct EstimatorResults {
   /// The largest MADE over the converged seeds, deg (nullopt if every seed failed): the worst case
   /// of a Monte Carlo ensemble (docs/RELIABILITY.md).
   std::optional<double> max_deg() const;
+  /// Mean of sigma_deg over the seeds that have one (nullopt if none).
+  std::optional<double> mean_sigma_deg() const;
+  /// Mean of nees over the seeds that have one (nullopt if none): 3 for a consistent estimator.
+  std::optional<double> mean_nees() const;
+  /// The seed whose worst axis has the largest σ, if that σ exceeds kUnobservableSigmaDeg
+  /// (nullopt otherwise): its index into the per-seed vectors.
+  std::optional<std::size_t> unobservable_seed() const;
 };
 
 /// The first run's data and estimates (RunHooks::keep_first_seed).

@@ -35,7 +35,11 @@
 ///                   "made_deg": [...],      // one per seed in seed_numbers order, null if failed
 ///                   "mean_deg": ..., "std_deg": ...,  // over the converged seeds (null if none / < 2)
 ///                   "failed": [...],        // seed numbers
-///                   "iterations": [...], "solve_seconds": [...]   // per seed
+///                   "iterations": [...], "solve_seconds": [...],  // per seed
+///                   "sigma_deg": [...],     // per seed: posterior attitude sigma over the MADE
+///                                           // window (ctopt/spacecraft/uncertainty.hpp), null if none
+///                   "nees": [...],          // per seed: NEES over the window (3 if consistent)
+///                   "worst_axis_sigma_deg": [...], "worst_axis_inertial": [[x, y, z] | null, ...]
 ///                   /* then one per-seed array per RunHooks::series name, if any */}, ...]}
 ///
 /// "results" holds one entry per (value, estimator): ordered by value, then by estimator in
@@ -86,7 +90,12 @@ void save_experiment_json(const std::string& path, const ExperimentResults& resu
 /// The summary for a terminal: a line naming the setting (and the sweep, the shard, a test cap),
 /// then one aligned row per estimator — with a sweep per (value, estimator), the value in a first
 /// column — with mean and standard deviation of the MADE (deg), the failed seeds (their numbers if
-/// at most five), the mean iterations and the mean solve time (s) over the seeds.
+/// at most five), the mean posterior attitude sigma ("sigma deg") and NEES over the seeds that have
+/// them, the mean iterations and the mean solve time (s) over the seeds. Then a warning line for
+/// every row with a seed whose posterior sigma about some axis exceeds kUnobservableSigmaDeg,
+/// naming the inertial axis (and its angles to the sun direction and the field) as not observable
+/// with these sensors and this T, one for a mean NEES above kInconsistentNees (the covariance
+/// understates the error) and one for converged seeds without a covariance.
 std::string format_results_table(const ExperimentResults& results);
 
 /// What write_first_seed_dump wrote.
