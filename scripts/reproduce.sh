@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 
 seeds=20
 threads=$(nproc 2>/dev/null || echo 2)
-presets="fig3 fig3-bias-prior fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig12-gyro fig13 fig14 fig14-dynamics fig15 fig15-gyro fig16"
+presets="fig3 fig3-bias-prior fig3-dynamics fig3-dynamics-sun-tam fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig12-gyro fig13 fig14 fig14-dynamics fig15 fig15-gyro fig16"
 usage() {
   echo "usage: bash scripts/reproduce.sh [--seeds N (default 20)] [--threads N (default: all cores)] [--presets \"fig3 fig5 ...\" (default: all)]" >&2
   exit 2

@@ -342,7 +342,7 @@ TEST(ExperimentPresets, RegistryNamesCaptionsAndLookup) {
   EXPECT_EQ(sun_tam.duration, 720.0);
   expect_invalid([] { find_preset("fig99"); },
                  "--preset 'fig99': unknown preset, expected one of default, gyro-tam, sun-tam, tam, fig3, fig4, fig5, "
-                 "fig6, fig7, fig8, fig9, fig10, fig11, fig12, fig12-gyro, fig15, fig15-gyro, fig13, fig14, fig14-dynamics, fig3-bias-prior (see --list-presets)");
+                 "fig6, fig7, fig8, fig9, fig10, fig11, fig12, fig12-gyro, fig15, fig15-gyro, fig13, fig14, fig14-dynamics, fig3-bias-prior, fig3-dynamics, fig3-dynamics-sun-tam (see --list-presets)");
   // A copy is independent of the registry: "flags override" by assignment.
   ExperimentConfig c = preset_config("default");
   c.seeds = 3;

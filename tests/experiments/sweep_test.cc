@@ -728,7 +728,7 @@ TEST(SweepPresets, TheFiguresOfSectionV) {
   EXPECT_EQ(names, (std::vector<std::string>{"default", "gyro-tam", "sun-tam", "tam", "fig3", "fig4", "fig5", "fig6",
                                              "fig7", "fig8", "fig9", "fig10", "fig11", "fig12", "fig12-gyro", "fig15",
                                              "fig15-gyro", "fig13", "fig14", "fig14-dynamics",
-                                             "fig3-bias-prior"}));
+                                             "fig3-bias-prior", "fig3-dynamics", "fig3-dynamics-sun-tam"}));
   const std::vector<std::string> gyro{"spl2", "spl4", "spl6", "splVan", "MEKF"};
   const std::vector<std::string> dynamics{"spl4", "spl6", "spl9", "MEKF"};
   const struct {
@@ -773,6 +773,17 @@ TEST(SweepPresets, TheFiguresOfSectionV) {
     EXPECT_FALSE(p.series) << f.name;
   }
   EXPECT_EQ(preset_config("fig3").initial_bias_deg_per_h, 1000.0);
+  // Beyond the paper: Fig. 3's sweep over T for the dynamics model, TAM only and sun + TAM.
+  for (const auto& [name, sun] : {std::pair{"fig3-dynamics", false}, std::pair{"fig3-dynamics-sun-tam", true}}) {
+    const ExperimentConfig c = preset_config(name);
+    EXPECT_TRUE(!c.sensors.gyro && c.sensors.sun == sun && c.sensors.tam) << name;
+    EXPECT_EQ(c.estimators, dynamics) << name;
+    ASSERT_TRUE(c.sweep.has_value()) << name;
+    EXPECT_EQ(c.sweep->parameter, SweepParameter::kDuration) << name;
+    EXPECT_EQ(c.sweep->values, preset_config("fig3").sweep->values) << name;
+    EXPECT_EQ(c.prior_error_deg, 120.0) << name;
+    EXPECT_EQ(c.initial_guess, InitialGuess::kInitialStateSearch) << name;
+  }
   EXPECT_EQ(preset_config("fig4").initial_bias_deg_per_h, 0.0);
   for (const char* name : {"fig7", "fig11"}) {
     EXPECT_EQ(preset_config(name).readings_per_sensor, std::optional<int>(64)) << name;

@@ -219,6 +219,19 @@ std::vector<ExperimentPreset> build_presets() {
   fig3w.config.initial_bias_deg_per_h = 1000.0;
   fig3w.config.prior_bias_sigma_deg_per_h = 1000.0;
   presets.push_back(std::move(fig3w));
+
+  // Beyond the paper (issue 24): the convergence over T that Sec. V.B skips for the dynamics model
+  // "because we do not have an initialization method reliable enough"; the batch estimators start
+  // from the initial-state search (ctopt/spacecraft/initial_state_search.hpp), the prior 120 deg off.
+  presets.push_back(sweep_preset(
+      "fig3-dynamics",
+      "Beyond the paper: Fig. 3's convergence over T = 0.1 ... 2 h for the dynamics model, TAM only, prior "
+      "120 deg off (the paper skips it for want of an initialization): MADE(100 s); spl4/spl6/spl9/MEKF",
+      kTam, kDynamicsEstimators, SweepParameter::kDuration, kDurations));
+  presets.push_back(sweep_preset(
+      "fig3-dynamics-sun-tam",
+      "Beyond the paper: as fig3-dynamics with sun + TAM: MADE(100 s) over T = 0.1 ... 2 h; spl4/spl6/spl9/MEKF",
+      kSunTam, kDynamicsEstimators, SweepParameter::kDuration, kDurations));
   return presets;
 }
 
