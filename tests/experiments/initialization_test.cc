@@ -4,6 +4,7 @@
 // bias. Each ensemble counts the seeds whose estimate converged more than 1 deg off the truth ("wrong
 // minima"): with the initialization of Section IV.E (the constant start at the prior mean, the gyro
 // integration from the prior) these configurations had 4 of 12 and 5 of 10 such seeds.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "ctopt/experiments/spacecraft/experiment.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 
 namespace ctopt::spacecraft {
 namespace {
@@ -60,6 +62,39 @@ TEST(Initialization, GyroWithAnUnknownLargeBiasFindsTheRightMinimumOnEverySeed) 
   const ExperimentResults r = run_experiment(c);
   EXPECT_TRUE(r.at(0, 0).failed.empty());
   EXPECT_EQ(wrong_seeds(r.at(0, 0)), 0) << "max " << r.at(0, 0).max_deg().value_or(-1.0) << " deg";
+}
+
+TEST(Initialization, Fig3BiasPriorSeedsThatDidNotConvergeFromOneHour) {
+  // fig3-bias-prior (gyro + TAM, 1000 deg/h bias, bias prior 1000 deg/h): seeds 3 and 18 ended on
+  // the iteration limit at every T >= 1 h with the gyro integration of Section IV.E (issue 24); from
+  // the search both converge, within 0.01 deg at T = 1 h.
+  for (const std::uint64_t seed : {3u, 18u}) {
+    ExperimentConfig c = preset_config("fig3-bias-prior");
+    c.sweep.reset();
+    c.duration = 3600.0;
+    c.estimators = {"spl4"};
+    c.seeds = 1;
+    c.first_seed = seed;
+    const ExperimentResults r = run_experiment(c);
+    EXPECT_TRUE(r.at(0, 0).failed.empty()) << "seed " << seed << ": " << r.at(0, 0).failures[0];
+    EXPECT_EQ(wrong_seeds(r.at(0, 0), 0.05), 0) << "seed " << seed;
+  }
+}
+
+TEST(Initialization, Fig3DynamicsConvergesOnEverySeedFromHalfAnHour) {
+  // fig3-dynamics (TAM only, dynamics model, prior 120 deg off) at T = 0.5 h, the issue's bound for
+  // "every seed converged"; measured at 0.75 and 2 h on 10 seeds: max 0.032 and 0.049 deg.
+  ExperimentConfig c = preset_config("fig3-dynamics");
+  c.sweep.reset();
+  c.duration = 1800.0;
+  c.estimators = {"spl4", "MEKF"};
+  c.seeds = 3;
+  c.threads = 2;
+  const ExperimentResults r = run_experiment(c);
+  EXPECT_TRUE(r.at(0, 0).failed.empty());
+  EXPECT_EQ(wrong_seeds(r.at(0, 0), 0.05), 0) << "max " << r.at(0, 0).max_deg().value_or(-1.0) << " deg";
+  ASSERT_TRUE(r.at(0, 0).mean_deg && r.at(0, 1).mean_deg);
+  EXPECT_LT(*r.at(0, 0).mean_deg, *r.at(0, 1).mean_deg);
 }
 
 }  // namespace
