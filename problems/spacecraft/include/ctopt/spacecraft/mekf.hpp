@@ -64,8 +64,13 @@
 /// the time and the reason in the message, and the trajectory holds the estimates before that time
 /// (null if there are none). iterations = 1 (one pass over the data; a filter has no solver
 /// iterations). final_cost = 0 (a filter minimizes no objective). solve_seconds = wall time.
+/// With settings.uncertainty_window > 0, attitude_covariance holds the a-posteriori P_δθ (the
+/// rotation-vector chart above) at the filter times that are sample times of the window
+/// (ctopt/spacecraft/attitude_covariance.hpp), if the filter ran to T.
 ///
-/// Settings used: sensors, noise, model (dynamics form), the prior means and σ's. Ignored (they make
+/// Settings used: sensors, noise, model (dynamics form), the prior means and σ's, the
+/// uncertainty window and samples (a negative or non-finite window, or samples < 1, is a
+/// configuration error). Ignored (they make
 /// no sense for a filter): knot_spacing, accel_penalty, init_subbatch, max_iterations, log.
 /// Configuration errors throw ctopt::InvalidArgument before any work: a non-positive or non-finite
 /// duration, no bearing sensor, a used sensor without readings in [0, T], a non-positive sensor

@@ -15,8 +15,13 @@
 ///   2. the rough fit of Section III.G (sign association, additive fit with settings.accel_penalty,
 ///      projection) of that sequence onto the knots;
 ///   3. the full batch solve of SplineAttitudeProblem<O>: Levenberg–Marquardt with identity damping
-///      (Levenberg's; see estimator.cc for the measured reason), initial λ 1e-4, at most
-///      settings.max_iterations iterations, CHOLMOD.
+///      (Levenberg's; see estimator.cc for the measured reason; settings.damping), initial λ 1e-4,
+///      at most settings.max_iterations iterations, settings' function, parameter and gradient
+///      tolerances (Ceres' defaults), CHOLMOD;
+///   4. with settings.uncertainty_window > 0, the posterior attitude covariance 4 A H⁻¹ Aᵀ at the
+///      sample times of the window (ctopt/spacecraft/attitude_covariance.hpp) from the final
+///      solve's problem; a Hessian that is not positive definite leaves EstimateResult::
+///      attitude_covariance empty with the reason in covariance_message (the estimate stands).
 /// The result carries the wall time of every iteration of the final solve (iteration_seconds,
 /// Fig. 13) and, with settings.record_iterates, the estimate after every one of its iterations
 /// (iterates, Fig. 14); the sub-batch solves of step 1 are not part of either.
