@@ -97,5 +97,21 @@ TEST(Initialization, Fig3DynamicsConvergesOnEverySeedFromHalfAnHour) {
   EXPECT_LT(*r.at(0, 0).mean_deg, *r.at(0, 1).mean_deg);
 }
 
+TEST(Convergence, ASlowTailFromAConstantStartIsNotAFailedSeed) {
+  // fig14 (gyro + TAM, constant start at the prior 120 deg off), spl10, seed 4: with 100 iterations
+  // the solve ended on MAX_ITERATIONS already at spl8's accuracy and the seed counted as failed
+  // (issue 24); it converges on FUNCTION_TOLERANCE after about 120 iterations with the same MADE.
+  ExperimentConfig c = preset_config("fig14");
+  c.estimators = {"spl8", "spl10"};
+  c.seeds = 1;
+  c.first_seed = 4;
+  c.threads = 2;
+  const ExperimentResults r = run_experiment(c);
+  ASSERT_TRUE(r.at(0, 1).failed.empty()) << r.at(0, 1).failures[0];
+  EXPECT_GT(r.at(0, 1).iterations[0], 100);
+  ASSERT_TRUE(r.at(0, 0).made_deg[0] && r.at(0, 1).made_deg[0]);
+  EXPECT_NEAR(*r.at(0, 1).made_deg[0], *r.at(0, 0).made_deg[0], 1e-3);
+}
+
 }  // namespace
 }  // namespace ctopt::spacecraft
