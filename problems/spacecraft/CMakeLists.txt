@@ -19,8 +19,11 @@ ctopt_add_module(NAME spacecraft
     src/trajectory.cc
     src/sampled_trajectory.cc
     src/metric.cc
+    src/attitude_covariance.cc
+    src/uncertainty.cc
     src/qmethod.cc
     src/initialization.cc
+    src/initial_state_search.cc
     src/screening.cc
     src/estimator.cc
     src/vandersteen_estimator.cc

@@ -89,6 +89,9 @@ class FakeEstimator final : public Estimator {
   FakeEstimator(std::string name, const SweepBook& book, Seen& seen)
       : name_(std::move(name)), book_(book), seen_(seen) {}
   std::string name() const override { return name_; }
+  std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+    return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+  }
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override {
     const SimulatedData& data = book_.find(readings);
     {
@@ -132,6 +135,9 @@ EstimatorFactory any_name() {
   return [](std::string_view) -> std::unique_ptr<Estimator> {
     struct Null final : Estimator {
       std::string name() const override { return "null"; }
+    std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override {
+      return settings.knot_spacing > 0.0 ? settings.knot_spacing : 2.0 * sensor_period;  // a spline's default
+    }
       EstimateResult estimate(const SensorReadings&, const EstimatorSettings&) const override { return {}; }
     };
     return std::make_unique<Null>();
@@ -479,7 +485,7 @@ TEST(SweepResultsJson, ParameterValuesShardAndTheSweptConfigMembersNull) {
   }
   // The duration sweep: duration null in config, the values in hours.
   ExperimentConfig t = sweep_config(SweepParameter::kDuration, {0.005, 0.01}, {"rot1"});
-  const JsonValue tc = experiment_config_json(t);
+  const JsonValue tc = experiment_config_json(t, any_name());
   EXPECT_TRUE(tc.find("duration_h")->is_null());
   EXPECT_EQ(tc.find("made_window_s")->as_number(), 10.0);
 }
@@ -694,8 +700,9 @@ TEST(Merge, EveryErrorNamesTheFileAndWhatWasExpected) {
         member(o, "results") = JsonValue(std::move(results));
       },
       other + "\"results\"[0] has the members value, estimator, made_deg, mean_deg, std_deg, failed, iterations, "
-              "solve_seconds, expected value, estimator, made_deg, mean_deg, std_deg, failed, iterations, "
-              "solve_seconds, seed_id as in shard0of2.json");
+              "solve_seconds, sigma_deg, nees, worst_axis_sigma_deg, worst_axis_inertial, expected value, estimator, "
+              "made_deg, mean_deg, std_deg, failed, iterations, solve_seconds, sigma_deg, nees, "
+              "worst_axis_sigma_deg, worst_axis_inertial, seed_id as in shard0of2.json");
   // A different thread count is not a different experiment.
   EXPECT_NO_THROW(merge_results(changed_pair(
       [](auto& o) { member(o, "config") = with_member(member(o, "config"), "threads", JsonValue(64.0)); })));
@@ -721,7 +728,7 @@ TEST(SweepPresets, TheFiguresOfSectionV) {
   EXPECT_EQ(names, (std::vector<std::string>{"default", "gyro-tam", "sun-tam", "tam", "fig3", "fig4", "fig5", "fig6",
                                              "fig7", "fig8", "fig9", "fig10", "fig11", "fig12", "fig12-gyro", "fig15",
                                              "fig15-gyro", "fig13", "fig14", "fig14-dynamics",
-                                             "fig3-bias-prior"}));
+                                             "fig3-bias-prior", "fig3-dynamics", "fig3-dynamics-sun-tam"}));
   const std::vector<std::string> gyro{"spl2", "spl4", "spl6", "splVan", "MEKF"};
   const std::vector<std::string> dynamics{"spl4", "spl6", "spl9", "MEKF"};
   const struct {
@@ -766,6 +773,17 @@ TEST(SweepPresets, TheFiguresOfSectionV) {
     EXPECT_FALSE(p.series) << f.name;
   }
   EXPECT_EQ(preset_config("fig3").initial_bias_deg_per_h, 1000.0);
+  // Beyond the paper: Fig. 3's sweep over T for the dynamics model, TAM only and sun + TAM.
+  for (const auto& [name, sun] : {std::pair{"fig3-dynamics", false}, std::pair{"fig3-dynamics-sun-tam", true}}) {
+    const ExperimentConfig c = preset_config(name);
+    EXPECT_TRUE(!c.sensors.gyro && c.sensors.sun == sun && c.sensors.tam) << name;
+    EXPECT_EQ(c.estimators, dynamics) << name;
+    ASSERT_TRUE(c.sweep.has_value()) << name;
+    EXPECT_EQ(c.sweep->parameter, SweepParameter::kDuration) << name;
+    EXPECT_EQ(c.sweep->values, preset_config("fig3").sweep->values) << name;
+    EXPECT_EQ(c.prior_error_deg, 120.0) << name;
+    EXPECT_EQ(c.initial_guess, InitialGuess::kInitialStateSearch) << name;
+  }
   EXPECT_EQ(preset_config("fig4").initial_bias_deg_per_h, 0.0);
   for (const char* name : {"fig7", "fig11"}) {
     EXPECT_EQ(preset_config(name).readings_per_sensor, std::optional<int>(64)) << name;
@@ -867,7 +885,7 @@ TEST(SweepValidation, AFiltersMadeWindowMustHoldASensorTime) {
   c.duration = 725.0;  // ]720, 725] holds none
   expect_invalid([&] { validate_experiment(c); },
                  "--made-window 5 s: holds no sensor time (every 10 s up to the duration T = 725 s (--duration 0.201389 h)), expected a window of at least "
-                 "the sensor period when MEKF is among the estimators");
+                 "the sensor period when MEKF is among the estimators (it estimates only at the sensor times)");
   c.estimators = {"spl4"};  // a continuous estimate is defined at every truth time
   EXPECT_NO_THROW(validate_experiment(c));
 }

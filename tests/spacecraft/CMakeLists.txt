@@ -9,3 +9,5 @@ ctopt_add_test(spacecraft_iterates_test SOURCES iterates_test.cc DEPS ctopt::spa
 ctopt_add_test(spacecraft_vandersteen_test SOURCES vandersteen_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_mekf_test SOURCES mekf_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_initial_state_search_test SOURCES initial_state_search_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_uncertainty_test SOURCES uncertainty_test.cc DEPS ctopt::spacecraft)

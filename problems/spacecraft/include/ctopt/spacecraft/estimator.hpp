@@ -21,6 +21,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -29,6 +30,9 @@
 #include <Eigen/Core>
 
 #include "ctopt/lie/s3.hpp"
+#include "ctopt/solver/solver_options.hpp"
+#include "ctopt/spacecraft/attitude_covariance.hpp"
+#include "ctopt/spacecraft/initial_state_search_options.hpp"
 #include "ctopt/spacecraft/model.hpp"
 #include "ctopt/spacecraft/readings.hpp"
 #include "ctopt/spacecraft/robust_loss.hpp"
@@ -44,13 +48,24 @@ inline constexpr double kDegreePerHour = kDegree / 3600.0;
 
 /// Where a batch estimator's nonlinear solve starts.
 enum class InitialGuess {
+  /// The default: Davenport's q-method with both bearing sensors; with one, the best minimum of
+  /// the multi-start continuation search over the rigid-body model's initial state
+  /// (ctopt/spacecraft/initial_state_search.hpp), gyro or dynamics form; roughly fitted (Section
+  /// III.G). docs/SPACECRAFT.md, "Initialization", measures what it buys over kSectionIVE.
+  kInitialStateSearch,
   /// The sequence of Section IV.E for the sensors used (q-method, gyro integration in sub-batches,
-  /// or the prior mean), roughly fitted (Section III.G).
+  /// or the prior mean), roughly fitted (Section III.G): the paper's initialization.
   kSectionIVE,
   /// The prior mean μ_A at every time, roughly fitted: the "very bad initialization" of Fig. 14
   /// (constant, 120° off the initial attitude in the default configuration).
   kConstantAtPrior,
 };
+
+/// "search", "section-iv-e", "constant-at-prior" (the names of `ctopt attitude --initial-guess`).
+const char* to_string(InitialGuess guess);
+/// The InitialGuess called `text` (one of to_string's names); throws ctopt::InvalidArgument naming
+/// the text and the names.
+InitialGuess parse_initial_guess(std::string_view text);
 
 /// The estimator configuration (Section IV.E; see header).
 struct EstimatorSettings {
@@ -68,10 +83,38 @@ struct EstimatorSettings {
   double accel_penalty = 1e4;
   /// Length of the gyro-integration sub-batches of the initialization, s (about 10 min).
   double init_subbatch = 600.0;
-  int max_iterations = 100;              ///< of each solve
+  /// Iteration cap of each solve: a safety net, not a convergence test (the tolerances below are).
+  /// Measured: from fig14's constant start 120° off, spl10 converges on FUNCTION_TOLERANCE after
+  /// 120–124 iterations with the MADE it had at 100 (seeds 0, 2, 4; docs/SPACECRAFT.md), so 100
+  /// counted such tails as failed seeds.
+  int max_iterations = 200;
+  /// The stopping rules of every batch solve (ctopt/solver/solver_options.hpp), Ceres' defaults:
+  /// |ΔF| ≤ function_tolerance · F after an accepted step, |δ| ≤ parameter_tolerance (|x| +
+  /// parameter_tolerance), |g|∞ ≤ gradient_tolerance. The Summary names the one that fired.
+  double function_tolerance = 1e-6;
+  double parameter_tolerance = 1e-8;  ///< see function_tolerance
+  double gradient_tolerance = 1e-10;  ///< see function_tolerance
+  /// Levenberg–Marquardt's damping D of the batch solves (Levenberg's identity by default;
+  /// docs/SPACECRAFT.md compares it with Marquardt's scaled diagonal per order).
+  Damping damping = Damping::kIdentity;
   std::ostream* log = nullptr;           ///< if set, the solver's iteration log of every solve
   /// Where batch estimators start (ignored by filters).
-  InitialGuess initial_guess = InitialGuess::kSectionIVE;
+  InitialGuess initial_guess = InitialGuess::kInitialStateSearch;
+  /// The tuning of the initial-state search (InitialGuess::kInitialStateSearch with one bearing
+  /// sensor; ctopt/spacecraft/initial_state_search.hpp).
+  InitialStateSearchOptions search;
+  /// σ of each component of the body rate ω_b(0), rad/s (1 deg/s; the simulated spacecraft turns at
+  /// 0.5 deg/s): the dynamics-form MEKF's initial-rate prior N(0, σ² 1) and the span (± 3σ) of the
+  /// initial-state search's rate grid. The spline problems have no rate prior (Section IV.B).
+  double prior_rate_sigma = 1.0 * kDegree;
+  /// Posterior attitude covariance (EstimateResult::attitude_covariance, every estimator): sampled
+  /// at the bearing-reading times in ]T − uncertainty_window, T], s, at most uncertainty_samples of
+  /// them (ctopt/spacecraft/attitude_covariance.hpp); 0 = not computed (the default; the experiment
+  /// runner sets its MADE window).
+  double uncertainty_window = 0.0;
+  /// See uncertainty_window; >= 1. A spline estimate costs one factorization of H and 3 solves per
+  /// sample.
+  int uncertainty_samples = 16;
   /// Batch estimators: keep the estimate after every iteration of the final solve in
   /// EstimateResult::iterates (for Fig. 14's MADE over iterations). Ignored by filters.
   bool record_iterates = false;
@@ -106,6 +149,13 @@ struct EstimateResult {
   /// after the rough fit), 1, 2, … of the final solve (a rejected step repeats the previous
   /// estimate). Empty otherwise.
   std::vector<std::shared_ptr<const AttitudeTrajectory>> iterates;
+  /// With EstimatorSettings::uncertainty_window > 0: the posterior attitude covariance at the
+  /// sample times (ctopt/spacecraft/attitude_covariance.hpp); empty if it was not requested or
+  /// could not be computed (then covariance_message says why).
+  std::vector<AttitudeCovarianceSample> attitude_covariance;
+  /// Why attitude_covariance is empty although requested (e.g. "the Hessian is not positive
+  /// definite"); "" otherwise.
+  std::string covariance_message;
   /// The readings left out as bad (non-finite, repeated time; ctopt/spacecraft/screening.hpp);
   /// data.summary() is also appended to message when something was skipped.
   DataReport data;
@@ -124,6 +174,16 @@ class Estimator {
   /// spacing, …) on readings every `sensor_period` s, whatever the data: the data-free part of
   /// estimate()'s configuration checks. The default accepts everything.
   virtual void check_configuration(const EstimatorSettings& /*settings*/, double /*sensor_period*/) const {}
+  /// The knot spacing, s, that estimate() uses with `settings` on readings every `sensor_period` s
+  /// (settings.knot_spacing, or the estimator's default for 0); nullopt for an estimator without
+  /// knots (a filter), the default.
+  virtual std::optional<double> knot_spacing(const EstimatorSettings& /*settings*/, double /*sensor_period*/) const {
+    return std::nullopt;
+  }
+  /// True if the estimate exists only at the sensor times (a filter: its trajectory's
+  /// AttitudeTrajectory::sample_times), so that a metric window must hold a sensor time; false
+  /// (the default) for an estimate defined at every time in [0, T].
+  virtual bool estimates_only_at_sensor_times() const { return false; }
 };
 
 /// The estimator called `name`: "splO" for O = 2 … 16 (ctopt/spacecraft/spline_estimator.hpp),

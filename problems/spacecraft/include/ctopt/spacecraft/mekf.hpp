@@ -27,7 +27,7 @@
 ///
 ///     q̂(0) = prior_attitude_mean, P_δθ = prior_attitude_sigma² 1,
 ///     gyro form:     b̂(0) = prior_bias_mean, P_Δb = prior_bias_sigma² 1,
-///     dynamics form: ω̂(0) = 0, P_δω = kInitialRateSigma² 1 = (1 deg/s)² 1 per axis (the truth has
+///     dynamics form: ω̂(0) = 0, P_δω = prior_rate_sigma² 1 = (1 deg/s)² 1 per axis by default (the truth has
 ///                    |ω(0)| = 0.5 deg/s in a random direction),
 ///
 /// and at each filter time propagates to it, then processes the readings at that time one vector at a
@@ -64,8 +64,13 @@
 /// the time and the reason in the message, and the trajectory holds the estimates before that time
 /// (null if there are none). iterations = 1 (one pass over the data; a filter has no solver
 /// iterations). final_cost = 0 (a filter minimizes no objective). solve_seconds = wall time.
+/// With settings.uncertainty_window > 0, attitude_covariance holds the a-posteriori P_δθ (the
+/// rotation-vector chart above) at the filter times that are sample times of the window
+/// (ctopt/spacecraft/attitude_covariance.hpp), if the filter ran to T.
 ///
-/// Settings used: sensors, noise, model (dynamics form), the prior means and σ's. Ignored (they make
+/// Settings used: sensors, noise, model (dynamics form), the prior means and σ's, the
+/// uncertainty window and samples (a negative or non-finite window, or samples < 1, is a
+/// configuration error). Ignored (they make
 /// no sense for a filter): knot_spacing, accel_penalty, init_subbatch, max_iterations, log.
 /// Configuration errors throw ctopt::InvalidArgument before any work: a non-positive or non-finite
 /// duration, no bearing sensor, a used sensor without readings in [0, T], a non-positive sensor
@@ -88,7 +93,8 @@ enum class GyroHold {
 /// The multiplicative extended Kalman filter (see header).
 class MekfEstimator final : public Estimator {
  public:
-  /// σ of the dynamics form's initial body rate ω(0) ~ N(0, σ² 1) per axis, rad/s (1 deg/s).
+  /// The default σ of the dynamics form's initial body rate ω(0) ~ N(0, σ² 1) per axis, rad/s
+  /// (1 deg/s; EstimatorSettings::prior_rate_sigma sets it).
   static constexpr double kInitialRateSigma = 1.0 * kDegree;
 
   /// The filter with the given gyro hold (the standard one by default).
@@ -100,6 +106,8 @@ class MekfEstimator final : public Estimator {
   std::string name() const override { return "MEKF"; }
   /// Runs the filter over the readings (see header).
   EstimateResult estimate(const SensorReadings& readings, const EstimatorSettings& settings) const override;
+  /// True: the filter estimates at its filter times, the sensor times, only.
+  bool estimates_only_at_sensor_times() const override { return true; }
 
  private:
   GyroHold hold_;

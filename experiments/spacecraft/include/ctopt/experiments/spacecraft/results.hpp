@@ -16,7 +16,7 @@
 ///                 "duration_s": 720, "duration_h": 0.2,
 ///                 "readings_per_sensor": null,          // T = this × period if set (Fig. 7, 11)
 ///                 "estimators": ["spl2", "spl4", "spl6", "splVan", "MEKF"],
-///                 "knot_spacing_s": [1, 2, 2, 1, 2],    // effective, one per estimator
+///                 "knot_spacing_s": [1, 2, 2, 1, null], // used, one per estimator (null: no knots)
 ///                 "noise_factor": 1, "thruster_factor": 0, "prior_error_deg": 120,
 ///                 "initial_bias_deg_per_h": 0, "made_window_s": 100,
 ///                 "made_window_fraction": null,         // ΔT = this × T if set (1/8, 1)
@@ -27,7 +27,7 @@
 ///                 "truth_period_s": 0.1,                // fixed: the 10 Hz ground truth of MADE
 ///                 "prior_attitude_sigma_deg": 180,                      // fixed
 ///                 "prior_bias_sigma_deg_per_h": 0.2,                    // --prior-bias-sigma
-///                 "initial_guess": "section-iv-e" | "constant-at-prior"},
+///                 "initial_guess": "search" | "section-iv-e" | "constant-at-prior"},
 ///      "shard": null | {"index": K, "count": N},        // --shard K/N
 ///      "seed_numbers": [0, 1, ...],                     // the seeds this file holds, ascending
 ///      "results": [{"value": null,          // the swept parameter's value; null for one run
@@ -35,7 +35,11 @@
 ///                   "made_deg": [...],      // one per seed in seed_numbers order, null if failed
 ///                   "mean_deg": ..., "std_deg": ...,  // over the converged seeds (null if none / < 2)
 ///                   "failed": [...],        // seed numbers
-///                   "iterations": [...], "solve_seconds": [...]   // per seed
+///                   "iterations": [...], "solve_seconds": [...],  // per seed
+///                   "sigma_deg": [...],     // per seed: posterior attitude sigma over the MADE
+///                                           // window (ctopt/spacecraft/uncertainty.hpp), null if none
+///                   "nees": [...],          // per seed: NEES over the window (3 if consistent)
+///                   "worst_axis_sigma_deg": [...], "worst_axis_inertial": [[x, y, z] | null, ...]
 ///                   /* then one per-seed array per RunHooks::series name, if any */}, ...]}
 ///
 /// "results" holds one entry per (value, estimator): ordered by value, then by estimator in
@@ -71,8 +75,10 @@
 namespace ctopt::spacecraft {
 
 /// The "config" member of the results document (see header): for a sweep, each member as every
-/// point has it, or null where the points differ.
-JsonValue experiment_config_json(const ExperimentConfig& config);
+/// point has it, or null where the points differ. The knot spacings are those the estimators the
+/// factory makes resolve (Estimator::knot_spacing; null for one without knots).
+JsonValue experiment_config_json(const ExperimentConfig& config,
+                                 const EstimatorFactory& factory = default_estimator_factory());
 
 /// The results document (see header for the exact layout).
 JsonValue experiment_results_json(const ExperimentResults& results);
@@ -84,7 +90,12 @@ void save_experiment_json(const std::string& path, const ExperimentResults& resu
 /// The summary for a terminal: a line naming the setting (and the sweep, the shard, a test cap),
 /// then one aligned row per estimator — with a sweep per (value, estimator), the value in a first
 /// column — with mean and standard deviation of the MADE (deg), the failed seeds (their numbers if
-/// at most five), the mean iterations and the mean solve time (s) over the seeds.
+/// at most five), the mean posterior attitude sigma ("sigma deg") and NEES over the seeds that have
+/// them, the mean iterations and the mean solve time (s) over the seeds. Then a warning line for
+/// every row with a seed whose posterior sigma about some axis exceeds kUnobservableSigmaDeg,
+/// naming the inertial axis (and its angles to the sun direction and the field) as not observable
+/// with these sensors and this T, one for a mean NEES above kInconsistentNees (the covariance
+/// understates the error) and one for converged seeds without a covariance.
 std::string format_results_table(const ExperimentResults& results);
 
 /// What write_first_seed_dump wrote.
