@@ -106,8 +106,11 @@ class Estimate(Record):
     final_cost (the objective J), solve_seconds, iteration_seconds (per iteration of the final
     solve, s), knot_spacing (s; None for the MEKF), spline (the ctopt.Spline on S3 of a spline
     estimator, None for the MEKF), t (N,) s and q (N, 4) (q_BI [x, y, z, w] at the sample
-    times), sigma (None: the posterior sigma is not yet computed by the C++ estimators) and
-    data_report (the readings skipped as bad, "" if none)."""
+    times), sigma_t (K,) s, sigma (K, 3) deg and covariance (K, 3, 3) rad^2 (the posterior
+    attitude uncertainty at up to 16 bearing-reading times: sigma per body axis of the rotation
+    vector dtheta in q = Exp(dtheta) q_hat, covariance its covariance; None, with the reason in
+    covariance_message, if it could not be computed) and data_report (the readings skipped as bad,
+    "" if none)."""
 
     __slots__ = ()
 
@@ -167,7 +170,6 @@ def estimate(data: Mapping[str, Any], estimator: str = "spl6", *, times: Any = N
     config = _parse("estimate", None, settings, _ESTIMATE)
     flat = _sc.estimate(config, estimator, _flat_data(data), times, raise_on_failure)
     trajectory = flat.pop("trajectory")
-    flat["sigma"] = None
     result = Estimate(flat)
     result["_trajectory"] = trajectory
     return result
@@ -222,9 +224,11 @@ keywords          the estimator settings of ctopt attitude:
 
 The estimate is the one ctopt attitude makes for this estimator on these readings (the same
 settings and code), with the GIL released. Returns an Estimate: spline (ctopt.Spline on S3; None
-for the MEKF), t (M,) s and q (M, 4) q_BI [x, y, z, w] at the sample times, sigma (None: the
-posterior sigma is not yet provided), converged, message, iterations, final_cost, solve_seconds,
-iteration_seconds (per iteration, s), knot_spacing (s), data_report. Raises ValueError with
+for the MEKF), t (M,) s and q (M, 4) q_BI [x, y, z, w] at the sample times, sigma_t (K,) s,
+sigma (K, 3) deg and covariance (K, 3, 3) rad^2 (the posterior attitude uncertainty per body axis
+at up to 16 bearing-reading times; None, with covariance_message, if not computed), converged,
+message, iterations, final_cost, solve_seconds, iteration_seconds (per iteration, s),
+knot_spacing (s), data_report. Raises ValueError with
 ctopt attitude's message for a bad value or an unknown keyword."""
 
 _RUN_DOC = """Runs an experiment of Section V as ``ctopt attitude`` does: every seed, every estimator.

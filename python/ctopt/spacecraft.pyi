@@ -51,7 +51,10 @@ class Estimate(Record):
     spline: Spline | None
     t: _Array
     q: _Array
-    sigma: None
+    sigma_t: _Array | None
+    sigma: _Array | None
+    covariance: _Array | None
+    covariance_message: str
     data_report: str
 
 _Number = float | int | str

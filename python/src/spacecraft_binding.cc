@@ -6,6 +6,8 @@
 // Settings come in as an ExperimentConfig parsed from `ctopt attitude` arguments by the command's
 // own code (app/command_settings.hpp), so that every bad value has the command's message. The
 // simulation, the estimates and the runs release the GIL; the progress callback takes it back.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -194,7 +196,10 @@ py::dict estimate(const sc::ExperimentConfig& parsed, const std::string& name, c
   config.made_window_fraction.reset();
   config.test_max_duration.reset();
   sc::validate_experiment(config);
-  const sc::EstimatorSettings settings = sc::estimator_settings(config, data, name);
+  sc::EstimatorSettings settings = sc::estimator_settings(config, data, name);
+  // The posterior attitude covariance over the whole interval (at most uncertainty_samples bearing
+  // times), as the experiments compute it over their MADE window.
+  settings.uncertainty_window = data.readings.duration;
   const std::unique_ptr<sc::Estimator> estimator = sc::make_estimator(name);
 
   std::optional<DoubleArray> times;
@@ -247,6 +252,31 @@ py::dict estimate(const sc::ExperimentConfig& parsed, const std::string& name, c
   }
   out["t"] = vector_result(t);
   out["q"] = quaternions(q);
+  // σ per body axis (deg) and the covariance (rad²) of δθ, q = Exp(δθ) q̂ (attitude_covariance.hpp).
+  if (r.attitude_covariance.empty()) {
+    out["sigma_t"] = py::none();
+    out["sigma"] = py::none();
+    out["covariance"] = py::none();
+  } else {
+    const auto k = static_cast<py::ssize_t>(r.attitude_covariance.size());
+    std::vector<double> sigma_t;
+    DoubleArray sigma = new_array({k, 3});
+    DoubleArray covariance = new_array({k, 3, 3});
+    auto sigma_view = sigma.mutable_unchecked<2>();
+    auto covariance_view = covariance.mutable_unchecked<3>();
+    for (py::ssize_t i = 0; i < k; ++i) {
+      const sc::AttitudeCovarianceSample& c = r.attitude_covariance[static_cast<std::size_t>(i)];
+      sigma_t.push_back(c.t);
+      for (int a = 0; a < 3; ++a) {
+        sigma_view(i, a) = std::sqrt(std::max(c.covariance(a, a), 0.0)) / sc::kDegree;
+        for (int b = 0; b < 3; ++b) covariance_view(i, a, b) = c.covariance(a, b);
+      }
+    }
+    out["sigma_t"] = vector_result(sigma_t);
+    out["sigma"] = sigma;
+    out["covariance"] = covariance;
+  }
+  out["covariance_message"] = r.covariance_message;
   out["trajectory"] = r.trajectory ? py::cast(Trajectory{r.trajectory}) : py::none();
   return out;
 }

@@ -87,7 +87,18 @@ def test_estimate_is_the_estimate_of_run(data):
     assert est.knot_spacing == 2.0 and est.spline.group == "S3" and est.spline.order == 4
     assert est.t.shape == (181,) and est.q.shape == (181, 4)
     assert np.array_equal(est.q, est.spline.evaluate(est.t))
-    assert est.sigma is None and est.data_report == "" and est.iteration_seconds.shape == (est.iterations,)
+    assert est.data_report == "" and est.iteration_seconds.shape == (est.iterations,)
+    # The posterior uncertainty: at most 16 bearing times in [0, T], sigma the covariance's
+    # diagonal in degrees, the covariance symmetric positive definite; gyro + sun + TAM determine
+    # every axis far below a degree.
+    for e in (est, sc.estimate(data, "MEKF")):
+        k = e.sigma_t.shape[0]
+        assert 1 <= k <= 16 and e.sigma.shape == (k, 3) and e.covariance.shape == (k, 3, 3)
+        assert np.all(np.diff(e.sigma_t) > 0) and 0.0 <= e.sigma_t[0] and e.sigma_t[-1] <= 180.0
+        assert np.allclose(e.covariance, np.transpose(e.covariance, (0, 2, 1)), rtol=0, atol=1e-18)
+        assert np.all(np.linalg.eigvalsh(e.covariance) > 0)
+        assert np.allclose(e.sigma, np.degrees(np.sqrt(np.diagonal(e.covariance, axis1=1, axis2=2))), rtol=1e-14, atol=0)
+        assert np.all(e.sigma < 1.0) and e.covariance_message == "", e.covariance_message
     assert repr(est).startswith("Estimate(estimator='spl4', converged=True, message=")
     assert "_trajectory" not in repr(est)
     mekf = sc.estimate(data, "MEKF")
