@@ -73,7 +73,8 @@ std::vector<std::pair<double, double>> estimate_seconds(const sc::ExperimentConf
   const sc::ExperimentConfig point = sc::point_config(config, 0);
   py::gil_scoped_release release;
   const sc::SimulatedData data = sc::simulate(sc::simulation_config(point), seed);
-  const sc::EstimatorSettings settings = sc::estimator_settings(point, data, name);
+  sc::EstimatorSettings settings = sc::estimator_settings(point, data);
+  settings.uncertainty_window = data.readings.duration;  // as ctopt.spacecraft.estimate computes σ
   std::vector<std::pair<double, double>> seconds;
   for (int r = 0; r < repeats; ++r) {
     sc::EstimateResult result;

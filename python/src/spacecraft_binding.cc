@@ -196,7 +196,7 @@ py::dict estimate(const sc::ExperimentConfig& parsed, const std::string& name, c
   config.made_window_fraction.reset();
   config.test_max_duration.reset();
   sc::validate_experiment(config);
-  sc::EstimatorSettings settings = sc::estimator_settings(config, data, name);
+  sc::EstimatorSettings settings = sc::estimator_settings(config, data);
   // The posterior attitude covariance over the whole interval (at most uncertainty_samples bearing
   // times), as the experiments compute it over their MADE window.
   settings.uncertainty_window = data.readings.duration;
