@@ -243,13 +243,12 @@ py::dict estimate(const sc::ExperimentConfig& parsed, const std::string& name, c
   out["solve_seconds"] = r.solve_seconds;
   out["iteration_seconds"] = vector_result(r.iteration_seconds);
   out["data_report"] = r.data.summary();
-  if (const auto* spline = dynamic_cast<const sc::SplineTrajectory*>(r.trajectory.get())) {
-    out["knot_spacing"] = settings.knot_spacing;
+  const std::optional<double> knot_spacing = estimator->knot_spacing(settings, data.readings.sensor_period);
+  out["knot_spacing"] = knot_spacing ? py::cast(*knot_spacing) : py::none();
+  if (const auto* spline = dynamic_cast<const sc::SplineTrajectory*>(r.trajectory.get()))
     out["spline"] = wrap_spline(spline->spline());
-  } else {
-    out["knot_spacing"] = py::none();
+  else
     out["spline"] = py::none();
-  }
   out["t"] = vector_result(t);
   out["q"] = quaternions(q);
   // σ per body axis (deg) and the covariance (rad²) of δθ, q = Exp(δθ) q̂ (attitude_covariance.hpp).

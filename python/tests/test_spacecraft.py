@@ -245,12 +245,15 @@ def test_simulate_and_estimate_errors(cli, data):
 
 
 def test_a_failed_solve_raises_runtime_error(data):
-    # The linear spline cannot represent the dynamics model (zero angular acceleration): the
-    # dynamics-based spl2 does not converge (docs/SPACECRAFT.md, presets.hpp).
-    with pytest.raises(RuntimeError, match=r"^spl2 did not converge"):
+    # spl9 on knots at the sensor period with the gyro (fig15-gyro's case that LM still crawls on,
+    # docs/RESULTS.md) stops at the 200-iteration cap without converging.
+    with pytest.raises(RuntimeError, match=r"^spl9 did not converge"):
+        sc.estimate(data, "spl9", knot_spacing=1)
+    failed = sc.estimate(data, "spl9", knot_spacing=1, raise_on_failure=False)
+    assert not failed.converged and "MAX_ITERATIONS" in failed.message and failed.iterations == 200
+    assert failed.spline.order == 9 and failed.q.shape == (181, 4)  # the last iterate
+    # spl2 with the dynamics model is a usage error before any work (issue 24).
+    with pytest.raises(ValueError, match=r"spl2 cannot use the dynamics model"):
         sc.estimate(data, "spl2", sensors="sun,tam")
-    failed = sc.estimate(data, "spl2", sensors="sun,tam", raise_on_failure=False)
-    assert not failed.converged and "MAX_ITERATIONS" in failed.message and failed.iterations == 100
-    assert failed.spline.order == 2 and failed.q.shape == (181, 4)  # the last iterate
     with pytest.raises(ValueError, match=r"did not converge, expected a converged estimate"):
         sc.made(data, failed)
