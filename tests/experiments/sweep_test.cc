@@ -634,7 +634,7 @@ TEST(Merge, EveryErrorNamesTheFileAndWhatWasExpected) {
   second_rejected(
       [](auto& o) {
         JsonValue::Array results = member(o, "results").as_array();
-        results[2] = with_member(results[2], "iterations", JsonValue(JsonValue::Array{1.0}));
+        results[2] = with_member(results[2], "iterations", JsonValue(JsonValue::Array{JsonValue(1.0)}));
         member(o, "results") = JsonValue(std::move(results));
       },
       not_results + "\"results\"[2].\"iterations\" has 1 values, expected one per seed (3)");

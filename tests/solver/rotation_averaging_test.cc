@@ -109,7 +109,11 @@ TEST(RotationAveraging, SymmetricMeasurementsAverageToTheTruth) {
   const Summary s = solve(p, o);
   EXPECT_TRUE(s.converged()) << s.full_report();
   EXPECT_NEAR(q.norm(), 1.0, 1e-14);
-  EXPECT_LT(rotation_angle_between(S3::from_coeffs(q), truth), 1e-9);
+  // How close a cost-driven solve can get: at an error δ the cost exceeds the optimum F* (about
+  // 0.2 here) by ½ H δ² with H of order 10, which falls below F*'s rounding ε F* once δ is a few
+  // 1e-9; LM's accept/reject cannot tell such points apart, so the bound is 1e-8 (the clang
+  // sanitizer build stops at 1.4e-9, the g++ Release build closer).
+  EXPECT_LT(rotation_angle_between(S3::from_coeffs(q), truth), 1e-8);
 }
 
 TEST(RotationAveraging, NoiseFreeGraphWithOneFixedRotationRecoversAllRotations) {
