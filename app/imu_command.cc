@@ -32,12 +32,15 @@ namespace imu = ctopt::imu;
 constexpr const char* kDescription =
     R"(Estimates the orientation q_SE(t) of a strapdown IMU (gyroscope, accelerometer,
 magnetometer on one time base) from a CSV recording. q_SE maps East-North-Up earth
-coordinates to sensor coordinates (north = magnetic north). --method batch (the default)
-fits a B-spline on S3 and a gyro-bias spline to the whole recording in overlapping windows,
-with the magnetic dip estimated and robust losses on the accelerometer and magnetometer
-(docs/IMU.md); --method madgwick runs Madgwick's gradient-descent filter instead (the
-baseline). Without the magnetometer (--no-mag) the heading is not observed
-and follows the gyro from the start.
+coordinates to sensor coordinates; north is the magnetic field's direction at the start.
+--method batch (the default) starts from a forward-backward filter pass and fits, in
+overlapping windows, a B-spline on S3 to the gyro pre-integrated between nodes (with the
+gyro bias and scale factors), to the accelerometer as velocity increments of a bounded
+velocity, and to the magnetometer's heading against a field heading that may drift where
+the sensor moves; disturbed fields (norm or dip off their robust reference) are left out
+(docs/IMU.md). --method madgwick runs Madgwick's gradient-descent filter instead (the
+baseline). Without the magnetometer (--no-mag) the heading is not observed: it is
+relative to the start and follows the gyro.
 )";
 
 constexpr const char* kFooter = R"(input (--input): a header row exactly
@@ -57,26 +60,33 @@ order [x, y, z, w] (vector part first), 17 significant digits. The file is writt
 the run succeeds (through FILE.tmp, renamed at the end). A summary table goes to standard
 output, progress over the batch windows to standard error.
 
-exit status: 0 on success; 1 if the input cannot be read or has bad rows, the run fails, or
+exit status: 0 on success; 1 if the input cannot be read or has bad rows, the run fails, a
+batch window's solve does not converge (nothing is written unless --write-unconverged), or
 the output cannot be written; 2 for a usage error (unknown option, a value out of range,
 a missing --input or --output).
 )";
 
 /// The option texts, bound to CLI11 and converted after parsing.
 struct ImuOptions {
-  std::string input, output, method, gyro_noise_density, gyro_bias_walk, accel_noise, mag_noise, initial_bias_sigma,
-      order, knot_spacing, bias_knot_spacing, loss, accel_loss_scale, mag_loss_scale, window_length, window_overlap,
-      accel_norm_tolerance, bearing_rate, max_iterations, threads, beta, zeta, bad_samples;
+  std::string input, output, method, gyro_noise_density, gyro_bias_walk, initial_bias_sigma, gyro_scale_sigma,
+      gyro_timing, accel_noise_density, velocity_sigma, rest_velocity_sigma, velocity_prior_spacing, mag_heading_noise, mag_heading_noise_rest,
+      field_heading_walk, field_heading_walk_rest, field_heading_correlation_time, mag_delay, mag_norm_tolerance, mag_dip_tolerance, order,
+      knot_spacing, bias_knot_spacing, field_knot_spacing, loss, velocity_loss_scale, mag_loss_scale,
+      initial_loss_scale, window_length, window_overlap, max_iterations, threads, beta, zeta, bad_samples;
   bool no_mag = false;
   bool dry_run = false;
+  bool write_unconverged = false;
 };
 
 /// Options of the batch estimator only (a usage error with --method madgwick).
-const char* const kBatchOnly[] = {"--gyro-noise-density", "--gyro-bias-walk", "--accel-noise",   "--mag-noise",
-                                  "--initial-bias-sigma", "--order",          "--knot-spacing",  "--bias-knot-spacing",
-                                  "--loss",               "--accel-loss-scale", "--mag-loss-scale", "--accel-norm-tolerance",
-                                  "--bearing-rate",       "--window-length",
-                                  "--window-overlap",     "--max-iterations", "--threads"};
+const char* const kBatchOnly[] = {
+    "--gyro-noise-density", "--gyro-bias-walk",     "--initial-bias-sigma",     "--gyro-scale-sigma",
+    "--gyro-timing",        "--accel-noise-density", "--velocity-sigma",         "--rest-velocity-sigma",
+    "--velocity-prior-spacing", "--mag-heading-noise", "--mag-heading-noise-rest", "--field-heading-walk",  "--field-heading-walk-rest",
+    "--field-heading-correlation-time", "--mag-delay", "--mag-norm-tolerance", "--mag-dip-tolerance",      "--order",
+    "--knot-spacing",       "--bias-knot-spacing",  "--field-knot-spacing",     "--loss",
+    "--velocity-loss-scale", "--mag-loss-scale",    "--initial-loss-scale",     "--window-length",
+    "--window-overlap",     "--max-iterations",     "--threads",                "--write-unconverged"};
 /// Options of the filter only (a usage error with --method batch).
 const char* const kFilterOnly[] = {"--beta", "--zeta"};
 
@@ -123,49 +133,98 @@ void define_options(CLI::App& app, ImuOptions& o) {
   add(sensor, "--gyro-bias-walk", o.gyro_bias_walk, "X",
       "gyro bias random walk, rad/s/sqrt(s), > 0 (default: " + d(def.gyro_bias_walk) + ")",
       number_check("--gyro-bias-walk", positive, "a number of rad/s/sqrt(s) > 0"));
-  add(sensor, "--accel-noise", o.accel_noise, "RAD",
-      "sigma of the accelerometer's gravity direction per sample, rad,\n> 0 (default: " + d(def.accel_noise) + ")",
-      number_check("--accel-noise", positive, "a number of rad > 0"));
-  add(sensor, "--mag-noise", o.mag_noise, "RAD",
-      "sigma of the magnetometer's field direction per sample, rad, > 0\n(default: " + d(def.mag_noise) + ")",
-      number_check("--mag-noise", positive, "a number of rad > 0"));
   add(sensor, "--initial-bias-sigma", o.initial_bias_sigma, "RAD_PER_S",
-      "prior sigma of the gyro bias at the start, rad/s, > 0 (default: " + d(def.initial_bias_sigma) + ")",
+      "prior sigma of the gyro bias at the start (around the bias seen\nat rest), rad/s, > 0 (default: " +
+          d(def.initial_bias_sigma) + ")",
       number_check("--initial-bias-sigma", positive, "a number of rad/s > 0"));
+  add(sensor, "--gyro-scale-sigma", o.gyro_scale_sigma, "X",
+      "prior sigma of the gyro's scale factors and axis non-orthogonality,\ndimensionless, >= 0; 0 = not "
+      "estimated (default: " + d(def.gyro_scale_sigma) + ")",
+      number_check("--gyro-scale-sigma", non_negative, "a dimensionless number >= 0"));
+  add(sensor, "--gyro-timing", o.gyro_timing, "NAME",
+      "interval: a gyro sample is the mean rate over the preceding sample\ninterval; instant: the rate at its "
+      "time (default: " + imu::to_string(def.gyro_timing) + ")",
+      choice_check("--gyro-timing", {"interval", "instant"}, "interval or instant"));
+  add(sensor, "--accel-noise-density", o.accel_noise_density, "X",
+      "sigma of a velocity increment = X sqrt(node interval), m/s^2/sqrt(Hz),\n> 0 (default: " +
+          d(def.accel_noise_density) + ")",
+      number_check("--accel-noise-density", positive, "a number of m/s^2/sqrt(Hz) > 0"));
+  add(sensor, "--velocity-sigma", o.velocity_sigma, "M_PER_S",
+      "prior sigma of the sensor's velocity while it moves, m/s, > 0\n(default: " + d(def.velocity_sigma) + ")",
+      number_check("--velocity-sigma", positive, "a number of m/s > 0"));
+  add(sensor, "--rest-velocity-sigma", o.rest_velocity_sigma, "M_PER_S",
+      "prior sigma of the velocity at rest, m/s, > 0 (default: " + d(def.rest_velocity_sigma) + ")",
+      number_check("--rest-velocity-sigma", positive, "a number of m/s > 0"));
+  add(sensor, "--velocity-prior-spacing", o.velocity_prior_spacing, "S",
+      "time between velocity priors, s, > 0 (default: " + d(def.velocity_prior_spacing) + ")",
+      number_check("--velocity-prior-spacing", positive, "a number of seconds > 0"));
+  add(sensor, "--mag-heading-noise", o.mag_heading_noise, "RAD",
+      "sigma of the magnetometer's heading at a node while the sensor\nmoves, rad, > 0 (default: " +
+          d(def.mag_heading_noise) + ")",
+      number_check("--mag-heading-noise", positive, "a number of rad > 0"));
+  add(sensor, "--mag-heading-noise-rest", o.mag_heading_noise_rest, "RAD",
+      "the same at rest (one place, one orientation: its errors do not\naverage out), rad, > 0 (default: " +
+          d(def.mag_heading_noise_rest) + ")",
+      number_check("--mag-heading-noise-rest", positive, "a number of rad > 0"));
+  add(sensor, "--field-heading-walk", o.field_heading_walk, "X",
+      "random walk of the field's heading while the sensor moves,\nrad/sqrt(s), > 0 (default: " +
+          d(def.field_heading_walk) + ")",
+      number_check("--field-heading-walk", positive, "a number of rad/sqrt(s) > 0"));
+  add(sensor, "--field-heading-walk-rest", o.field_heading_walk_rest, "X",
+      "the same at rest, rad/sqrt(s), > 0 (default: " + d(def.field_heading_walk_rest) + ")",
+      number_check("--field-heading-walk-rest", positive, "a number of rad/sqrt(s) > 0"));
+  add(sensor, "--field-heading-correlation-time", o.field_heading_correlation_time, "S",
+      "correlation time of the field heading's deviation from north, s,\n>= 0: north is the field's mean "
+      "direction; 0: its direction at the\nstart (default: " + d(def.field_heading_correlation_time) + ")",
+      number_check("--field-heading-correlation-time", non_negative, "a number of seconds >= 0"));
+  add(sensor, "--mag-delay", o.mag_delay, "S",
+      "delay of the magnetometer behind the gyro, s, in [0, 1], or auto\n(estimated from the data, up to " +
+          d(imu::ImuSettings::kMaxMagDelay) + " s) (default: auto)",
+      text_check([](const std::string& text) {
+        if (text == "auto") return std::string();
+        const std::optional<double> v = to_double(text);
+        return v && *v >= 0.0 && *v <= 1.0 ? std::string()
+                                            : "--mag-delay '" + text + "': expected a number of seconds in [0, 1] or auto";
+      }));
+  add(sensor, "--mag-norm-tolerance", o.mag_norm_tolerance, "X",
+      "relative deviation of the field norm from its median beyond which\nthe field is disturbed, > 0 (default: " +
+          d(def.mag_norm_tolerance) + ")",
+      number_check("--mag-norm-tolerance", positive, "a dimensionless number > 0"));
+  add(sensor, "--mag-dip-tolerance", o.mag_dip_tolerance, "RAD",
+      "deviation of the dip from its median beyond which the field is\ndisturbed, rad, > 0 (default: " +
+          d(def.mag_dip_tolerance) + ")",
+      number_check("--mag-dip-tolerance", positive, "a number of rad > 0"));
 
   const char* model = "model (--method batch)";
   add(model, "--order", o.order, "O",
-      "spline order (degree + 1) of the attitude and bias splines,\n" + std::to_string(imu::ImuSettings::kMinOrder) +
-          " ... " + std::to_string(imu::ImuSettings::kMaxOrder) + " (default: " + std::to_string(def.order) + ")",
+      "spline order (degree + 1) of all splines, " + std::to_string(imu::ImuSettings::kMinOrder) + " ... " +
+          std::to_string(imu::ImuSettings::kMaxOrder) + "\n(default: " + std::to_string(def.order) + ")",
       integer_check("--order", imu::ImuSettings::kMinOrder, imu::ImuSettings::kMaxOrder,
                     "an integer in " + std::to_string(imu::ImuSettings::kMinOrder) + " ... " +
                         std::to_string(imu::ImuSettings::kMaxOrder)));
   add(model, "--knot-spacing", o.knot_spacing, "S",
-      "attitude knot spacing, s, > 0 (default: " + d(def.knot_spacing) + ")",
+      "node and attitude-knot spacing, s, > 0, rounded to whole samples\n(default: " + d(def.knot_spacing) + ")",
       number_check("--knot-spacing", positive, "a number of seconds > 0"));
   add(model, "--bias-knot-spacing", o.bias_knot_spacing, "S",
       "gyro-bias knot spacing, s, > 0 (default: " + d(def.bias_knot_spacing) + ")",
       number_check("--bias-knot-spacing", positive, "a number of seconds > 0"));
+  add(model, "--field-knot-spacing", o.field_knot_spacing, "S",
+      "field-heading knot spacing, s, > 0 (default: " + d(def.field_knot_spacing) + ")",
+      number_check("--field-knot-spacing", positive, "a number of seconds > 0"));
   add(model, "--loss", o.loss, "NAME",
-      "robust loss on the accelerometer and magnetometer residuals:\nnone, huber or cauchy (default: " +
+      "robust loss on the velocity increments and the heading terms:\nnone, huber or cauchy (default: " +
           imu::to_string(def.loss) + ")",
       choice_check("--loss", {"none", "huber", "cauchy"}, "none, huber or cauchy"));
-  add(model, "--accel-loss-scale", o.accel_loss_scale, "X",
-      "robust scale of the accelerometer residual, in units of\n--accel-noise (sigmas), > 0 (default: " +
-          d(def.accel_loss_scale) + ")",
-      number_check("--accel-loss-scale", positive, "a number of sigmas > 0"));
+  add(model, "--velocity-loss-scale", o.velocity_loss_scale, "X",
+      "final robust scale of the velocity increments, sigmas, > 0\n(default: " + d(def.velocity_loss_scale) + ")",
+      number_check("--velocity-loss-scale", positive, "a number of sigmas > 0"));
   add(model, "--mag-loss-scale", o.mag_loss_scale, "X",
-      "robust scale of the magnetometer residual, in units of\n--mag-noise (sigmas), > 0 (default: " +
-          d(def.mag_loss_scale) + ")",
+      "final robust scale of the heading terms, sigmas, > 0 (default: " + d(def.mag_loss_scale) + ")",
       number_check("--mag-loss-scale", positive, "a number of sigmas > 0"));
-  add(model, "--accel-norm-tolerance", o.accel_norm_tolerance, "X",
-      "accelerometer sigma inflation with |norm(a) - g|: sigma =\naccel-noise * (1 + |norm(a) - g| / (X g)), "
-      "dimensionless, >= 0;\n0 = none (default: " + d(def.accel_norm_tolerance) + ")",
-      number_check("--accel-norm-tolerance", non_negative, "a dimensionless number >= 0"));
-  add(model, "--bearing-rate", o.bearing_rate, "HZ",
-      "rate at which accelerometer and magnetometer samples enter the\nproblem, Hz, > 0 (default: " +
-          d(def.bearing_rate) + ")",
-      number_check("--bearing-rate", positive, "a number of Hz > 0"));
+  add(model, "--initial-loss-scale", o.initial_loss_scale, "X",
+      "robust scale of the first solve stage (graduated), sigmas, > 0;\nat most the final scales: one stage "
+      "(default: " + d(def.initial_loss_scale) + ")",
+      number_check("--initial-loss-scale", positive, "a number of sigmas > 0"));
 
   const char* processing = "processing (--method batch)";
   add(processing, "--window-length", o.window_length, "S",
@@ -175,12 +234,17 @@ void define_options(CLI::App& app, ImuOptions& o) {
       "overlap of consecutive windows, s, >= 0 and < the window length\n(default: " + d(def.window_overlap) + ")",
       number_check("--window-overlap", non_negative, "a number of seconds >= 0"));
   add(processing, "--max-iterations", o.max_iterations, "N",
-      "Levenberg-Marquardt iterations per window, >= 1 (default: " + std::to_string(def.max_iterations) + ")",
+      "Levenberg-Marquardt iterations per window and solve stage, >= 1\n(default: " +
+          std::to_string(def.max_iterations) + ")",
       integer_check("--max-iterations", 1, 1000000, "an integer in 1 ... 1000000"));
   add(processing, "--threads", o.threads, "N",
       "worker threads of the solver, >= 1; the results are identical for\nany N (default: " +
           std::to_string(def.threads) + ")",
       integer_check("--threads", 1, 1024, "an integer in 1 ... 1024"));
+  app.add_flag("--write-unconverged", o.write_unconverged,
+               "write the output even if a window's solve did not converge; the\nexit status is 1 all the same "
+               "(default: nothing is written)")
+      ->group(processing);
 
   const char* filter = "filter baseline (--method madgwick)";
   add(filter, "--beta", o.beta, "X",
@@ -216,6 +280,7 @@ struct ImuJob {
   std::string input, output;
   bool madgwick = false;
   bool dry_run = false;
+  bool write_unconverged = false;
   imu::BadSamplePolicy bad_samples = imu::BadSamplePolicy::kSkip;
   imu::ImuSettings settings;
   imu::MadgwickSettings filter;
@@ -254,21 +319,34 @@ ImuJob make_job(const CLI::App& app, const ImuOptions& o) {
   };
   number("--gyro-noise-density", o.gyro_noise_density, s.gyro_noise_density);
   number("--gyro-bias-walk", o.gyro_bias_walk, s.gyro_bias_walk);
-  number("--accel-noise", o.accel_noise, s.accel_noise);
-  number("--mag-noise", o.mag_noise, s.mag_noise);
   number("--initial-bias-sigma", o.initial_bias_sigma, s.initial_bias_sigma);
+  number("--gyro-scale-sigma", o.gyro_scale_sigma, s.gyro_scale_sigma);
+  if (given("--gyro-timing")) s.gyro_timing = imu::parse_gyro_timing(o.gyro_timing);
+  number("--accel-noise-density", o.accel_noise_density, s.accel_noise_density);
+  number("--velocity-sigma", o.velocity_sigma, s.velocity_sigma);
+  number("--rest-velocity-sigma", o.rest_velocity_sigma, s.rest_velocity_sigma);
+  number("--velocity-prior-spacing", o.velocity_prior_spacing, s.velocity_prior_spacing);
+  number("--mag-heading-noise", o.mag_heading_noise, s.mag_heading_noise);
+  number("--mag-heading-noise-rest", o.mag_heading_noise_rest, s.mag_heading_noise_rest);
+  number("--field-heading-walk", o.field_heading_walk, s.field_heading_walk);
+  number("--field-heading-walk-rest", o.field_heading_walk_rest, s.field_heading_walk_rest);
+  number("--field-heading-correlation-time", o.field_heading_correlation_time, s.field_heading_correlation_time);
+  if (given("--mag-delay")) s.mag_delay = o.mag_delay == "auto" ? -1.0 : *to_double(o.mag_delay);
+  number("--mag-norm-tolerance", o.mag_norm_tolerance, s.mag_norm_tolerance);
+  number("--mag-dip-tolerance", o.mag_dip_tolerance, s.mag_dip_tolerance);
   if (given("--order")) s.order = static_cast<int>(*to_integer(o.order));
   number("--knot-spacing", o.knot_spacing, s.knot_spacing);
   number("--bias-knot-spacing", o.bias_knot_spacing, s.bias_knot_spacing);
+  number("--field-knot-spacing", o.field_knot_spacing, s.field_knot_spacing);
   if (given("--loss")) s.loss = imu::parse_robust_loss(o.loss);
-  number("--accel-loss-scale", o.accel_loss_scale, s.accel_loss_scale);
+  number("--velocity-loss-scale", o.velocity_loss_scale, s.velocity_loss_scale);
   number("--mag-loss-scale", o.mag_loss_scale, s.mag_loss_scale);
-  number("--accel-norm-tolerance", o.accel_norm_tolerance, s.accel_norm_tolerance);
-  number("--bearing-rate", o.bearing_rate, s.bearing_rate);
+  number("--initial-loss-scale", o.initial_loss_scale, s.initial_loss_scale);
   number("--window-length", o.window_length, s.window_length);
   number("--window-overlap", o.window_overlap, s.window_overlap);
   if (given("--max-iterations")) s.max_iterations = static_cast<int>(*to_integer(o.max_iterations));
   if (given("--threads")) s.threads = static_cast<int>(*to_integer(o.threads));
+  job.write_unconverged = o.write_unconverged;
   s.use_magnetometer = !o.no_mag;
   if (!job.madgwick && !(s.window_overlap < s.window_length))
     throw UsageError("--window-overlap " + d(s.window_overlap) + " s: not shorter than --window-length " +
@@ -402,14 +480,15 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     const imu::ImuRecording& rec = screened.recording();
 
     std::vector<S3> attitude;
-    std::string windows = "-", iterations = "-", converged = "-", downweighted = "-", dip = "-", method;
-    bool not_converged = false;
-    const double dip_deg_factor = 180.0 / M_PI;
+    std::string windows = "-", iterations = "-", converged = "-", downweighted = "-", dip = "-", method, sigma = "-",
+                field = "-", scale = "-", rest = "-";
+    std::string failure;  // why the batch result is not a converged estimate (empty: it is)
+    const double deg = 180.0 / M_PI;
     if (job.madgwick) {
       imu::MadgwickEstimate f = imu::madgwick_filter(rec, job.filter);
       attitude = std::move(f.attitude);
       method = "madgwick (beta " + d(job.filter.beta) + " 1/s, zeta " + d(job.filter.zeta) + " 1/s)";
-      if (job.filter.use_magnetometer) dip = g6(f.dip_angle * dip_deg_factor) + " deg (mean of the measured field)";
+      if (job.filter.use_magnetometer) dip = g6(f.dip_angle * deg) + " deg (mean of the measured field)";
     } else {
       const imu::ImuSettings& s = job.settings;
       imu::OrientationEstimate est =
@@ -420,32 +499,74 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                imu::to_string(s.loss) + ")";
       windows = std::to_string(est.windows);
       iterations = std::to_string(est.iterations);
-      converged = est.converged ? "yes" : "no";
-      not_converged = !est.converged;
-      if (s.use_magnetometer) dip = g6(est.dip_angle * dip_deg_factor) + " deg (estimated)";
-      downweighted = "accel " + std::to_string(est.downweighted_accel) +
-                     (s.use_magnetometer ? ", mag " + std::to_string(est.downweighted_mag) : std::string()) +
-                     " (samples beyond the robust scale)";
+      int failed = 0;
+      for (const imu::WindowReport& w : est.window_reports) {
+        if (w.converged) continue;
+        if (failed++ == 0) {
+          failure = "the solve of window " + std::to_string(w.index + 1) + " of " + std::to_string(est.windows) +
+                    " (t = " + g6(w.t0) + " ... " + g6(w.t1) + " s) did not converge within --max-iterations " +
+                    std::to_string(s.max_iterations) + " (" + w.termination + ")";
+        }
+      }
+      if (failed > 1) failure += " (and " + std::to_string(failed - 1) + " more windows)";
+      if (!failure.empty()) {
+        failure += "; try --max-iterations " + std::to_string(2 * s.max_iterations) +
+                   ", or a shorter --window-length; --write-unconverged writes the last iterate anyway";
+      }
+      converged = est.converged ? "yes" : "no (" + std::to_string(failed) + " of " + std::to_string(est.windows) + " windows)";
+      if (s.use_magnetometer) {
+        dip = g6(est.dip_angle * deg) + " deg (median of the undisturbed field)";
+        field = "norm " + g6(est.field_norm) + " (median), disturbed " + g6(100.0 * est.mag_disturbed_fraction) +
+                " % of the samples (left out), magnetometer delay " + g6(1e3 * est.mag_delay) +
+                (s.mag_delay < 0.0 ? " ms (estimated)" : " ms (--mag-delay)");
+      }
+      rest = g6(100.0 * est.rest_fraction) + " % of the samples";
+      if (s.gyro_scale_sigma > 0.0) {
+        scale = "x " + g6(1e2 * est.gyro_scale(0)) + " %, y " + g6(1e2 * est.gyro_scale(1)) + " %, z " +
+                g6(1e2 * est.gyro_scale(2)) + " % (last window)";
+      }
+      if (est.sigma_available) {
+        sigma = "posterior sigma: tilt " + g6(est.tilt_sigma * deg) + " deg, heading " + g6(est.heading_sigma * deg) +
+                " deg (median; largest heading " + g6(est.max_heading_sigma * deg) + " deg at t = " +
+                g6(est.max_heading_sigma_time) + " s)";
+        if (!s.use_magnetometer) sigma += "; heading relative to the start";
+      } else {
+        sigma = "not available (" + est.sigma_failure + ")";
+      }
+      downweighted = "velocity " + std::to_string(est.downweighted_accel) +
+                     (s.use_magnetometer ? ", heading " + std::to_string(est.downweighted_mag) + " of " +
+                                               std::to_string(est.mag_terms)
+                                         : std::string()) +
+                     " (terms beyond the robust scale)";
     }
-    write_output(job.output, rec, attitude);
+    const bool write = failure.empty() || job.write_unconverged;
+    if (write) write_output(job.output, rec, attitude);
 
     const double duration = rec.duration();
-    out << "ctopt imu: " << job.input << " -> " << job.output << "\n";
+    out << "ctopt imu: " << job.input << " -> " << job.output << (write ? "" : " (not written)") << "\n";
     row(out, "samples", samples_cell(raw, screened));
     row(out, "duration", g6(duration) + " s");
     row(out, "rate", g6(static_cast<double>(rec.size() - 1) / duration) + " Hz (mean)");
     row(out, "method", method);
-    row(out, "magnetometer", job.settings.use_magnetometer ? "used" : "not used (--no-mag)");
+    row(out, "magnetometer", job.settings.use_magnetometer
+                                 ? std::string("used")
+                                 : std::string("not used (--no-mag): the heading is relative to the start"));
     row(out, "windows", windows);
     row(out, "iterations", iterations);
     row(out, "converged", converged);
+    row(out, "uncertainty", sigma);
     row(out, "dip angle", dip);
+    row(out, "field", field);
+    row(out, "rest", rest);
+    row(out, "gyro scale", scale);
     row(out, "downweighted", downweighted);
     row(out, "bad samples", screened.report.total() == 0 ? std::string("none") : screened.report.summary());
     out.flush();
-    if (not_converged)
-      err << "ctopt imu: warning: the solve did not converge in every window within --max-iterations "
-          << job.settings.max_iterations << "; the output is the last iterate\n";
+    if (!failure.empty()) {
+      err << "ctopt imu: error: " << failure
+          << (job.write_unconverged ? " (written because of --write-unconverged)" : "; nothing written") << "\n";
+      return 1;
+    }
     return 0;
   } catch (const std::exception& e) {
     progress.finish();

@@ -10,6 +10,7 @@ ctopt_add_module(NAME imu
     src/settings.cc
     src/simulation.cc
     src/initialization.cc
+    src/preintegration.cc
     src/estimator.cc
     src/problem_o3.cc
     src/problem_o4.cc

@@ -10,3 +10,14 @@ ctopt_add_test(imu_filter_baseline_test SOURCES filter_baseline_test.cc DEPS cto
 ctopt_add_test(imu_cli_test SOURCES imu_cli_test.cc DEPS ctopt_app_commands)
 ctopt_add_test(imu_comparison_test SOURCES comparison_test.cc DEPS ctopt::imu)
 ctopt_add_test(imu_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::imu)
+ctopt_add_test(imu_preintegration_test SOURCES preintegration_test.cc DEPS ctopt::imu)
+ctopt_add_test(imu_real_effects_test SOURCES real_effects_test.cc DEPS ctopt::imu)
+# bench/imu_real.sh on real recordings with the accuracy bounds of docs/IMU.md ("Real recordings"),
+# when the environment variable CTOPT_IMU_REAL_DIR names a directory of them (.ci/run may set it where
+# the data exist); skipped, with a message, otherwise (exit 77).
+if(TARGET ctopt_cli)
+  add_test(NAME imu.real_recordings
+           COMMAND bash -c "exec \"$0\" --check --ctopt \"$1\" \"\${CTOPT_IMU_REAL_DIR:-}\""
+                   ${PROJECT_SOURCE_DIR}/bench/imu_real.sh $<TARGET_FILE:ctopt_cli>)
+  set_tests_properties(imu.real_recordings PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+endif()

@@ -66,21 +66,32 @@ TEST(ImuCommand, HelpListsEveryOptionWithItsDefaultAndUnit) {
   } options[] = {
       {"--gyro-noise-density X", d(def.gyro_noise_density), "rad/s/sqrt(Hz)"},
       {"--gyro-bias-walk X", d(def.gyro_bias_walk), "rad/s/sqrt(s)"},
-      {"--accel-noise RAD", d(def.accel_noise), ", rad,"},
-      {"--mag-noise RAD", d(def.mag_noise), ", rad,"},
       {"--initial-bias-sigma RAD_PER_S", d(def.initial_bias_sigma), "rad/s"},
+      {"--gyro-scale-sigma X", d(def.gyro_scale_sigma), "dimensionless"},
+      {"--gyro-timing NAME", imu::to_string(def.gyro_timing), "preceding sample"},
+      {"--accel-noise-density X", d(def.accel_noise_density), "m/s^2/sqrt(Hz)"},
+      {"--velocity-sigma M_PER_S", d(def.velocity_sigma), "m/s"},
+      {"--rest-velocity-sigma M_PER_S", d(def.rest_velocity_sigma), "m/s"},
+      {"--velocity-prior-spacing S", d(def.velocity_prior_spacing), ", s,"},
+      {"--mag-heading-noise RAD", d(def.mag_heading_noise), ", rad,"},
+      {"--field-heading-walk X", d(def.field_heading_walk), "rad/sqrt(s)"},
+      {"--field-heading-walk-rest X", d(def.field_heading_walk_rest), "rad/sqrt(s)"},
+      {"--mag-delay S", "auto", ", s,"},
+      {"--mag-norm-tolerance X", d(def.mag_norm_tolerance), "relative"},
+      {"--mag-dip-tolerance RAD", d(def.mag_dip_tolerance), ", rad,"},
       {"--order O", std::to_string(def.order), "degree + 1"},
       {"--knot-spacing S", d(def.knot_spacing), ", s,"},
       {"--bias-knot-spacing S", d(def.bias_knot_spacing), ", s,"},
+      {"--field-knot-spacing S", d(def.field_knot_spacing), ", s,"},
       {"--loss NAME", imu::to_string(def.loss), "none, huber or cauchy"},
-      {"--accel-loss-scale X", d(def.accel_loss_scale), "sigmas"},
+      {"--velocity-loss-scale X", d(def.velocity_loss_scale), "sigmas"},
       {"--mag-loss-scale X", d(def.mag_loss_scale), "sigmas"},
-      {"--accel-norm-tolerance X", d(def.accel_norm_tolerance), "dimensionless"},
-      {"--bearing-rate HZ", d(def.bearing_rate), "Hz"},
+      {"--initial-loss-scale X", d(def.initial_loss_scale), "sigmas"},
       {"--window-length S", d(def.window_length), ", s,"},
       {"--window-overlap S", d(def.window_overlap), ", s,"},
       {"--max-iterations N", std::to_string(def.max_iterations), "iterations"},
       {"--threads N", std::to_string(def.threads), "threads"},
+      {"--write-unconverged", "nothing is written", "exit status is 1"},
       {"--method NAME", "batch", "madgwick"},
       {"--beta X", d(filter.beta), "1/s"},
       {"--zeta X", d(filter.zeta), "1/s"},
@@ -124,11 +135,17 @@ TEST(ImuCommand, UsageErrorsExitTwoNamingTheFlag) {
       {with({"--bias-knot-spacing", "-1"}), "--bias-knot-spacing -1: out of range"},
       {with({"--gyro-noise-density", "nan"}), "--gyro-noise-density 'nan': not a finite number, expected a number of rad/s/sqrt(Hz) > 0"},
       {with({"--gyro-bias-walk", "0"}), "--gyro-bias-walk 0: out of range"},
-      {with({"--accel-noise", "0"}), "--accel-noise 0: out of range, expected a number of rad > 0"},
-      {with({"--mag-noise", "x"}), "--mag-noise 'x': not a finite number"},
+      {with({"--mag-heading-noise", "0"}), "--mag-heading-noise 0: out of range, expected a number of rad > 0"},
+      {with({"--accel-noise-density", "x"}), "--accel-noise-density 'x': not a finite number"},
       {with({"--initial-bias-sigma", "0"}), "--initial-bias-sigma 0: out of range"},
-      {with({"--accel-loss-scale", "0"}), "--accel-loss-scale 0: out of range"},
+      {with({"--gyro-scale-sigma", "-1"}), "--gyro-scale-sigma -1: out of range, expected a dimensionless number >= 0"},
+      {with({"--gyro-timing", "mid"}), "--gyro-timing 'mid': unknown, expected interval or instant"},
+      {with({"--velocity-sigma", "0"}), "--velocity-sigma 0: out of range, expected a number of m/s > 0"},
+      {with({"--mag-delay", "2"}), "--mag-delay '2': expected a number of seconds in [0, 1] or auto"},
+      {with({"--mag-delay", "soon"}), "--mag-delay 'soon': expected a number of seconds in [0, 1] or auto"},
+      {with({"--velocity-loss-scale", "0"}), "--velocity-loss-scale 0: out of range"},
       {with({"--mag-loss-scale", "-2"}), "--mag-loss-scale -2: out of range"},
+      {with({"--field-knot-spacing", "0"}), "--field-knot-spacing 0: out of range"},
       {with({"--window-length", "0"}), "--window-length 0: out of range"},
       {with({"--window-overlap", "-1"}), "--window-overlap -1: out of range, expected a number of seconds >= 0"},
       {with({"--window-length", "10", "--window-overlap", "10"}),
@@ -255,12 +272,13 @@ TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   expect_orientation_file(out, rec);
   EXPECT_FALSE(exists(out + ".tmp"));
   for (const char* s : {"samples       151", "duration      3 s", "rate          50 Hz", "method        batch (order ",
-                        "windows       ", "iterations    ", "converged     ", "dip angle     ", " deg",
-                        "downweighted  accel ", "bad samples   none"})
+                        "windows       ", "iterations    ", "converged     yes", "dip angle     ", " deg",
+                        "uncertainty   posterior sigma: tilt ", "field         norm ", "downweighted  velocity ",
+                        "bad samples   none"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   // Several windows: progress on standard error, one line at the end at least.
   const Result windows = imu_command({"--input", in, "--output", out, "--window-length", "1", "--window-overlap", "0.2",
-                                      "--bias-knot-spacing", "0.5"});
+                                      "--bias-knot-spacing", "0.5", "--field-knot-spacing", "0.5"});
   ASSERT_EQ(windows.code, 0) << windows.err;
   expect_orientation_file(out, rec);
   const std::size_t at = windows.out.find("windows       ");
@@ -274,9 +292,12 @@ TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   const Result no_mag = imu_command({"--input", in, "--output", out, "--no-mag"});
   ASSERT_EQ(no_mag.code, 0) << no_mag.err;
   expect_orientation_file(out, rec);
-  EXPECT_NE(no_mag.out.find("magnetometer  not used (--no-mag)"), std::string::npos) << no_mag.out;
+  EXPECT_NE(no_mag.out.find("magnetometer  not used (--no-mag): the heading is relative to the start"),
+            std::string::npos)
+      << no_mag.out;
   EXPECT_NE(no_mag.out.find("dip angle     -"), std::string::npos) << no_mag.out;
-  EXPECT_EQ(no_mag.out.find(", mag "), std::string::npos) << no_mag.out;
+  EXPECT_NE(no_mag.out.find("; heading relative to the start"), std::string::npos) << no_mag.out;
+  EXPECT_EQ(no_mag.out.find(", heading 0 of"), std::string::npos) << no_mag.out;
   std::filesystem::remove(in);
   std::filesystem::remove(out);
 }

@@ -1,5 +1,6 @@
 // The synthetic-recording generator (ctopt/imu/simulation.hpp): determinism, the sensor models
 // against the truth, the phases and disturbances, and the settings checks.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -50,10 +51,11 @@ TEST(ImuSimulation, SensorsFollowTheTruth) {
     // inhomogeneity and noise.
     EXPECT_LT((x.accel - s.gravity * (c * earth_up())).norm(), 6.0 * s.accel_noise);
     EXPECT_LT((x.mag / x.mag.norm() - c * earth_field_direction(s.dip)).norm(), 0.05);
-    // Gyro: the rate that carries q_k to q_{k+1} (Eq. 36), within noise and the bias.
+    // Gyro (GyroTiming::kPrecedingInterval, the default): sample k + 1 is the mean rate that carries
+    // q_k to q_{k+1} (Eq. 36), within noise and the bias.
     const Eigen::Vector3d w = -2.0 * s.rate * (sim.truth[k + 1] * sim.truth[k].inverse()).log();
-    const Eigen::Vector3d mean = 0.5 * (x.gyro + sim.recording.samples[k + 1].gyro) - sim.bias[k];
-    EXPECT_LT((mean - w).norm(), 6.0 * gyro_sigma + 0.02) << k;
+    const Eigen::Vector3d mean = sim.recording.samples[k + 1].gyro - sim.bias[k + 1];
+    EXPECT_LT((mean - w).norm(), 6.0 * gyro_sigma + 0.002) << k;
     max_rate = std::max(max_rate, w.norm());
     (sim.in_motion[k] ? moving : resting)++;
     if (!sim.in_motion[k] && !sim.in_motion[k + 1]) {
@@ -64,6 +66,67 @@ TEST(ImuSimulation, SensorsFollowTheTruth) {
   EXPECT_GT(moving, 1000);
   EXPECT_GT(resting, 300);
   EXPECT_GT(max_rate, 3.0);  // fast rotation: several rad/s
+}
+
+TEST(ImuSimulation, InstantaneousGyroSamplesAreTheRateAtTheirTime) {
+  SimulationSettings s = short_settings();
+  s.gyro_timing = GyroTiming::kInstantaneous;
+  const SimulatedRecording sim = simulate_recording(s);
+  const double gyro_sigma = s.gyro_noise_density * std::sqrt(s.rate);
+  for (std::size_t k = 0; k + 1 < sim.truth.size(); ++k) {
+    // The mean of two instantaneous samples is the step's rate to second order.
+    const Eigen::Vector3d w = -2.0 * s.rate * (sim.truth[k + 1] * sim.truth[k].inverse()).log();
+    const Eigen::Vector3d mean = 0.5 * (sim.recording.samples[k].gyro + sim.recording.samples[k + 1].gyro) - sim.bias[k];
+    EXPECT_LT((mean - w).norm(), 6.0 * gyro_sigma + 0.02) << k;
+  }
+}
+
+TEST(ImuSimulation, InjectsWhatTheRealRecordingsShowed) {
+  SimulationSettings s = short_settings();
+  s.rate = 200.0;
+  s.max_rate = 5.0;
+  s.max_frequency = 3.0;
+  s.gyro_scale_error = 0.003;
+  s.mag_delay = 0.01;
+  s.magnet_passes = 2;
+  s.tapping = true;
+  s.vibration = true;
+  s.motion_field_rotation = 0.05;
+  const SimulatedRecording sim = simulate_recording(s);
+  SimulationSettings plain = short_settings();
+  plain.rate = 200.0;
+  plain.max_rate = 5.0;
+  plain.max_frequency = 3.0;
+  const SimulatedRecording ref = simulate_recording(plain);
+  double max_rate = 0.0, max_accel = 0.0, max_jerk = 0.0, gyro_diff = 0.0;
+  int disturbed = 0;
+  for (std::size_t k = 1; k < sim.truth.size(); ++k) {
+    const ImuSample& x = sim.recording.samples[k];
+    max_rate = std::max(max_rate, x.gyro.norm());
+    max_accel = std::max(max_accel, x.accel.cwiseAbs().maxCoeff());
+    max_jerk = std::max(max_jerk, (x.accel - sim.recording.samples[k - 1].accel).cwiseAbs().maxCoeff());
+    gyro_diff = std::max(gyro_diff, (x.gyro - ref.recording.samples[k].gyro).norm());
+    disturbed += sim.disturbed[k];
+    // The same motion (the motion stream does not depend on the effects).
+    EXPECT_EQ(sim.truth[k].coeffs(), ref.truth[k].coeffs());
+  }
+  EXPECT_GT(max_rate, 10.0);            // BROAD's fast trials: 10–20 rad/s
+  EXPECT_LE(max_accel, s.accel_range);  // clipped
+  EXPECT_GT(max_jerk, 20.0);            // impacts
+  EXPECT_GT(gyro_diff, 0.02);           // scale error, ringing and vibration
+  EXPECT_GT(disturbed, 200);            // the passing magnets
+  // The magnetometer alone delayed by 10 ms (2 samples): it reads what the undelayed one read 2
+  // samples earlier (the noise streams are per sample index, so up to two noise draws).
+  SimulationSettings delayed = plain;
+  delayed.mag_delay = 0.01;
+  const SimulatedRecording d = simulate_recording(delayed);
+  const double sigma = plain.mag_noise * plain.field_strength;
+  double moved = 0.0;
+  for (std::size_t k = 2; k < d.truth.size(); ++k) {
+    EXPECT_LT((d.recording.samples[k].mag - ref.recording.samples[k - 2].mag).norm(), 12.0 * sigma) << k;
+    moved = std::max(moved, (d.recording.samples[k].mag - ref.recording.samples[k].mag).norm());
+  }
+  EXPECT_GT(moved, 10.0 * sigma);
 }
 
 TEST(ImuSimulation, InjectsTheDisturbances) {
@@ -116,6 +179,18 @@ TEST(ImuSimulation, RejectsBadSettings) {
   s = short_settings();
   s.rest_duration = 0.0;
   expect_message(s, "rest_duration = 0");
+  s = short_settings();
+  s.max_frequency = 0.1;
+  expect_message(s, "max_frequency = 0.1");
+  s = short_settings();
+  s.magnet_passes = -1;
+  expect_message(s, "magnet_passes = -1");
+  s = short_settings();
+  s.accel_range = 0.0;
+  expect_message(s, "accel_range = 0");
+  s = short_settings();
+  s.mag_delay = -0.01;
+  expect_message(s, "mag_delay = -0.01");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// estimate_orientation (ctopt/imu/estimator.hpp): windows, initialization, blending (docs/IMU.md).
+// estimate_orientation (ctopt/imu/estimator.hpp): filter pass, windows, blending (docs/IMU.md).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -6,6 +6,7 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/imu/estimator.hpp"
 #include "ctopt/imu/initialization.hpp"
+#include "ctopt/imu/preintegration.hpp"
 #include "ctopt/imu/residuals.hpp"
 #include "window_problem.hpp"
 
@@ -13,9 +14,26 @@ namespace ctopt::imu {
 
 namespace detail {
 
-double accel_sigma(const ImuSettings& s, double accel_norm, double gravity) {
-  if (!(s.accel_norm_tolerance > 0.0) || !(gravity > 0.0)) return s.accel_noise;
-  return s.accel_noise * (1.0 + std::abs(accel_norm - gravity) / (s.accel_norm_tolerance * gravity));
+void AdjustableLoss::evaluate(double s, double rho[3]) const {
+  const double a = scale_;
+  if (kind_ == RobustLoss::kHuber) {
+    const double a2 = a * a;
+    if (s <= a2) {
+      rho[0] = s;
+      rho[1] = 1.0;
+      rho[2] = 0.0;
+    } else {
+      const double r = std::sqrt(s);
+      rho[0] = 2.0 * a * r - a2;
+      rho[1] = a / r;
+      rho[2] = -0.5 * rho[1] / s;
+    }
+    return;
+  }
+  const double b2 = a * a, inv = 1.0 / (1.0 + s / b2);  // Cauchy
+  rho[0] = b2 * std::log1p(s / b2);
+  rho[1] = inv;
+  rho[2] = -inv * inv / b2;
 }
 
 WindowSolution solve_window(int order, const WindowInput& input, const ImuSettings& settings) {
@@ -60,29 +78,25 @@ std::vector<WindowRange> plan_windows(const ImuRecording& rec, const ImuSettings
   return out;
 }
 
-/// Median ‖a‖ over the non-zero accelerometer samples (0 if none).
-double median_accel_norm(std::span<const ImuSample> samples) {
-  std::vector<double> v;
-  v.reserve(samples.size());
-  for (const ImuSample& x : samples) {
-    const double a = x.accel.norm();
-    if (a > 0.0) v.push_back(a);
-  }
+double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
 
-/// Mean accelerometer and magnetometer vectors over the first 0.1 s (at least one sample).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> initial_vectors(std::span<const ImuSample> samples) {
-  Eigen::Vector3d a = Eigen::Vector3d::Zero(), m = Eigen::Vector3d::Zero();
-  std::size_t k = 0;
-  for (; k < samples.size() && (k == 0 || samples[k].t - samples.front().t <= 0.1); ++k) {
-    a += samples[k].accel;
-    m += samples[k].mag;
+/// g: the median accelerometer norm at rest (all samples if there is no rest); unit-agnostic and
+/// robust to an accelerometer scale error.
+double gravity_estimate(std::span<const ImuSample> x, const std::vector<bool>& rest) {
+  std::vector<double> at_rest, all;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double a = x[k].accel.norm();
+    if (!(a > 0.0)) continue;
+    all.push_back(a);
+    if (rest[k]) at_rest.push_back(a);
   }
-  return {a / static_cast<double>(k), m / static_cast<double>(k)};
+  const double g = median(at_rest.size() >= 100 ? at_rest : all);
+  return g > 0.0 ? g : 9.80665;
 }
 
 /// The smoothstep weight 3u² − 2u³ of the blend, u ∈ [0, 1].
@@ -98,15 +112,19 @@ S3 blend(const S3& q_old, const S3& q_new, double w) {
   return S3::project((S3::exp(w * d.log()) * q_old).coeffs());
 }
 
-/// Gain of the complementary correction of the initial attitude sequence, rad/s.
-constexpr double kInitialGain = 1.0;
-/// σ of the carried-over priors at the start of a window after the first (docs/IMU.md).
-constexpr double kCarryAttitudeSigma = 0.02;  // rad
-constexpr double kCarryBiasFraction = 0.1;    // × initial_bias_sigma
-constexpr double kCarryDipSigma = 0.02;       // rad
-/// σ of the first window's attitude prior on the TRIAD solution (weak: it only fixes the gauge of
-/// the heading, which is unobservable without the magnetometer).
+/// σ of the first window's attitude prior on the filter's attitude (weak: the heading's gauge is the
+/// field-heading prior, and without the magnetometer this prior alone).
 constexpr double kFirstAttitudeSigma = 1.0;  // rad
+/// σ of the priors carried over to a later window from the previous one's estimate at its start.
+constexpr double kCarryAttitudeSigma = 0.02;     // rad
+constexpr double kCarryBiasFraction = 0.1;       // × initial_bias_sigma
+constexpr double kCarryFieldHeadingSigma = 0.01; // rad
+/// σ of the first window's field-heading prior: north is the field's direction at the start.
+constexpr double kFirstFieldHeadingSigma = 1e-3;  // rad
+/// A sample interval longer than this many median intervals is a gap (node_indices).
+constexpr double kGapFactor = 5.0;
+/// Posterior σ points per window.
+constexpr int kCovariancePoints = 8;
 
 }  // namespace
 
@@ -120,91 +138,154 @@ OrientationEstimate estimate_orientation(const ImuRecording& input, const ImuSet
   const std::vector<ImuSample>& x = recording.samples;
   const std::size_t n = x.size();
   const double rate = static_cast<double>(n - 1) / recording.duration();
-  const int bearing_step = std::max(1, static_cast<int>(std::lround(rate / s.bearing_rate)));
-  const std::vector<WindowRange> windows = plan_windows(recording, s);
+  const std::span<const ImuSample> all(x.data(), n);
+
+  // 1. The forward–backward filter pass over the whole recording: rest, bias at rest, magnetometer
+  // delay, disturbed stretches and the initial attitude.
+  int mag_delay = 0;
+  if (s.use_magnetometer) {
+    mag_delay = s.mag_delay < 0.0 ? estimate_magnetometer_delay(all, s.gyro_timing,
+                                                                static_cast<int>(std::lround(ImuSettings::kMaxMagDelay * rate)))
+                                  : static_cast<int>(std::lround(s.mag_delay * rate));
+  }
+  OrientationFilterSettings fs;
+  fs.use_magnetometer = s.use_magnetometer;
+  fs.timing = s.gyro_timing;
+  fs.mag_norm_tolerance = s.mag_norm_tolerance;
+  fs.mag_dip_tolerance = s.mag_dip_tolerance;
+  fs.mag_delay_samples = mag_delay;
+  const OrientationFilterResult filter = orientation_filter(all, fs);
+  const double gravity = gravity_estimate(all, filter.rest);
+  // A sample interval longer than kGapFactor × the median one is a gap: nothing is integrated across it.
+  std::vector<double> steps;
+  steps.reserve(n - 1);
+  for (std::size_t k = 1; k < n; ++k) steps.push_back(x[k].t - x[k - 1].t);
+  const double max_gap = kGapFactor * median(steps);
 
   OrientationEstimate out;
   out.data = screened.report;
   out.attitude.resize(n);
   out.gyro_bias.resize(n);
   out.converged = true;
-  double dip_sum = 0.0, dip = 0.0;
+  out.mag_delay = static_cast<double>(mag_delay) / rate;
+  out.dip_angle = s.use_magnetometer ? filter.field.reference_dip : 0.0;
+  out.field_norm = s.use_magnetometer ? filter.field.reference_norm : 0.0;
+  out.rest_fraction = static_cast<double>(std::count(filter.rest.begin(), filter.rest.end(), true)) / static_cast<double>(n);
+  out.mag_disturbed_fraction =
+      s.use_magnetometer ? static_cast<double>(std::count(filter.field.disturbed.begin(), filter.field.disturbed.end(), true)) /
+                               static_cast<double>(n)
+                         : 0.0;
+
+  const std::vector<WindowRange> windows = plan_windows(recording, s);
+  std::vector<double> field_heading(n, 0.0);  // ψ at the samples estimated so far (nodes, held between)
+  std::vector<double> tilt_sigmas, heading_sigmas;
+  Eigen::Matrix<double, 6, 1> scale = Eigen::Matrix<double, 6, 1>::Zero();
   std::size_t filled = 0;  // samples [0, filled) hold an estimate
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const WindowRange w = windows[i];
     detail::WindowInput in;
+    in.index = static_cast<int>(i);
     in.samples = std::span<const ImuSample>(x.data() + w.first, w.last - w.first + 1);
-    in.first_index = w.first;
-    in.bearing_step = bearing_step;
-    in.gyro_sigma = s.gyro_noise_density * std::sqrt(rate);
-    in.gravity = median_accel_norm(in.samples);
-    S3 q0;
-    Eigen::Vector3d b0 = Eigen::Vector3d::Zero();
-    if (i == 0) {
-      const auto [a, m] = initial_vectors(in.samples);
-      q0 = triad_attitude(a, m, s.use_magnetometer);
-      dip = s.use_magnetometer ? dip_angle(a, m) : 0.0;
-      in.prior_attitude_sigma = kFirstAttitudeSigma;
-      in.prior_bias_sigma = s.initial_bias_sigma;
-      in.dip_prior = false;
-    } else {
-      q0 = out.attitude[w.first];
-      b0 = out.gyro_bias[w.first];
-      in.prior_attitude_sigma = kCarryAttitudeSigma;
-      in.prior_bias_sigma = kCarryBiasFraction * s.initial_bias_sigma;
-      in.dip_prior = true;
-      in.prior_dip_sigma = kCarryDipSigma;
+    in.nodes = node_indices(in.samples, s.knot_spacing, max_gap);
+    in.max_gap = max_gap;
+    in.gravity = gravity;
+    const std::size_t nn = in.nodes.size();
+    std::vector<Eigen::Vector3d> bias_lin(nn - 1);
+    for (std::size_t j = 0; j + 1 < nn; ++j) {
+      const std::size_t k = w.first + in.nodes[j];
+      bias_lin[j] = k < filled ? out.gyro_bias[k] : filter.bias[k];
     }
-    in.initial_attitude = integrate_attitude(in.samples, q0, b0, dip, s.use_magnetometer, kInitialGain);
-    in.initial_bias = b0;
-    in.initial_dip = dip;
-    in.prior_attitude = q0;
-    in.prior_bias = b0;
+    in.increments = preintegrate(in.samples, in.nodes, bias_lin, s.gyro_timing);
+    in.node_field.resize(nn);
+    in.node_field_valid.resize(nn);
+    in.node_rest.resize(nn);
+    in.initial_attitude.resize(nn);
+    // Initial attitude: the previous estimate where there is one, the filter's attitude turned onto it
+    // at the end of the overlap elsewhere (the two may differ in heading by a few degrees).
+    S3 offset;  // q_filter⁻¹ q_previous at the last estimated node
+    for (std::size_t j = 0; j < nn; ++j) {
+      const std::size_t k = w.first + in.nodes[j];
+      if (k < filled) offset = filter.attitude[k].inverse() * out.attitude[k];
+      in.initial_attitude[j] = k < filled ? out.attitude[k] : S3::project((filter.attitude[k] * offset).coeffs());
+      in.node_rest[j] = filter.rest[k];
+      const Eigen::Vector3d m = delay_compensated_field(all, k, mag_delay, s.gyro_timing);
+      in.node_field_valid[j] = s.use_magnetometer && !filter.field.disturbed[k] && m.squaredNorm() > 0.0;
+      in.node_field[j] = in.node_field_valid[j] ? Eigen::Vector3d(m.normalized()) : Eigen::Vector3d::UnitY();
+    }
+    const std::size_t k0 = w.first;
+    if (i == 0) {
+      in.prior_attitude = filter.attitude[k0];
+      in.prior_attitude_sigma = kFirstAttitudeSigma;
+      in.prior_bias = filter.bias[k0];
+      in.initial_bias = filter.bias[k0];
+      in.prior_bias_sigma = s.initial_bias_sigma;
+      in.prior_field_heading = 0.0;
+      in.prior_field_heading_sigma = kFirstFieldHeadingSigma;
+    } else {
+      in.prior_attitude = out.attitude[k0];
+      in.prior_attitude_sigma = kCarryAttitudeSigma;
+      in.prior_bias = out.gyro_bias[k0];
+      in.initial_bias = out.gyro_bias[k0];
+      in.prior_bias_sigma = kCarryBiasFraction * s.initial_bias_sigma;
+      in.prior_field_heading = field_heading[k0];
+      in.prior_field_heading_sigma = kCarryFieldHeadingSigma;
+    }
+    in.initial_field_heading = in.prior_field_heading;
+    in.initial_scale = scale;
+    in.covariance_points = kCovariancePoints;
     const detail::WindowSolution sol = detail::solve_window(s.order, in, s);
     out.iterations += sol.iterations;
     out.converged = out.converged && sol.converged;
-    dip = sol.dip;
-    dip_sum += sol.dip;
+    out.downweighted_accel += sol.velocity_downweighted;
+    out.downweighted_mag += sol.heading_downweighted;
+    out.mag_terms += sol.heading_terms;
+    out.window_reports.push_back({static_cast<int>(i), in.samples.front().t, in.samples.back().t, sol.iterations,
+                                  sol.converged, sol.termination});
+    for (const detail::AttitudeSigma& a : sol.sigma) {
+      tilt_sigmas.push_back(a.tilt);
+      heading_sigmas.push_back(a.heading);
+      if (a.heading >= out.max_heading_sigma) {
+        out.max_heading_sigma = a.heading;
+        out.max_heading_sigma_time = a.t;
+      }
+      out.max_tilt_sigma = std::max(out.max_tilt_sigma, a.tilt);
+    }
+    if (!sol.sigma_failure.empty() && out.sigma_failure.empty()) {
+      out.sigma_failure = "window " + std::to_string(i + 1) + ": " + sol.sigma_failure;
+    }
+    scale = sol.scale;
+    const std::vector<S3> dense = densify_attitude(in.samples, in.nodes, sol.node_attitude, sol.bias, sol.scale,
+                                                   s.gyro_timing);
 
     // Join: smooth blend over the overlap [w.first, filled − 1], then the new window alone.
     const std::size_t overlap_end = filled;  // one past the last sample of the previous estimate
     const double ta = x[w.first].t, tb = overlap_end > w.first ? x[overlap_end - 1].t : ta;
+    std::size_t node = 0;
     for (std::size_t k = w.first; k <= w.last; ++k) {
       const std::size_t j = k - w.first;
+      while (node + 1 < nn && in.nodes[node + 1] <= j) ++node;
       if (k < overlap_end) {
         const double wgt = tb > ta ? smoothstep((x[k].t - ta) / (tb - ta)) : 1.0;
-        out.attitude[k] = blend(out.attitude[k], sol.attitude[j], wgt);
+        out.attitude[k] = blend(out.attitude[k], dense[j], wgt);
         out.gyro_bias[k] = (1.0 - wgt) * out.gyro_bias[k] + wgt * sol.bias[j];
+        field_heading[k] = (1.0 - wgt) * field_heading[k] + wgt * sol.field_heading[node];
       } else {
-        out.attitude[k] = sol.attitude[j];
+        out.attitude[k] = dense[j];
         out.gyro_bias[k] = sol.bias[j];
+        field_heading[k] = sol.field_heading[node];
       }
     }
     filled = std::max(filled, w.last + 1);
     ++out.windows;
     if (progress) progress(out.windows, static_cast<int>(windows.size()));
   }
-  out.dip_angle = s.use_magnetometer ? dip_sum / static_cast<double>(windows.size()) : 0.0;
-
-  // Downweighted bearings at the joined solution: whitened residual beyond the robust scale. Each
-  // sample is counted once (by the last window that starts at or before it).
-  const Eigen::Vector3d field = earth_field_direction(out.dip_angle);
-  for (std::size_t i = 0; i < windows.size(); ++i) {
-    const std::size_t from = i == 0 ? 0 : windows[i].first, to = windows[i].last;
-    const double g = median_accel_norm(std::span<const ImuSample>(x.data() + from, to - from + 1));
-    for (std::size_t k = from; k <= to; ++k) {
-      if (i + 1 < windows.size() && k >= windows[i + 1].first) break;  // counted by the next window
-      if (k % static_cast<std::size_t>(bearing_step) != 0) continue;
-      const Eigen::Matrix3d c = out.attitude[k].rotation_matrix();
-      const double a = x[k].accel.norm();
-      if (a > 0.0 && (x[k].accel / a - c * earth_up()).norm() / detail::accel_sigma(s, a, g) > s.accel_loss_scale) {
-        ++out.downweighted_accel;
-      }
-      const double m = x[k].mag.norm();
-      if (s.use_magnetometer && m > 0.0 && (x[k].mag / m - c * field).norm() / s.mag_noise > s.mag_loss_scale) {
-        ++out.downweighted_mag;
-      }
-    }
+  out.gyro_scale = scale;
+  out.sigma_available = out.sigma_failure.empty() && !tilt_sigmas.empty();
+  if (out.sigma_available) {
+    out.tilt_sigma = median(tilt_sigmas);
+    out.heading_sigma = median(heading_sigmas);
+  } else if (out.sigma_failure.empty()) {
+    out.sigma_failure = "no covariance points";
   }
   return out;
 }

@@ -2,13 +2,19 @@
 // that instantiate one order each (src/problem_o*.cc).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "ctopt/core/format.hpp"
 #include "ctopt/expr/integral.hpp"
+#include "ctopt/expr/linearize.hpp"
 #include "ctopt/imu/residuals.hpp"
+#include "ctopt/solver/covariance.hpp"
 #include "ctopt/solver/loss_function.hpp"
 #include "ctopt/spline/basis.hpp"
 #include "ctopt/spline/fit.hpp"
@@ -22,92 +28,217 @@ inline Eigen::MatrixXd isotropic_sqrt_information(int n, double sigma) {
   return Eigen::MatrixXd::Identity(n, n) / sigma;
 }
 
+/// σ of the smoothness terms of the attitude (rad/s² √s) and velocity (m/s³ √s) splines (see add_terms).
+inline constexpr double kSmoothnessAngularAcceleration = 100.0;
+inline constexpr double kSmoothnessJerk = 1000.0;
+
+/// The node times of a window.
+inline std::vector<double> node_times(const WindowInput& in) {
+  std::vector<double> t;
+  t.reserve(in.nodes.size());
+  for (const std::size_t k : in.nodes) t.push_back(in.samples[k].t);
+  return t;
+}
+
+/// One knot per node, and order − 1 more on either side at the nodes' mean spacing: the valid range is
+/// [first node, last node] and every node is a knot.
+inline KnotSequence node_knots(const std::vector<double>& node_times, int order) {
+  const std::size_t n = node_times.size();
+  const double h = (node_times.back() - node_times.front()) / static_cast<double>(n - 1);
+  std::vector<double> knots;
+  knots.reserve(n + 2 * static_cast<std::size_t>(order - 1));
+  for (int j = order - 1; j >= 1; --j) knots.push_back(node_times.front() - j * h);
+  knots.insert(knots.end(), node_times.begin(), node_times.end());
+  for (int j = 1; j <= order - 1; ++j) knots.push_back(node_times.back() + j * h);
+  return KnotSequence(std::move(knots), order);
+}
+
+/// The value at t of an R^N spline stored at `data` (N doubles per vertex).
+template <int N, int O>
+Eigen::Matrix<double, N, 1> vector_spline_value(const KnotSequence& knots, const std::vector<double>& data, double t) {
+  const BasisValues<O> basis = basis_values<O>(knots, t);
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+  for (int j = 0; j < O; ++j) {
+    x += basis.b(j, 0) * Eigen::Map<const Eigen::Matrix<double, N, 1>>(data.data() + N * (basis.first_vertex + j));
+  }
+  return x;
+}
 
 template <int O>
 WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
     : in_(in),
       s_(s),
-      q_knots_(KnotSequence::uniform(in.samples.front().t, in.samples.back().t, s.knot_spacing, O)),
-      b_knots_(KnotSequence::uniform(in.samples.front().t, in.samples.back().t, s.bias_knot_spacing, O)),
+      q_knots_(node_knots(node_times(in), O)),
+      b_knots_(KnotSequence::uniform(in.samples[in.nodes.front()].t, in.samples[in.nodes.back()].t,
+                                     s.bias_knot_spacing, O)),
+      f_knots_(KnotSequence::uniform(in.samples[in.nodes.front()].t, in.samples[in.nodes.back()].t,
+                                     s.field_knot_spacing, O)),
       q_data_(static_cast<std::size_t>(4 * q_knots_.num_control_vertices())),
+      v_data_(static_cast<std::size_t>(3 * q_knots_.num_control_vertices()), 0.0),
       b_data_(static_cast<std::size_t>(3 * b_knots_.num_control_vertices())),
-      dip_(in.initial_dip),
+      f_data_(static_cast<std::size_t>(f_knots_.num_control_vertices()), in.initial_field_heading),
+      scale_(in.initial_scale),
       q_(q_knots_, q_data_.data(), "q"),
-      b_(b_knots_, b_data_.data(), "b") {
-  using expr::make_residual_block;
-  const std::span<const ImuSample> samples = in.samples;
-  const double t0 = samples.front().t, t1 = samples.back().t;
-
-  // Initial vertices: the fit of the initial attitude sequence (Section III.G, sign association
-  // included), held constant out to t_max; the bias vertices at the initial bias.
-  std::vector<double> times;
-  std::vector<S3> attitudes;
-  times.reserve(samples.size() + 1);
-  attitudes.reserve(samples.size() + 1);
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    times.push_back(samples[k].t);
-    attitudes.push_back(in.initial_attitude[k]);
-  }
-  if (q_knots_.t_max() > t1) {
-    times.push_back(q_knots_.t_max());
-    attitudes.push_back(attitudes.back());
-  }
-  const std::vector<S3> vertices = fit_control_vertices<S3>(q_knots_, times, attitudes, FitOptions{});
+      v_(q_knots_, v_data_.data(), "v"),
+      b_(b_knots_, b_data_.data(), "b"),
+      f_(f_knots_, f_data_.data(), "psi") {
+  // Initial vertices: the fit of the initial attitude at the nodes (Section III.G, sign association
+  // included); velocity 0, the bias at its initial value, the field heading at its initial value.
+  const std::vector<double> times = node_times(in);
+  // A small acceleration penalty: the fit follows the nodes closely, so that the gyro increments start
+  // near the filter's own (small) inconsistencies, and the vertices the nodes do not determine (the
+  // spline's ends) stay smooth.
+  FitOptions fit;
+  fit.acceleration_penalty = 1e-6;
+  const std::vector<S3> vertices = fit_control_vertices<S3>(q_knots_, times, in.initial_attitude, fit);
   for (std::size_t k = 0; k < vertices.size(); ++k) {
     Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
   }
   for (int k = 0; k < b_knots_.num_control_vertices(); ++k) {
     Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = in.initial_bias;
   }
-
+  if (s.loss != RobustLoss::kNone) {
+    velocity_loss_ = std::make_shared<AdjustableLoss>(s.loss, s.velocity_loss_scale);
+    heading_loss_ = std::make_shared<AdjustableLoss>(s.loss, s.mag_loss_scale);
+  }
   // The attitude spline's vertex increments once per evaluation pass (ctopt/spline/segment_cache.hpp).
   q_.cache_segments(problem_);
+  add_terms();
+}
 
-  // J_ω (Eq. 47, 48) at every sample.
-  const Eigen::MatrixXd Sg = isotropic_sqrt_information(3, in.gyro_sigma);
-  const auto gyro_names = std::make_shared<const ReadingTimeNamer>("gyro reading at t = ", " s");
-  for (const ImuSample& x : samples) {
-    registry_.add(problem_, make_residual_block(gyro_error(q_, b_, x.t, x.gyro), Sg),
-                  ResidualBlockName::at_time(gyro_names, x.t));
+template <int O>
+void WindowProblem<O>::add_terms() {
+  using expr::make_residual_block;
+  const WindowInput& in = in_;
+  const ImuSettings& s = s_;
+  const std::vector<double> tn = node_times(in);
+  const std::size_t n = tn.size();
+  const double t0 = tn.front(), t1 = tn.back();
+
+  // J_Δ: the gyro pre-integrated between consecutive nodes (Eq. 47 integrated over the increment).
+  const auto gyro_names = std::make_shared<const ReadingTimeNamer>("gyro increment from t = ", " s");
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const GyroIncrement& inc = in.increments.increments[i];
+    if (inc.max_step > in.max_gap) continue;  // a gap: nothing integrated across it
+    const double sigma = s.gyro_noise_density * std::sqrt(inc.t1 - inc.t0);
+    registry_.add(problem_,
+                  make_residual_block(gyro_increment_error(q_, b_, scale_.data(), inc, in.increments.linearization_bias[i]),
+                                      isotropic_sqrt_information(3, sigma)),
+                  ResidualBlockName::at_time(gyro_names, inc.t0));
+  }
+  // The gyro scale: a prior, or held at its initial value.
+  if (s.gyro_scale_sigma > 0.0) {
+    registry_.add(problem_, make_residual_block(gyro_scale_prior_error(scale_.data(), Eigen::Matrix<double, 6, 1>::Zero()),
+                                                isotropic_sqrt_information(6, s.gyro_scale_sigma)),
+                  "gyro-scale prior");
+  } else {
+    auto leaf = expr::vector_variable<6>(scale_.data(), "s");
+    const std::vector<expr::VariableSlot> slots = expr::bind_variables(leaf);
+    problem_.set_parameter_block_constant(registry_.block_for(problem_, slots.front()));
   }
 
-  // J_a and J_m (Eq. 44 form) at the bearing samples, robust.
-  const auto accel_loss = make_robust_loss(s.loss, s.accel_loss_scale);
-  const auto mag_loss = make_robust_loss(s.loss, s.mag_loss_scale);
-  const Eigen::MatrixXd Sm = isotropic_sqrt_information(3, s.mag_noise);
-  const auto accel_names = std::make_shared<const ReadingTimeNamer>("accelerometer reading at t = ", " s");
-  const auto mag_names = std::make_shared<const ReadingTimeNamer>("magnetometer reading at t = ", " s");
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    if ((in.first_index + k) % static_cast<std::size_t>(in.bearing_step) != 0) continue;
-    const ImuSample& x = samples[k];
-    const double a_norm = x.accel.norm();
-    if (a_norm > 0.0) {
-      registry_.add(problem_, make_residual_block(accel_error(q_, x.t, Eigen::Vector3d(x.accel / a_norm)),
-                                                  isotropic_sqrt_information(3, accel_sigma(s, a_norm, in.gravity)),
-                                                  accel_loss),
-                    ResidualBlockName::at_time(accel_names, x.t));
-      ++accel_blocks_;
+  // J_v: the accelerometer integrated between consecutive nodes, robust (impacts, saturation).
+  const auto velocity_names = std::make_shared<const ReadingTimeNamer>("velocity increment from t = ", " s");
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const VelocityIncrement& inc = in.increments.velocity[i];
+    if (!inc.valid || in.increments.increments[i].max_step > in.max_gap) continue;
+    const double sigma = s.accel_noise_density * std::sqrt(inc.duration);
+    velocity_blocks_.push_back(registry_.add(
+        problem_,
+        make_residual_block(velocity_increment_error(q_, v_, inc, tn[i], tn[i + 1], in.gravity),
+                            isotropic_sqrt_information(3, sigma), velocity_loss_),
+        ResidualBlockName::at_time(velocity_names, tn[i])));
+  }
+  // The velocity of a hand-held sensor is bounded; zero at rest.
+  const auto prior_names = std::make_shared<const ReadingTimeNamer>("velocity prior at t = ", " s");
+  double next_prior = t0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (tn[i] < next_prior - 1e-9) continue;
+    next_prior = tn[i] + s.velocity_prior_spacing;
+    const double sigma = in.node_rest[i] ? s.rest_velocity_sigma : s.velocity_sigma;
+    registry_.add(problem_, make_residual_block(velocity_prior_error(v_, tn[i]), isotropic_sqrt_information(3, sigma)),
+                  ResidualBlockName::at_time(prior_names, tn[i]));
+  }
+
+  if (s.use_magnetometer) {
+    // J_ψ: the magnetometer's heading at the undisturbed nodes, robust; at rest with the larger σ of
+    // mag_heading_noise_rest (a resting sensor reads the field at one place and one orientation: its
+    // errors do not average out over the stretch, docs/IMU.md).
+    const auto heading_names = std::make_shared<const ReadingTimeNamer>("magnetometer heading at t = ", " s");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.node_field_valid[i]) continue;
+      heading_blocks_.push_back(registry_.add(
+          problem_,
+          make_residual_block(heading_error(q_, f_, tn[i], in.node_field[i]),
+                              isotropic_sqrt_information(1, in.node_rest[i] ? s.mag_heading_noise_rest : s.mag_heading_noise),
+                              heading_loss_),
+          ResidualBlockName::at_time(heading_names, tn[i])));
     }
-    const double m_norm = x.mag.norm();
-    if (s.use_magnetometer && m_norm > 0.0) {
-      registry_.add(problem_, make_residual_block(mag_error(q_, &dip_, x.t, Eigen::Vector3d(x.mag / m_norm)), Sm,
-                                                  mag_loss),
-                    ResidualBlockName::at_time(mag_names, x.t));
-      ++mag_blocks_;
+    // ½ ∫ ψ̇² / σ_ψ(t)² dt by Simpson's rule: the field's heading changes where the sensor moves.
+    const int nodes = 2 * f_knots_.num_knots() + 1;
+    const auto points = expr::quadrature_points(t0, t1, nodes, expr::QuadratureRule::kSimpson);
+    const auto walk_names = std::make_shared<const expr::QuadratureNodeNamer>("field-heading walk", t0, t1, nodes);
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const auto node = static_cast<std::size_t>(
+          std::min<std::ptrdiff_t>(std::lower_bound(tn.begin(), tn.end(), points[j].t) - tn.begin(),
+                                   static_cast<std::ptrdiff_t>(n - 1)));
+      const double sigma = in.node_rest[node] ? s.field_heading_walk_rest : s.field_heading_walk;
+      registry_.add(problem_,
+                    make_residual_block(field_heading_rate_error(f_, points[j].t),
+                                        Eigen::MatrixXd::Constant(1, 1, std::sqrt(points[j].weight) / sigma)),
+                    ResidualBlockName::lazy(walk_names, static_cast<int>(j)));
+      // Ornstein–Uhlenbeck: ½ ∫ (ψ̇ + ψ/τ)² / σ_f² dt = the walk above + ½ ∫ ψ² / (τ σ_f)² dt (the cross
+      // term integrates to a boundary term), so that ψ reverts to 0 (north = the mean field).
+      if (s.field_heading_correlation_time > 0.0) {
+        const double pull = s.field_heading_correlation_time * s.field_heading_walk;
+        registry_.add(problem_,
+                      make_residual_block(field_heading_prior_error(f_, points[j].t, 0.0),
+                                          Eigen::MatrixXd::Constant(1, 1, std::sqrt(points[j].weight) / pull)),
+                      ResidualBlockName::lazy(walk_names, static_cast<int>(j)));
+      }
     }
+    if (s.field_heading_correlation_time <= 0.0 || in.index > 0) {
+      registry_.add(problem_,
+                    make_residual_block(field_heading_prior_error(f_, t0, in.prior_field_heading),
+                                        isotropic_sqrt_information(1, in.prior_field_heading_sigma)),
+                    "field-heading prior at t = " + format_double(t0) + " s");
+    }
+  }
+
+  // The terms above see the attitude and velocity splines only at the nodes (= the knots); the
+  // vertices the nodes leave free (the ends of an interpolating spline) get a weak smoothness term,
+  // ½ ∫ (|α_b|² / σ_α² + |v̈|² / σ_j²) dt by Simpson's rule over the knot intervals, which does not
+  // move the nodes (kSmoothnessAngularAcceleration, kSmoothnessJerk).
+  const int smooth_nodes = 2 * q_knots_.num_segments() + 1;
+  const auto smooth_points = expr::quadrature_points(t0, t1, smooth_nodes, expr::QuadratureRule::kSimpson);
+  const auto smooth_names = std::make_shared<const expr::QuadratureNodeNamer>("smoothness", t0, t1, smooth_nodes);
+  for (std::size_t j = 0; j < smooth_points.size(); ++j) {
+    const double w = std::sqrt(smooth_points[j].weight);
+    registry_.add(problem_,
+                  make_residual_block(attitude_smoothness_error(q_, smooth_points[j].t),
+                                      isotropic_sqrt_information(3, kSmoothnessAngularAcceleration / w)),
+                  ResidualBlockName::lazy(smooth_names, static_cast<int>(j)));
+    registry_.add(problem_,
+                  make_residual_block(velocity_smoothness_error(v_, smooth_points[j].t),
+                                      isotropic_sqrt_information(3, kSmoothnessJerk / w)),
+                  ResidualBlockName::lazy(smooth_names, static_cast<int>(j)));
   }
 
   // J_b = ½ ∫ ḃᵀ ḃ / σ_u² dt (Eq. 49, 50), Simpson with 2 I + 1 nodes.
-  const int nodes = 2 * b_knots_.num_knots() + 1;
+  const int bias_nodes = 2 * b_knots_.num_knots() + 1;
   const int first_bias_node = problem_.num_residual_blocks();
-  const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", t0, t1, nodes);
+  const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", t0, t1, bias_nodes);
   for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
-           [this](double t) { return bias_rate_error(b_, t); }, t0, t1, nodes, expr::QuadratureRule::kSimpson,
+           [this](double t) { return bias_rate_error(b_, t); }, t0, t1, bias_nodes, expr::QuadratureRule::kSimpson,
            isotropic_sqrt_information(3, s.gyro_bias_walk))) {
     registry_.add(problem_, block, ResidualBlockName::lazy(node_names, problem_.num_residual_blocks() - first_bias_node));
   }
 
   // Priors at t0 (the sign of μ_A matching the initial q(t0): log is smooth there).
+  std::vector<S3> vertices;
+  for (int k = 0; k < q_knots_.num_control_vertices(); ++k) {
+    vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
+  }
   const LieSpline<S3, O> initial(q_knots_, vertices);
   S3 mean = in.prior_attitude;
   if ((initial.value(t0) * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
@@ -117,38 +248,112 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   registry_.add(problem_, make_residual_block(bias_prior_error(b_, t0, in.prior_bias),
                                               isotropic_sqrt_information(3, in.prior_bias_sigma)),
                 "bias prior at t = " + format_double(t0) + " s");
-  if (s.use_magnetometer && in.dip_prior && mag_blocks_ > 0) {
-    registry_.add(problem_, make_residual_block(dip_prior_error(&dip_, in.initial_dip),
-                                                isotropic_sqrt_information(1, in.prior_dip_sigma)),
-                  "dip-angle prior");
+}
+
+/// Whitened norms |S r| of the given residual blocks at the current point.
+inline int count_beyond(const Problem& problem, const std::vector<ResidualBlockId>& blocks, double scale) {
+  int count = 0;
+  std::vector<const double*> params;
+  Eigen::VectorXd r;
+  for (const ResidualBlockId id : blocks) {
+    params.clear();
+    for (const ParameterBlockId p : problem.residual_block_parameters(id)) params.push_back(problem.parameter_block_values(p));
+    r.resize(problem.residual_block_dim(id));
+    if (!problem.residual_block_function(id).evaluate(params.data(), r.data(), nullptr)) continue;
+    const Eigen::MatrixXd& S = problem.residual_block_sqrt_information(id);
+    const double norm = S.size() == 0 ? r.norm() : (S * r).norm();
+    if (norm > scale) ++count;
+  }
+  return count;
+}
+
+template <int O>
+void WindowProblem<O>::posterior_sigma(WindowSolution& out) {
+  if (in_.covariance_points <= 0) return;
+  const std::vector<double> tn = node_times(in_);
+  const std::size_t n = tn.size();
+  const auto points = static_cast<std::size_t>(std::min<int>(in_.covariance_points, static_cast<int>(n)));
+  std::vector<std::size_t> picks;
+  for (std::size_t j = 0; j < points; ++j) {
+    picks.push_back(points == 1 ? n / 2 : (2 * j + 1) * n / (2 * points));
+  }
+  std::vector<ParameterBlockId> blocks;
+  std::vector<expr::Linearization<std::remove_cvref_t<decltype(q_.value(0.0))>>> lin;
+  lin.reserve(picks.size());
+  for (const std::size_t i : picks) {
+    lin.push_back(expr::linearize(q_.value(tn[i])));
+    for (const expr::VariableSlot& v : lin.back().variables) {
+      const ParameterBlockId id = registry_.block_for(problem_, v);
+      if (std::find(blocks.begin(), blocks.end(), id) == blocks.end()) blocks.push_back(id);
+    }
+  }
+  try {
+    CovarianceOptions options;
+    options.num_threads = s_.threads;
+    const Covariance cov = compute_covariance(problem_, blocks, options);
+    for (std::size_t j = 0; j < picks.size(); ++j) {
+      const auto& l = lin[j];
+      Eigen::Matrix3d sigma_phi = Eigen::Matrix3d::Zero();  // of the value's S3 tangent φ
+      for (std::size_t a = 0; a < l.variables.size(); ++a) {
+        for (std::size_t b = 0; b < l.variables.size(); ++b) {
+          const ParameterBlockId ia = registry_.block_for(problem_, l.variables[a]);
+          const ParameterBlockId ib = registry_.block_for(problem_, l.variables[b]);
+          sigma_phi += l.jacobians[a] * cov.block(ia, ib) * l.jacobians[b].transpose();
+        }
+      }
+      // Rotation vector θ_S = 2 φ in sensor coordinates (left chart), θ_E = C_SEᵀ θ_S.
+      const Eigen::Matrix3d c = l.value.rotation_matrix();
+      const Eigen::Matrix3d sigma_e = 4.0 * c.transpose() * sigma_phi * c;
+      AttitudeSigma a;
+      a.t = tn[picks[j]];
+      a.tilt = std::sqrt(std::max(0.0, 0.5 * (sigma_e(0, 0) + sigma_e(1, 1))));
+      a.heading = std::sqrt(std::max(0.0, sigma_e(2, 2)));
+      out.sigma.push_back(a);
+    }
+  } catch (const std::exception& e) {
+    out.sigma.clear();
+    out.sigma_failure = e.what();
   }
 }
 
 template <int O>
 WindowSolution WindowProblem<O>::solve(const SolverOptions& options) {
-  const Summary summary = ctopt::solve(problem_, options);
   WindowSolution out;
-  out.iterations = summary.iterations;
+  const bool graduated = (velocity_loss_ || heading_loss_) &&
+                         s_.initial_loss_scale > std::max(s_.velocity_loss_scale, s_.mag_loss_scale);
+  if (graduated) {
+    velocity_loss_->set_scale(s_.initial_loss_scale);
+    heading_loss_->set_scale(s_.initial_loss_scale);
+    const Summary first = ctopt::solve(problem_, options);
+    out.iterations += first.iterations;
+    velocity_loss_->set_scale(s_.velocity_loss_scale);
+    heading_loss_->set_scale(s_.mag_loss_scale);
+  }
+  const Summary summary = ctopt::solve(problem_, options);
+  if (std::getenv("CTOPT_IMU_DEBUG") != nullptr) std::cerr << summary.brief_report() << "\n";  // DEBUG
+  out.iterations += summary.iterations;
   out.converged = summary.converged();
-  out.accel_blocks = accel_blocks_;
-  out.mag_blocks = mag_blocks_;
-  out.dip = s_.use_magnetometer ? dip_ : 0.0;
+  out.termination = summary.message;
+  out.velocity_downweighted = count_beyond(problem_, velocity_blocks_, s_.velocity_loss_scale);
+  out.heading_downweighted = count_beyond(problem_, heading_blocks_, s_.mag_loss_scale);
+  out.heading_terms = static_cast<int>(heading_blocks_.size());
+  out.scale = scale_;
+  posterior_sigma(out);
+
   std::vector<S3> vertices;
   vertices.reserve(static_cast<std::size_t>(q_knots_.num_control_vertices()));
   for (int k = 0; k < q_knots_.num_control_vertices(); ++k) {
     vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
   }
   const LieSpline<S3, O> q(q_knots_, std::move(vertices));
-  out.attitude.reserve(in_.samples.size());
+  for (const double t : node_times(in_)) {
+    out.node_attitude.push_back(q.value(t));
+    out.field_heading.push_back(s_.use_magnetometer ? vector_spline_value<1, O>(f_knots_, f_data_, t)(0) : 0.0);
+  }
+  const double t_last = in_.samples[in_.nodes.back()].t;
   out.bias.reserve(in_.samples.size());
   for (const ImuSample& x : in_.samples) {
-    out.attitude.push_back(q.value(x.t));
-    const BasisValues<O> basis = basis_values<O>(b_knots_, x.t);
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    for (int j = 0; j < O; ++j) {
-      b += basis.b(j, 0) * Eigen::Map<const Eigen::Vector3d>(b_data_.data() + 3 * (basis.first_vertex + j));
-    }
-    out.bias.push_back(b);
+    out.bias.push_back(vector_spline_value<3, O>(b_knots_, b_data_, std::min(x.t, t_last)));
   }
   return out;
 }
@@ -160,6 +365,7 @@ WindowSolution solve_window_order(const WindowInput& input, const ImuSettings& s
   options.num_threads = settings.threads;
   options.function_tolerance = 1e-6;
   options.parameter_tolerance = 1e-8;
+  if (std::getenv("CTOPT_IMU_DEBUG") != nullptr) options.log = &std::cerr;  // DEBUG (temporary)
   WindowProblem<O> problem(input, settings);
   return problem.solve(options);
 }

@@ -2,9 +2,25 @@
 /// ctopt/imu/residuals.hpp — the error terms of the IMU orientation problem as expressions (lib/expr),
 /// each next to the equation of the seed paper it follows.
 ///
-/// q is the attitude spline q_SE(t) (an S3 spline whose control vertices are design variables, S3 in
-/// [ε; η] order), b the gyro-bias spline (R³, its own knots), d the magnetic dip δ (a scalar design
-/// variable, an R¹ parameter block). The window problem (src/window_problem.hpp, docs/IMU.md) weights them:
+/// The batch estimator (src/window_problem.hpp, docs/IMU.md) uses the pre-integrated terms:
+///
+///      e_Δ = 2 log(q(t_j) q(t_i)⁻¹ Δ_ij⁻¹) − J_b (b(t_m) − b̄) + J_M s              gyro_increment_error (Eq. 47 integrated)
+///      e_v = v(t_j) − v(t_i) + g Δt u_E − C(q(t_i))ᵀ α_ij                         velocity_increment_error
+///      e_ψ = sin(heading of C(q(t))ᵀ m̂ − ψ(t))                                    heading_error
+///      e_ψ̇ = ψ̇(t)   (random walk of the field's heading, Simpson)                  field_heading_rate_error
+///      e_v0 = v(t)  (the hand-held sensor's velocity is bounded; zero at rest)      velocity_prior_error
+///
+/// with the increments Δ_ij, J_b, J_M, α_ij of ctopt/imu/preintegration.hpp, v the velocity spline
+/// v_E(t) (R³, East-North-Up, m/s), ψ the field-heading spline (R¹, rad: the heading of the
+/// magnetometer's field in E, 0 = north), s the six symmetric gyro-scale parameters (an R⁶ block).
+/// e_v is the accelerometer model a = C_SE (v̇_E + g u_E) integrated between the nodes; e_ψ uses the
+/// magnetometer for the heading only (its vertical component, which the dip and the field's
+/// inhomogeneity make unreliable, does not pull the tilt).
+///
+/// The per-sample terms of the first version (gyro_error, accel_error, mag_error, dip_prior_error)
+/// are kept for users who build their own problem. With q the attitude spline q_SE(t) (an S3 spline
+/// whose control vertices are design variables, S3 in [ε; η] order), b the gyro-bias spline (R³, its
+/// own knots), d the magnetic dip δ (a scalar design variable, an R¹ parameter block):
 ///
 ///      J_ω = ½ Σ e_ωᵀ e_ω / σ_g²,  e_ω = ϖ − ω_S(t) − b(t)                          gyro_error     (Eq. 47, 48)
 ///      J_a = ½ Σ ρ_a(|e_a|² / σ_a²), e_a = a/|a| − C(q(t)) u_E, u_E = (0, 0, 1)        accel_error    (Eq. 44 form)
@@ -26,6 +42,7 @@
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/spline.hpp"
 #include "ctopt/expr/variable.hpp"
+#include "ctopt/imu/preintegration.hpp"
 #include "ctopt/lie/s3.hpp"
 
 namespace ctopt::imu {
@@ -83,5 +100,83 @@ auto bias_prior_error(const expr::VectorSplineVariables<3, O>& b, double t0, con
 
 /// e_δ = δ − μ_δ, a prior on the dip carried over from the previous window.
 inline auto dip_prior_error(double* dip, double mean) { return expr::scalar_variable(dip, "dip") - mean; }
+
+/// e_Δ = 2 log(q(t_j) q(t_i)⁻¹ Δ⁻¹) − J_b (b(t_m) − b̄) + J_M s for the gyro increment `inc` between the
+/// nodes t_i = inc.t0, t_j = inc.t1 (t_m their midpoint), pre-integrated with the bias b̄ = bias_lin;
+/// `scale` points to the six gyro-scale parameters s (ctopt/imu/preintegration.hpp). The rotation-vector
+/// error (rad) of Eq. (47) integrated over the increment: zero when the spline turns as the
+/// bias- and scale-corrected gyro does.
+template <int O>
+auto gyro_increment_error(const expr::GroupSplineVariables<S3, O>& q, const expr::VectorSplineVariables<3, O>& b,
+                          double* scale, const GyroIncrement& inc, const Eigen::Vector3d& bias_lin) {
+  const double t_mid = 0.5 * (inc.t0 + inc.t1);
+  return 2.0 * expr::log(q.value(inc.t1) * expr::inverse(q.value(inc.t0)) * expr::constant(inc.delta.inverse(), "Δ⁻¹")) -
+         expr::constant(inc.J_delta_bias, "J_b") * (b.value(t_mid) - bias_lin) +
+         expr::constant(inc.J_delta_scale, "J_M") * expr::vector_variable<6>(scale, "s");
+}
+
+/// e_v = v(t_j) − v(t_i) + g (t_j − t_i) u_E − C(q(t_i))ᵀ α_ij (m/s) for the velocity increment `inc`
+/// between the nodes t_i = t0 and t_j = t1: the accelerometer model a = C_SE (v̇_E + g u_E) integrated
+/// between them (ctopt/imu/preintegration.hpp; g in m/s²).
+template <int O>
+auto velocity_increment_error(const expr::GroupSplineVariables<S3, O>& q, const expr::VectorSplineVariables<3, O>& v,
+                              const VelocityIncrement& inc, double t0, double t1, double gravity) {
+  const Eigen::Vector3d g_dt = gravity * inc.duration * earth_up();
+  return v.value(t1) - v.value(t0) + g_dt - expr::rotate(expr::inverse(q.value(t0)), expr::constant(inc.alpha, "α"));
+}
+
+/// e_v0 = v(t), the velocity at t (for a prior N(0, σ²) on a hand-held sensor's bounded velocity).
+template <int O>
+auto velocity_prior_error(const expr::VectorSplineVariables<3, O>& v, double t) {
+  return v.value(t);
+}
+
+/// e_ψ = sin(φ − ψ(t)) with φ the heading of the field direction `field` (sensor frame, from the
+/// magnetometer) rotated into the earth frame by q(t): h = C(q(t))ᵀ m̂, (sin φ, cos φ) = (h_x, h_y)/|(h_x, h_y)|;
+/// the scalar dot((h_x, h_y)/|·|, (cos ψ, −sin ψ)). Zero when q's heading puts the field at the heading ψ;
+/// for small errors the heading error in rad. Uses only the horizontal direction of the field.
+template <int O>
+auto heading_error(const expr::GroupSplineVariables<S3, O>& q, const expr::VectorSplineVariables<1, O>& psi,
+                   double t, const Eigen::Vector3d& field) {
+  Eigen::Matrix<double, 2, 3> horizontal = Eigen::Matrix<double, 2, 3>::Zero();
+  horizontal(0, 0) = 1.0;
+  horizontal(1, 1) = 1.0;
+  const auto h = expr::rotate(expr::inverse(q.value(t)), expr::constant(field, "m"));
+  const auto u = expr::normalize(expr::constant(horizontal, "P_xy") * h);
+  const auto p = expr::dot(psi.value(t), expr::constant(Eigen::Matrix<double, 1, 1>::Ones(), "1"));
+  const auto c = expr::cos(p) * expr::constant(Eigen::Vector2d(1.0, 0.0), "e_x") +
+                 expr::sin(p) * expr::constant(Eigen::Vector2d(0.0, -1.0), "-e_y");
+  return expr::dot(u, c);
+}
+
+/// e_α = α_b(t) (Eq. 37), the angular acceleration, for a weak smoothness term of the attitude spline
+/// between its nodes.
+template <int O>
+auto attitude_smoothness_error(const expr::GroupSplineVariables<S3, O>& q, double t) {
+  return q.angular_acceleration_body(t);
+}
+
+/// e_j = v̈(t), the jerk (m/s³), for a weak smoothness term of the velocity spline between its nodes.
+template <int O>
+auto velocity_smoothness_error(const expr::VectorSplineVariables<3, O>& v, double t) {
+  return v.template derivative<2>(t);
+}
+
+/// e_ψ̇ = ψ̇(t), the rate of the field heading (rad/s) for its random-walk term.
+template <int O>
+auto field_heading_rate_error(const expr::VectorSplineVariables<1, O>& psi, double t) {
+  return psi.template derivative<1>(t);
+}
+
+/// e_ψ0 = ψ(t0) − μ_ψ, a prior on the field heading (the gauge of north).
+template <int O>
+auto field_heading_prior_error(const expr::VectorSplineVariables<1, O>& psi, double t0, double mean) {
+  return psi.value(t0) - Eigen::Matrix<double, 1, 1>(mean);
+}
+
+/// e_s = s − μ_s, a prior on the six gyro-scale parameters at `scale`.
+inline auto gyro_scale_prior_error(double* scale, const Eigen::Matrix<double, 6, 1>& mean) {
+  return expr::vector_variable<6>(scale, "s") - mean;
+}
 
 }  // namespace ctopt::imu

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "ctopt/imu/preintegration.hpp"
 #include "ctopt/imu/screening.hpp"
 #include "ctopt/solver/robust_loss_kind.hpp"
 
@@ -19,30 +20,48 @@ using ctopt::parse_robust_loss;
 using ctopt::RobustLoss;
 using ctopt::to_string;
 
-/// Sensor model and estimator options (see header; defaults in docs/IMU.md).
+/// Sensor model and estimator options (see header; defaults and their justification in docs/IMU.md).
 struct ImuSettings {
   // --- sensor model ---
-  double gyro_noise_density = 0.0;     ///< gyro white noise, rad/s/√Hz (σ per sample = density·√rate)
+  double gyro_noise_density = 0.0;     ///< gyro white noise, rad/s/√Hz (σ of an increment = density·√Δt)
   double gyro_bias_walk = 0.0;         ///< gyro bias random walk, rad/s/√s (= rad/s²/√Hz)
-  double accel_noise = 0.0;            ///< σ of the accelerometer's gravity direction per sample, rad
-  double mag_noise = 0.0;              ///< σ of the magnetometer's field direction per sample, rad
-  double initial_bias_sigma = 0.0;     ///< prior σ of the gyro bias at the start, rad/s
+  double initial_bias_sigma = 0.0;     ///< prior σ of the gyro bias at the start (around the rest estimate), rad/s
+  /// Prior σ of the six symmetric gyro-scale parameters (scale factors and axis non-orthogonality,
+  /// dimensionless, ctopt/imu/preintegration.hpp); 0: not estimated.
+  double gyro_scale_sigma = 0.0;
+  GyroTiming gyro_timing = GyroTiming::kPrecedingInterval;  ///< what a gyro sample stands for
+  double accel_noise_density = 0.0;    ///< σ of a velocity increment = density·√Δt, m/s²/√Hz
+  double velocity_sigma = 0.0;         ///< prior σ of the sensor's velocity while it moves, m/s
+  double rest_velocity_sigma = 0.0;    ///< prior σ of the velocity at rest, m/s
+  double velocity_prior_spacing = 0.0; ///< time between velocity priors, s
+  double mag_heading_noise = 0.0;      ///< σ of the magnetometer's heading at a node while the sensor moves, rad
+  double mag_heading_noise_rest = 0.0; ///< the same at rest, rad
+  double field_heading_walk = 0.0;     ///< random walk of the field's heading while the sensor moves, rad/√s
+  double field_heading_walk_rest = 0.0;  ///< the same at rest, rad/√s
+  /// Correlation time τ of the field heading's deviation from north, s: the field heading ψ is an
+  /// Ornstein–Uhlenbeck process (walk field_heading_walk, reverting to 0 with time constant τ), so
+  /// that north is the field's mean direction over the window. 0: north is the field's direction at
+  /// the start (ψ(t0) = 0, a random walk from there).
+  double field_heading_correlation_time = 0.0;
+  /// Delay of the magnetometer behind the gyro, s; negative: estimated from the data
+  /// (estimate_magnetometer_delay, up to kMaxMagDelay).
+  double mag_delay = 0.0;
+  double mag_norm_tolerance = 0.0;     ///< relative field-norm deviation beyond which the field is disturbed
+  double mag_dip_tolerance = 0.0;      ///< dip deviation beyond which the field is disturbed, rad
   // --- model ---
-  int order = 0;                       ///< spline order (degree + 1) of the attitude and bias splines
-  double knot_spacing = 0.0;           ///< attitude knot spacing, s
+  int order = 0;                       ///< spline order (degree + 1) of all splines
+  double knot_spacing = 0.0;           ///< node and attitude-knot spacing, s (rounded to whole samples)
   double bias_knot_spacing = 0.0;      ///< gyro-bias knot spacing, s
-  bool use_magnetometer = true;        ///< false: heading only from the gyro (`--no-mag`)
-  RobustLoss loss = RobustLoss::kCauchy;  ///< loss on the accelerometer and magnetometer residuals
-  double accel_loss_scale = 0.0;       ///< robust scale of the accelerometer residual, in units of accel_noise
-  double mag_loss_scale = 0.0;         ///< robust scale of the magnetometer residual, in units of mag_noise
-  /// Norm-based inflation of the accelerometer σ: σ_a = accel_noise · (1 + |‖a‖ − g| / (tol · g)), with
-  /// g the median ‖a‖ of the window; dimensionless (0 disables the inflation).
-  double accel_norm_tolerance = 0.0;
-  double bearing_rate = 0.0;           ///< rate at which accelerometer/magnetometer samples enter the problem, Hz
+  double field_knot_spacing = 0.0;     ///< field-heading knot spacing, s
+  bool use_magnetometer = true;        ///< false: heading only from the gyro, relative to the start (`--no-mag`)
+  RobustLoss loss = RobustLoss::kCauchy;  ///< loss on the velocity increments and the heading terms
+  double velocity_loss_scale = 0.0;    ///< final robust scale of the velocity increments, σ
+  double mag_loss_scale = 0.0;         ///< final robust scale of the heading terms, σ
+  double initial_loss_scale = 0.0;     ///< robust scale of the first solve stage (graduated), σ
   // --- processing ---
   double window_length = 0.0;          ///< length of one batch window, s
   double window_overlap = 0.0;         ///< overlap of consecutive windows, s
-  int max_iterations = 0;              ///< Levenberg–Marquardt iterations per window
+  int max_iterations = 0;              ///< Levenberg–Marquardt iterations per window and stage
   int threads = 1;                     ///< worker threads of the solver (results do not depend on it)
   /// Non-finite values and repeated times: skip and report them (the default) or reject the
   /// recording (ctopt/imu/screening.hpp; `--bad-samples`).
@@ -51,6 +70,7 @@ struct ImuSettings {
   // The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
   static constexpr int kMinOrder = 3;  ///< the lowest supported spline order
   static constexpr int kMaxOrder = 6;  ///< the highest supported spline order
+  static constexpr double kMaxMagDelay = 0.05;  ///< s, the longest magnetometer delay estimated
 
   /// The defaults for a consumer MEMS IMU (docs/IMU.md).
   static ImuSettings consumer_mems();
@@ -58,5 +78,10 @@ struct ImuSettings {
   /// not finite, not positive where it must be, an unsupported order, or an overlap ≥ window length.
   void validate() const;
 };
+
+/// "interval" or "instant" (GyroTiming).
+std::string to_string(GyroTiming timing);
+/// Parses "interval" / "instant"; throws ctopt::InvalidArgument naming the text otherwise.
+GyroTiming parse_gyro_timing(const std::string& text);
 
 }  // namespace ctopt::imu

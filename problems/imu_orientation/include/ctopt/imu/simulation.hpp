@@ -24,8 +24,30 @@
 /// field by disturbance_angle about a random horizontal axis for disturbance_duration s starting at
 /// 25 % of the recording (0.5 s ramps); with acceleration_bursts, p̈_E has bursts of peak
 /// burst_acceleration (1.5 s raised-cosine pulses in random directions, one every 4 s) during the
-/// interval [55 %, 85 %] of the recording. The recording is a function of the settings alone
-/// (std::mt19937_64 streams derived from the seed and a fixed normal sampler).
+/// interval [55 %, 85 %] of the recording.
+///
+/// What real recordings taught (docs/IMU.md, "Real recordings"), each off by default:
+///
+///  * gyro_timing: kPrecedingInterval (the default) makes each gyro sample the mean rate over the
+///    preceding sample interval, as digital gyros deliver it; kInstantaneous the rate at the sample.
+///  * max_frequency: the sinusoids' frequencies are drawn in [0.2, max_frequency] Hz; with a large
+///    max_rate this gives the fast rotations with sharp reversals of BROAD's fast trials (10–20 rad/s).
+///  * gyro_scale_error: the gyro reads (1 + G) ω with G a fixed symmetric matrix, entries drawn with
+///    σ gyro_scale_error (scale factors and axis non-orthogonality).
+///  * mag_delay: the magnetometer reads the field of the attitude mag_delay s earlier.
+///  * motion_field_rotation: where the sensor moves (the motion envelope) the field is turned about the
+///    vertical by this angle (rad): the field of the place where it rests differs from the field of
+///    the volume it moves in; north is the rest place's field.
+///  * magnet_passes: that many times (spread over [20 %, 80 %] of the recording) a magnet passes: a
+///    field of magnet_strength × field_strength in a random direction with a Gaussian time profile
+///    (σ 1 s) is added to the earth field.
+///  * tapping: an impact every 1.5 s during motion: the accelerometer rings (±tap_acceleration m/s²,
+///    decaying over 10 ms, clipped at accel_range) and the gyro rings with a zero-mean ±0.5 rad/s
+///    oscillation; vibration: a sinusoidal vibration of vibration_acceleration m/s² (and 0.02 rad/s) at
+///    170 Hz in both.
+///
+/// The recording is a function of the settings alone (std::mt19937_64 streams derived from the seed
+/// and a fixed normal sampler).
 /// Errors: ctopt::InvalidArgument naming the field for non-positive duration/rate or negative noise.
 #pragma once
 
@@ -34,6 +56,7 @@
 
 #include <Eigen/Core>
 
+#include "ctopt/imu/preintegration.hpp"
 #include "ctopt/imu/recording.hpp"
 #include "ctopt/lie/s3.hpp"
 
@@ -61,6 +84,18 @@ struct SimulationSettings {
   double disturbance_duration = 20.0;  ///< s
   bool acceleration_bursts = false;    ///< inject the linear-acceleration bursts
   double burst_acceleration = 2.0;     ///< m/s², peak of each burst
+  GyroTiming gyro_timing = GyroTiming::kPrecedingInterval;  ///< what a gyro sample stands for
+  double max_frequency = 1.2;          ///< Hz, highest frequency of the motion's sinusoids
+  double gyro_scale_error = 0.0;       ///< σ of the entries of the gyro's symmetric scale error G
+  double mag_delay = 0.0;              ///< s, the magnetometer's delay behind the attitude
+  double motion_field_rotation = 0.0;  ///< rad, turn of the field about the vertical where the sensor moves
+  int magnet_passes = 0;               ///< number of passing magnets
+  double magnet_strength = 1.0;        ///< peak field of a passing magnet, in units of field_strength
+  bool tapping = false;                ///< impacts every 1.5 s during motion
+  double tap_acceleration = 60.0;      ///< m/s², peak of an impact's ringing
+  double accel_range = 157.0;          ///< m/s², the accelerometer clips at ± this per axis (16 g)
+  bool vibration = false;              ///< a 170 Hz vibration in the accelerometer and the gyro
+  double vibration_acceleration = 5.0; ///< m/s², amplitude of the vibration
 };
 
 /// A simulated recording and its ground truth.
