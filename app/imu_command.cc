@@ -142,9 +142,9 @@ void define_options(CLI::App& app, ImuOptions& o) {
       "estimated (default: " + d(def.gyro_scale_sigma) + ")",
       number_check("--gyro-scale-sigma", non_negative, "a dimensionless number >= 0"));
   add(sensor, "--gyro-timing", o.gyro_timing, "NAME",
-      "interval: a gyro sample is the mean rate over the preceding sample\ninterval; instant: the rate at its "
+      "interval: a gyro (and accelerometer) sample is the mean over the\npreceding sample interval; following: over the next one; instant:\nthe value at its "
       "time (default: " + imu::to_string(def.gyro_timing) + ")",
-      choice_check("--gyro-timing", {"interval", "instant"}, "interval or instant"));
+      choice_check("--gyro-timing", {"interval", "instant", "following"}, "interval, instant or following"));
   add(sensor, "--accel-noise-density", o.accel_noise_density, "X",
       "sigma of a velocity increment = X sqrt(node interval), m/s^2/sqrt(Hz),\n> 0 (default: " +
           d(def.accel_noise_density) + ")",

@@ -32,20 +32,26 @@ TEST(ImuAccuracy, BelowTwoDegreesWithMagneticDisturbanceAndAccelerationBursts) {
   const SimulatedRecording sim = simulate_recording(test::standard_recording(true));
   const OrientationEstimate est = estimate_orientation(sim.recording, ImuSettings::consumer_mems());
   const test::ErrorStats e = test::motion_errors(sim, est, test::angle_deg);
-  std::printf("disturbed: RMS %.3f deg, max %.3f deg; %d accelerometer and %d magnetometer samples downweighted\n",
-              e.rms, e.max, est.downweighted_accel, est.downweighted_mag);
+  std::printf("disturbed: RMS %.3f deg, max %.3f deg; field disturbed %.1f %% of the samples; %d velocity and %d "
+              "heading terms downweighted\n",
+              e.rms, e.max, 100.0 * est.mag_disturbed_fraction, est.downweighted_accel, est.downweighted_mag);
   EXPECT_LT(e.max, 2.0);
   EXPECT_LT(e.rms, 1.0);
-  // The robust losses find the disturbed samples: the disturbance lasts kStandardDisturbance s at 25 Hz.
-  EXPECT_GT(est.downweighted_mag, static_cast<int>(0.8 * 25.0 * test::kStandardDisturbance));
-  EXPECT_GT(est.downweighted_accel, 0);
+  // The disturbance detection (detect_magnetic_disturbance) leaves the disturbed field out: it lasts
+  // kStandardDisturbance s (plus its 0.5 s ramps and the detector's 0.5 s margins), and little else is.
+  const double share = test::kStandardDisturbance / sim.recording.duration();
+  EXPECT_GT(est.mag_disturbed_fraction, 0.8 * share);
+  EXPECT_LT(est.mag_disturbed_fraction, share + 4.0 / sim.recording.duration());
 
-  // Plain least squares is visibly worse: the robust loss is what keeps the error small.
-  ImuSettings plain = ImuSettings::consumer_mems();
-  plain.loss = RobustLoss::kNone;
-  const OrientationEstimate ls = estimate_orientation(sim.recording, plain);
+  // Without the detection (tolerances out of reach) the heading follows the disturbed field: the
+  // detection, not the robust loss, is what keeps the error small (measured: max 1.95° with the
+  // Cauchy loss and without, 0.88° with the detection).
+  ImuSettings blind = ImuSettings::consumer_mems();
+  blind.mag_norm_tolerance = 1e3;
+  blind.mag_dip_tolerance = 1e3;
+  const OrientationEstimate ls = estimate_orientation(sim.recording, blind);
   const test::ErrorStats f = test::motion_errors(sim, ls, test::angle_deg);
-  std::printf("disturbed, least squares: RMS %.3f deg, max %.3f deg\n", f.rms, f.max);
+  std::printf("disturbed, no disturbance detection: RMS %.3f deg, max %.3f deg\n", f.rms, f.max);
   EXPECT_GT(f.max, 2.0 * e.max);
 }
 

@@ -139,7 +139,7 @@ TEST(ImuCommand, UsageErrorsExitTwoNamingTheFlag) {
       {with({"--accel-noise-density", "x"}), "--accel-noise-density 'x': not a finite number"},
       {with({"--initial-bias-sigma", "0"}), "--initial-bias-sigma 0: out of range"},
       {with({"--gyro-scale-sigma", "-1"}), "--gyro-scale-sigma -1: out of range, expected a dimensionless number >= 0"},
-      {with({"--gyro-timing", "mid"}), "--gyro-timing 'mid': unknown, expected interval or instant"},
+      {with({"--gyro-timing", "mid"}), "--gyro-timing 'mid': unknown, expected interval, instant or following"},
       {with({"--velocity-sigma", "0"}), "--velocity-sigma 0: out of range, expected a number of m/s > 0"},
       {with({"--mag-delay", "2"}), "--mag-delay '2': expected a number of seconds in [0, 1] or auto"},
       {with({"--mag-delay", "soon"}), "--mag-delay 'soon': expected a number of seconds in [0, 1] or auto"},

@@ -83,6 +83,10 @@ TEST(ImuPreintegration, ADroppedSampleIsBridgedByTheMeanOfItsNeighbours) {
   EXPECT_TRUE(step_rate(x, 1, GyroTiming::kPrecedingInterval).isApprox(bridged));
   EXPECT_TRUE(step_accel(x, 1, GyroTiming::kPrecedingInterval).isApprox(0.5 * x[2].accel + 0.25 * (x[1].accel + x[2].accel)));
   EXPECT_TRUE(step_rate(x, 1, GyroTiming::kInstantaneous).isApprox(0.5 * (x[1].gyro + x[2].gyro)));
+  // kFollowingInterval: sample k measures [t_k, t_k + h0); the rest of a longer step is bridged.
+  EXPECT_TRUE(step_rate(x, 0, GyroTiming::kFollowingInterval).isApprox(x[0].gyro));
+  EXPECT_TRUE(step_rate(x, 1, GyroTiming::kFollowingInterval).isApprox(0.5 * x[1].gyro + 0.25 * (x[1].gyro + x[2].gyro)));
+  EXPECT_TRUE(step_accel(x, 2, GyroTiming::kFollowingInterval).isApprox(x[2].accel));
 }
 
 TEST(ImuPreintegration, AConstantRateGivesItsExponential) {
@@ -93,7 +97,7 @@ TEST(ImuPreintegration, AConstantRateGivesItsExponential) {
     x[k].gyro = w + b;
     x[k].accel = Eigen::Vector3d(0.0, 0.0, 9.81);
   }
-  for (GyroTiming timing : {GyroTiming::kPrecedingInterval, GyroTiming::kInstantaneous}) {
+  for (GyroTiming timing : {GyroTiming::kPrecedingInterval, GyroTiming::kInstantaneous, GyroTiming::kFollowingInterval}) {
     const std::vector<std::size_t> nodes{0, 20};
     const std::vector<Eigen::Vector3d> lin{b};
     const Preintegration p = preintegrate(x, nodes, lin, timing);

@@ -57,7 +57,7 @@ TEST(ImuSettings, ValidationNamesFieldValueAndRange) {
   expect_invalid([&] { with([](ImuSettings& s) { s.gyro_scale_sigma = -0.1; }).validate(); },
                  {"gyro_scale_sigma = -0.1", ">= 0"});
   expect_invalid([&] { with([](ImuSettings& s) { s.gyro_timing = static_cast<GyroTiming>(7); }).validate(); },
-                 {"gyro_timing = 7", "interval or instant"});
+                 {"gyro_timing = 7", "interval, instant or following"});
   expect_invalid([&] { with([](ImuSettings& s) { s.velocity_sigma = 0.0; }).validate(); }, {"velocity_sigma = 0"});
   expect_invalid([&] { with([](ImuSettings& s) { s.rest_velocity_sigma = -1.0; }).validate(); },
                  {"rest_velocity_sigma = -1"});
@@ -95,10 +95,10 @@ TEST(ImuSettings, ValidationNamesFieldValueAndRange) {
 }
 
 TEST(ImuSettings, GyroTimingNamesRoundTrip) {
-  for (GyroTiming t : {GyroTiming::kPrecedingInterval, GyroTiming::kInstantaneous}) {
+  for (GyroTiming t : {GyroTiming::kPrecedingInterval, GyroTiming::kInstantaneous, GyroTiming::kFollowingInterval}) {
     EXPECT_EQ(parse_gyro_timing(to_string(t)), t);
   }
-  expect_invalid([] { parse_gyro_timing("midpoint"); }, {"'midpoint'", "expected interval or instant"});
+  expect_invalid([] { parse_gyro_timing("midpoint"); }, {"'midpoint'", "expected interval, instant or following"});
 }
 
 TEST(ImuSettings, RobustLossNamesRoundTrip) {

@@ -60,9 +60,9 @@ std::vector<std::size_t> node_indices(std::span<const ImuSample> samples, double
 
 namespace {
 
-/// The share of the step k → k + 1 that sample k + 1 measures with kPrecedingInterval: 1, or, when the
-/// step is longer than 1.5 × the shortest neighbouring interval h0 (samples dropped before k + 1),
-/// h0 / h (the rest of the step was not measured).
+/// The share of the step k → k + 1 that sample k + 1 (kPrecedingInterval) or k (kFollowingInterval)
+/// measures: 1, or, when the step is longer than 1.5 × the shortest neighbouring interval h0 (samples
+/// dropped inside it), h0 / h (the rest of the step was not measured).
 double measured_share(std::span<const ImuSample> samples, std::size_t k) {
   const double h = samples[k + 1].t - samples[k].t;
   double h0 = h;
@@ -77,19 +77,20 @@ Eigen::Vector3d step_rate(std::span<const ImuSample> samples, std::size_t k, Gyr
   const Eigen::Vector3d& w0 = samples[k].gyro;
   const Eigen::Vector3d& w1 = samples[k + 1].gyro;
   if (timing == GyroTiming::kInstantaneous) return 0.5 * (w0 + w1);
-  // Sample k + 1 is the mean rate over its own interval; over dropped samples before it, the mean of
-  // samples k and k + 1 stands for the unmeasured rate.
+  // The sample is the mean rate over its own interval; over dropped samples, the mean of samples k
+  // and k + 1 stands for the unmeasured rate.
   const double u = measured_share(samples, k);
-  return u * w1 + (1.0 - u) * 0.5 * (w0 + w1);
+  return u * (timing == GyroTiming::kFollowingInterval ? w0 : w1) + (1.0 - u) * 0.5 * (w0 + w1);
 }
 
 Eigen::Vector3d step_accel(std::span<const ImuSample> samples, std::size_t k, GyroTiming timing) {
   const Eigen::Vector3d& a1 = samples[k + 1].accel;
   const Eigen::Vector3d& a0 = samples[k].accel;
-  if (timing == GyroTiming::kPrecedingInterval) {
+  if (timing != GyroTiming::kInstantaneous) {
+    const Eigen::Vector3d& a = timing == GyroTiming::kFollowingInterval ? a0 : a1;
     const double u = measured_share(samples, k);
-    if (u == 1.0 || !has_reading(a0) || !has_reading(a1)) return a1;
-    return u * a1 + (1.0 - u) * 0.5 * (a0 + a1);
+    if (u == 1.0 || !has_reading(a0) || !has_reading(a1)) return a;
+    return u * a + (1.0 - u) * 0.5 * (a0 + a1);
   }
   if (!has_reading(a0) || !has_reading(a1)) return Eigen::Vector3d::Zero();
   return 0.5 * (a0 + a1);

@@ -46,13 +46,19 @@ ImuSettings ImuSettings::consumer_mems() {
 }
 
 std::string to_string(GyroTiming timing) {
-  return timing == GyroTiming::kInstantaneous ? "instant" : "interval";
+  switch (timing) {
+    case GyroTiming::kInstantaneous: return "instant";
+    case GyroTiming::kFollowingInterval: return "following";
+    case GyroTiming::kPrecedingInterval: break;
+  }
+  return "interval";
 }
 
 GyroTiming parse_gyro_timing(const std::string& text) {
   if (text == "interval") return GyroTiming::kPrecedingInterval;
   if (text == "instant") return GyroTiming::kInstantaneous;
-  throw InvalidArgument("gyro timing '" + text + "': unknown, expected interval or instant");
+  if (text == "following") return GyroTiming::kFollowingInterval;
+  throw InvalidArgument("gyro timing '" + text + "': unknown, expected interval, instant or following");
 }
 
 namespace {
@@ -72,8 +78,9 @@ void ImuSettings::validate() const {
   check_positive("gyro_bias_walk", gyro_bias_walk);
   check_positive("initial_bias_sigma", initial_bias_sigma);
   check_non_negative("gyro_scale_sigma", gyro_scale_sigma);
-  if (gyro_timing != GyroTiming::kPrecedingInterval && gyro_timing != GyroTiming::kInstantaneous) {
-    reject("gyro_timing", std::to_string(static_cast<int>(gyro_timing)), "interval or instant");
+  if (gyro_timing != GyroTiming::kPrecedingInterval && gyro_timing != GyroTiming::kInstantaneous &&
+      gyro_timing != GyroTiming::kFollowingInterval) {
+    reject("gyro_timing", std::to_string(static_cast<int>(gyro_timing)), "interval, instant or following");
   }
   check_positive("accel_noise_density", accel_noise_density);
   check_positive("velocity_sigma", velocity_sigma);

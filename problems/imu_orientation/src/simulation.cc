@@ -174,7 +174,11 @@ SimulatedRecording simulate_recording(const SimulationSettings& s) {
     const auto k = static_cast<std::size_t>(std::floor((t - b0) / burst_every));
     if (k >= burst_dirs.size()) return Eigen::Vector3d::Zero();
     const double a = b0 + static_cast<double>(k) * burst_every;
-    return s.burst_acceleration * envelope(t, a, a + burst_len, 0.5 * burst_len) * burst_dirs[k];
+    // A push and its stop: the raised-cosine envelope times one period of a sine, so that the burst
+    // leaves the velocity unchanged (a hand-held sensor's velocity is bounded); 8 / (3√3) scales the
+    // shape's peak (at a third of the pulse) to burst_acceleration.
+    const double shape = envelope(t, a, a + burst_len, 0.5 * burst_len) * std::sin(2.0 * kPi * (t - a) / burst_len);
+    return s.burst_acceleration * (8.0 / (3.0 * std::sqrt(3.0))) * shape * burst_dirs[k];
   };
   const auto disturbance_active = [&](double t) {
     return (s.magnetic_disturbance && t > d0 && t < d1) || linear_acceleration(t).norm() > 0.0;

@@ -26,8 +26,10 @@
 ///
 /// Gyro timing (GyroTiming): a digital gyro's sample at t_k is normally the mean rate over the
 /// preceding sample interval (kPrecedingInterval: the step k → k + 1 uses sample k + 1); for
-/// instantaneous samples use kInstantaneous (the step uses the mean of samples k and k + 1). The
-/// accelerometer is paired with the gyro the same way.
+/// instantaneous samples use kInstantaneous (the step uses the mean of samples k and k + 1); a
+/// recording time-stamped at the start of each sample's interval (the forward-Euler convention of
+/// most filters) is kFollowingInterval (the step k → k + 1 uses sample k). The accelerometer is
+/// paired with the gyro the same way.
 ///
 /// A zero accelerometer reading ("no reading", ctopt/imu/screening.hpp) inside an increment marks
 /// its α as invalid (VelocityIncrement::valid = false): the estimator then adds no velocity term for it.
@@ -48,6 +50,7 @@ namespace ctopt::imu {
 enum class GyroTiming {
   kPrecedingInterval,  ///< sample k is the mean rate over (t_{k−1}, t_k] (digital gyros; the default)
   kInstantaneous,      ///< sample k is the rate at t_k (the step uses the mean of two samples)
+  kFollowingInterval,  ///< sample k is the mean rate over [t_k, t_{k+1}) (the step k → k + 1 uses sample k)
 };
 
 /// The gyro integrated between two nodes (see header).

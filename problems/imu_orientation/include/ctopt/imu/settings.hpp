@@ -79,9 +79,9 @@ struct ImuSettings {
   void validate() const;
 };
 
-/// "interval" or "instant" (GyroTiming).
+/// "interval", "instant" or "following" (GyroTiming).
 std::string to_string(GyroTiming timing);
-/// Parses "interval" / "instant"; throws ctopt::InvalidArgument naming the text otherwise.
+/// Parses "interval" / "instant" / "following"; throws ctopt::InvalidArgument naming the text otherwise.
 GyroTiming parse_gyro_timing(const std::string& text);
 
 }  // namespace ctopt::imu

@@ -23,8 +23,10 @@
 /// 30 … 90 s, amplitude field_inhomogeneity per axis). With magnetic_disturbance, R_d(t) turns the
 /// field by disturbance_angle about a random horizontal axis for disturbance_duration s starting at
 /// 25 % of the recording (0.5 s ramps); with acceleration_bursts, p̈_E has bursts of peak
-/// burst_acceleration (1.5 s raised-cosine pulses in random directions, one every 4 s) during the
-/// interval [55 %, 85 %] of the recording.
+/// burst_acceleration (1.5 s pushes in random directions, one every 4 s: a raised-cosine envelope
+/// times one period of a sine, so that each burst moves the sensor by a few tens of cm and stops it,
+/// as a hand moves a sensor; the velocity stays bounded) during the interval [55 %, 85 %] of the
+/// recording.
 ///
 /// What real recordings taught (docs/IMU.md, "Real recordings"), each off by default:
 ///
