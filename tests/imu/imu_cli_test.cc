@@ -264,6 +264,31 @@ TEST(ImuCommand, DryRunReadsTheRecordingAndWritesNothing) {
   std::filesystem::remove(in);
 }
 
+TEST(ImuCommand, ASolveThatDoesNotConvergeExitsOneAndWritesNothingUnlessAsked) {
+  const std::string in = temp_path("nc_in.csv"), out = temp_path("nc_out.csv");
+  const imu::ImuRecording rec = write_small_recording(in);
+  std::filesystem::remove(out);
+  // One iteration per solve stage cannot converge from the filter pass's start.
+  const Result r = imu_command({"--input", in, "--output", out, "--max-iterations", "1"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  for (const char* s : {"ctopt imu: error: the solve of window 1 of 1 (t = 0 ... 3 s) did not converge within "
+                        "--max-iterations 1",
+                        "try --max-iterations 2", "--write-unconverged writes the last iterate anyway",
+                        "; nothing written"})
+    EXPECT_NE(r.err.find(s), std::string::npos) << s << "\n" << r.err;
+  EXPECT_NE(r.out.find("(not written)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("converged     no (1 of 1 windows)"), std::string::npos) << r.out;
+  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(exists(out + ".tmp"));
+  // --write-unconverged: the last iterate is written, the exit status is still 1.
+  const Result w = imu_command({"--input", in, "--output", out, "--max-iterations", "1", "--write-unconverged"});
+  EXPECT_EQ(w.code, 1) << w.out << w.err;
+  EXPECT_NE(w.err.find("(written because of --write-unconverged)"), std::string::npos) << w.err;
+  expect_orientation_file(out, rec);
+  std::filesystem::remove(in);
+  std::filesystem::remove(out);
+}
+
 TEST(ImuCommand, BatchRunWritesOneUnitQuaternionPerSample) {
   const std::string in = temp_path("run_in.csv"), out = temp_path("run_out.csv");
   const imu::ImuRecording rec = write_small_recording(in);

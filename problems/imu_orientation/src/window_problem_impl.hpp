@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <iostream>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -330,7 +328,6 @@ WindowSolution WindowProblem<O>::solve(const SolverOptions& options) {
     heading_loss_->set_scale(s_.mag_loss_scale);
   }
   const Summary summary = ctopt::solve(problem_, options);
-  if (std::getenv("CTOPT_IMU_DEBUG") != nullptr) std::cerr << summary.brief_report() << "\n";  // DEBUG
   out.iterations += summary.iterations;
   out.converged = summary.converged();
   out.termination = summary.message;
@@ -365,7 +362,6 @@ WindowSolution solve_window_order(const WindowInput& input, const ImuSettings& s
   options.num_threads = settings.threads;
   options.function_tolerance = 1e-6;
   options.parameter_tolerance = 1e-8;
-  if (std::getenv("CTOPT_IMU_DEBUG") != nullptr) options.log = &std::cerr;  // DEBUG (temporary)
   WindowProblem<O> problem(input, settings);
   return problem.solve(options);
 }
