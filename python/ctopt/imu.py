@@ -39,20 +39,33 @@ _DESCRIPTIONS: dict[str, str] = {
     "method": "batch (the continuous-time estimator) or madgwick (the filter baseline)",
     "gyro_noise_density": "gyro white noise, rad/s/sqrt(Hz), > 0",
     "gyro_bias_walk": "gyro bias random walk, rad/s/sqrt(s), > 0",
-    "accel_noise": "sigma of the accelerometer's gravity direction per sample, rad, > 0",
-    "mag_noise": "sigma of the magnetometer's field direction per sample, rad, > 0",
-    "initial_bias_sigma": "prior sigma of the gyro bias at the start, rad/s, > 0",
-    "order": "spline order (degree + 1) of the attitude and bias splines, 3 ... 6",
-    "knot_spacing": "attitude knot spacing, s, > 0",
+    "initial_bias_sigma": "prior sigma of the gyro bias at the start (around the bias seen at rest), rad/s, > 0",
+    "gyro_scale_sigma": "prior sigma of the gyro's scale factors and axis non-orthogonality, >= 0; 0 = not estimated",
+    "gyro_timing": "interval (a sample is the mean over the preceding interval), following or instant",
+    "accel_noise_density": "sigma of a velocity increment = X sqrt(node interval), m/s^2/sqrt(Hz), > 0",
+    "velocity_sigma": "prior sigma of the sensor's velocity while it moves, m/s, > 0",
+    "rest_velocity_sigma": "prior sigma of the velocity at rest, m/s, > 0",
+    "velocity_prior_spacing": "time between velocity priors, s, > 0",
+    "mag_heading_noise": "sigma of the magnetometer's heading at a node while the sensor moves, rad, > 0",
+    "mag_heading_noise_rest": "the same at rest, rad, > 0",
+    "field_heading_walk": "random walk of the field's heading while the sensor moves, rad/sqrt(s), > 0",
+    "field_heading_walk_rest": "the same at rest, rad/sqrt(s), > 0",
+    "field_heading_correlation_time": "correlation time of the field heading's deviation from north, s, >= 0 "
+                                      "(0: north is the field's direction at the start)",
+    "mag_delay": "delay of the magnetometer behind the gyro, s, in [0, 1], or \"auto\" (estimated)",
+    "mag_norm_tolerance": "relative deviation of the field norm from its median beyond which it is disturbed, > 0",
+    "mag_dip_tolerance": "deviation of the dip from its median beyond which the field is disturbed, rad, > 0",
+    "order": "spline order (degree + 1) of all splines, 3 ... 6",
+    "knot_spacing": "node and attitude-knot spacing, s, > 0, rounded to whole samples",
     "bias_knot_spacing": "gyro-bias knot spacing, s, > 0",
-    "loss": "robust loss on the accelerometer and magnetometer: none, huber or cauchy",
-    "accel_loss_scale": "robust scale of the accelerometer residual, in accel_noise sigmas, > 0",
-    "mag_loss_scale": "robust scale of the magnetometer residual, in mag_noise sigmas, > 0",
-    "accel_norm_tolerance": "accelerometer sigma inflation with |norm(a) - g|, dimensionless, >= 0",
-    "bearing_rate": "rate at which accelerometer and magnetometer samples enter, Hz, > 0",
+    "field_knot_spacing": "field-heading knot spacing, s, > 0",
+    "loss": "robust loss on the velocity increments and the heading terms: none, huber or cauchy",
+    "velocity_loss_scale": "final robust scale of the velocity increments, sigmas, > 0",
+    "mag_loss_scale": "final robust scale of the heading terms, sigmas, > 0",
+    "initial_loss_scale": "robust scale of the first solve stage (graduated), sigmas, > 0",
     "window_length": "length of one batch window, s, > 0",
     "window_overlap": "overlap of consecutive windows, s, >= 0 and < window_length",
-    "max_iterations": "Levenberg-Marquardt iterations per window, >= 1",
+    "max_iterations": "Levenberg-Marquardt iterations per window and solve stage, >= 1",
     "threads": "worker threads of the solver, >= 1 (results identical for any number)",
     "beta": "madgwick: gradient-step gain beta, 1/s, >= 0",
     "zeta": "madgwick: gyro-bias gain zeta, 1/s, >= 0",
@@ -60,14 +73,17 @@ _DESCRIPTIONS: dict[str, str] = {
     "bad_samples": "skip or reject samples with a nan/inf value or a repeated time",
 }
 _ESTIMATE = {k: ("flag" if k == "no_mag" else "value") for k in _DESCRIPTIONS}
-_COMMAND_ONLY = ("input", "output", "dry_run")
+_COMMAND_ONLY = ("input", "output", "dry_run", "write_unconverged")
 
 
 class ImuEstimate(Record):
     """What estimate() returns: method, t (N,) s and q (N, 4) q_SE [x, y, z, w] at every kept
     sample, gyro_bias (N, 3) rad/s, dip_angle (rad; estimated by batch, the measured mean by
     madgwick, 0 without the magnetometer), windows, iterations, converged (every window's solve),
-    downweighted_accel and downweighted_mag (samples beyond the robust scale), data_report (the
+    downweighted_accel and downweighted_mag (terms beyond the robust scale), field_norm (the
+    undisturbed field's median norm, the magnetometer's unit), mag_delay (s, used),
+    mag_disturbed_fraction (share of samples with a disturbed or missing field), tilt_sigma and
+    heading_sigma (the posterior sigma's medians, rad; batch only, else None), data_report (the
     bad samples skipped, "" if none) and dropped (the input indices without an estimate)."""
 
     __slots__ = ()
@@ -112,8 +128,8 @@ keywords  the ctopt imu options (method batch: the continuous-time batch estimat
 {describe(list(_DESCRIPTIONS.items()), DEFAULTS)}
 
 Returns an ImuEstimate: q (N, 4) q_SE [x, y, z, w] and t (N,) at every kept sample, gyro_bias,
-dip_angle, windows, iterations, converged, downweighted_accel, downweighted_mag, data_report,
-dropped. Bad samples (nan/inf, a repeated time) are skipped and reported as in ctopt imu
+dip_angle, windows, iterations, converged, downweighted_accel, downweighted_mag, field_norm,
+mag_delay, mag_disturbed_fraction, tilt_sigma, heading_sigma, data_report, dropped. Bad samples (nan/inf, a repeated time) are skipped and reported as in ctopt imu
 (bad_samples="reject": ValueError). A batch solve that does not converge within max_iterations
 warns (RuntimeWarning) and returns the last iterate, as ctopt imu does."""
 

@@ -25,6 +25,11 @@ class ImuEstimate(Record):
     converged: bool
     downweighted_accel: int
     downweighted_mag: int
+    field_norm: float
+    mag_delay: float
+    mag_disturbed_fraction: float
+    tilt_sigma: float | None
+    heading_sigma: float | None
     data_report: str
     dropped: list[int]
 
@@ -40,11 +45,16 @@ class ImuRecording(Record):
 
 def estimate(t: npt.ArrayLike, gyr: npt.ArrayLike, acc: npt.ArrayLike, mag: npt.ArrayLike | None = None, *,
              progress: Callable[[int, int], Any] | None = None, method: str = ...,
-             gyro_noise_density: _Number = ..., gyro_bias_walk: _Number = ..., accel_noise: _Number = ...,
-             mag_noise: _Number = ..., initial_bias_sigma: _Number = ..., order: int = ...,
-             knot_spacing: _Number = ..., bias_knot_spacing: _Number = ..., loss: str = ...,
-             accel_loss_scale: _Number = ..., mag_loss_scale: _Number = ..., accel_norm_tolerance: _Number = ...,
-             bearing_rate: _Number = ..., window_length: _Number = ..., window_overlap: _Number = ...,
+             gyro_noise_density: _Number = ..., gyro_bias_walk: _Number = ..., initial_bias_sigma: _Number = ...,
+             gyro_scale_sigma: _Number = ..., gyro_timing: str = ..., accel_noise_density: _Number = ...,
+             velocity_sigma: _Number = ..., rest_velocity_sigma: _Number = ..., velocity_prior_spacing: _Number = ...,
+             mag_heading_noise: _Number = ..., mag_heading_noise_rest: _Number = ...,
+             field_heading_walk: _Number = ..., field_heading_walk_rest: _Number = ...,
+             field_heading_correlation_time: _Number = ..., mag_delay: _Number = ...,
+             mag_norm_tolerance: _Number = ..., mag_dip_tolerance: _Number = ..., order: int = ...,
+             knot_spacing: _Number = ..., bias_knot_spacing: _Number = ..., field_knot_spacing: _Number = ...,
+             loss: str = ..., velocity_loss_scale: _Number = ..., mag_loss_scale: _Number = ...,
+             initial_loss_scale: _Number = ..., window_length: _Number = ..., window_overlap: _Number = ...,
              max_iterations: int = ..., threads: int = ..., beta: _Number = ..., zeta: _Number = ...,
              no_mag: bool = ..., bad_samples: str = ...) -> ImuEstimate: ...
 

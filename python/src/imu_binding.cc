@@ -70,6 +70,10 @@ py::dict estimate(const app::ImuMethod& method, const py::object& t_object, cons
   double dip = 0.0;
   int windows = 0, iterations = 0, accel_down = 0, mag_down = 0;
   bool converged = true;
+  double field_norm = 0.0, mag_delay = 0.0, mag_disturbed_fraction = 0.0;
+  py::object tilt_sigma = py::none(), heading_sigma = py::none();
+  bool sigma_available = false;
+  double tilt_sigma_value = 0.0, heading_sigma_value = 0.0;
   {
     py::gil_scoped_release release;
     const imu::ScreenedRecording screened(raw, method.bad_samples);
@@ -91,6 +95,12 @@ py::dict estimate(const app::ImuMethod& method, const py::object& t_object, cons
       converged = e.converged;
       accel_down = e.downweighted_accel;
       mag_down = e.downweighted_mag;
+      field_norm = e.field_norm;
+      mag_delay = e.mag_delay;
+      mag_disturbed_fraction = e.mag_disturbed_fraction;
+      sigma_available = e.sigma_available;
+      tilt_sigma_value = e.tilt_sigma;
+      heading_sigma_value = e.heading_sigma;
     }
   }
   out["method"] = method.madgwick ? "madgwick" : "batch";
@@ -103,6 +113,17 @@ py::dict estimate(const app::ImuMethod& method, const py::object& t_object, cons
   out["converged"] = converged;
   out["downweighted_accel"] = accel_down;
   out["downweighted_mag"] = mag_down;
+  out["field_norm"] = field_norm;
+  out["mag_delay"] = mag_delay;
+  out["mag_disturbed_fraction"] = mag_disturbed_fraction;
+  // The posterior σ of tilt and heading (medians over the samples, rad; batch only, None if not
+  // computed): how well the estimate determines itself (heading relative to the start with no_mag).
+  if (sigma_available) {
+    tilt_sigma = py::float_(tilt_sigma_value);
+    heading_sigma = py::float_(heading_sigma_value);
+  }
+  out["tilt_sigma"] = tilt_sigma;
+  out["heading_sigma"] = heading_sigma;
   out["data_report"] = report.summary();
   out["dropped"] = py::cast(report.dropped);
   return out;
@@ -116,17 +137,32 @@ py::dict defaults() {
   d["method"] = "batch";
   d["gyro_noise_density"] = s.gyro_noise_density;
   d["gyro_bias_walk"] = s.gyro_bias_walk;
-  d["accel_noise"] = s.accel_noise;
-  d["mag_noise"] = s.mag_noise;
   d["initial_bias_sigma"] = s.initial_bias_sigma;
+  d["gyro_scale_sigma"] = s.gyro_scale_sigma;
+  d["gyro_timing"] = imu::to_string(s.gyro_timing);
+  d["accel_noise_density"] = s.accel_noise_density;
+  d["velocity_sigma"] = s.velocity_sigma;
+  d["rest_velocity_sigma"] = s.rest_velocity_sigma;
+  d["velocity_prior_spacing"] = s.velocity_prior_spacing;
+  d["mag_heading_noise"] = s.mag_heading_noise;
+  d["mag_heading_noise_rest"] = s.mag_heading_noise_rest;
+  d["field_heading_walk"] = s.field_heading_walk;
+  d["field_heading_walk_rest"] = s.field_heading_walk_rest;
+  d["field_heading_correlation_time"] = s.field_heading_correlation_time;
+  if (s.mag_delay < 0.0)
+    d["mag_delay"] = "auto";  // estimated from the data
+  else
+    d["mag_delay"] = s.mag_delay;
+  d["mag_norm_tolerance"] = s.mag_norm_tolerance;
+  d["mag_dip_tolerance"] = s.mag_dip_tolerance;
   d["order"] = s.order;
   d["knot_spacing"] = s.knot_spacing;
   d["bias_knot_spacing"] = s.bias_knot_spacing;
+  d["field_knot_spacing"] = s.field_knot_spacing;
   d["loss"] = imu::to_string(s.loss);
-  d["accel_loss_scale"] = s.accel_loss_scale;
+  d["velocity_loss_scale"] = s.velocity_loss_scale;
   d["mag_loss_scale"] = s.mag_loss_scale;
-  d["accel_norm_tolerance"] = s.accel_norm_tolerance;
-  d["bearing_rate"] = s.bearing_rate;
+  d["initial_loss_scale"] = s.initial_loss_scale;
   d["window_length"] = s.window_length;
   d["window_overlap"] = s.window_overlap;
   d["max_iterations"] = s.max_iterations;

@@ -56,6 +56,12 @@ def test_estimate_accuracy(rec):
     assert np.sqrt(np.mean(err**2)) < 0.5 and err.max() < 1.0
     assert 0.9 < est.dip_angle < 1.2 and est.windows >= 1 and est.iterations > 0
     assert est.gyro_bias.shape == (len(rec.t), 3) and est.data_report == "" and est.dropped == []
+    # The posterior sigma of the batch estimate (medians, rad): small and positive here; the filter
+    # has none.
+    assert 0.0 < est.tilt_sigma < np.radians(1.0) and 0.0 < est.heading_sigma < np.radians(5.0)
+    assert est.field_norm > 0.0 and 0.0 <= est.mag_disturbed_fraction < 0.5
+    madgwick = imu.estimate(rec.t, rec.gyr, rec.acc, rec.mag, method="madgwick")
+    assert madgwick.tilt_sigma is None and madgwick.heading_sigma is None
     no_mag = imu.estimate(rec.t, rec.gyr, rec.acc)
     tilt_up = lambda q: np.stack([2 * (q[:, 0] * q[:, 2] + q[:, 1] * q[:, 3]),  # noqa: E731  C(q) e_z
                                   2 * (q[:, 1] * q[:, 2] - q[:, 0] * q[:, 3]),
