@@ -33,7 +33,8 @@ namespace ctopt::imu {
 /// One batch window of estimate_orientation.
 struct WindowReport {
   int index = 0;            ///< 0-based
-  double t0 = 0.0, t1 = 0.0;  ///< first and last sample time, s
+  double t0 = 0.0;          ///< first sample time, s
+  double t1 = 0.0;          ///< last sample time, s
   int iterations = 0;       ///< solver iterations (both stages)
   bool converged = false;   ///< the final stage converged
   std::string termination;  ///< the solver's termination message of the final stage
@@ -62,8 +63,10 @@ struct OrientationEstimate {
   /// rotation components; heading: the rotation about the vertical (without the magnetometer relative
   /// to the start). sigma_available is false (and sigma_failure says why) if the covariance failed.
   bool sigma_available = false;
-  double tilt_sigma = 0.0, heading_sigma = 0.0;          ///< medians, rad
-  double max_tilt_sigma = 0.0, max_heading_sigma = 0.0;  ///< largest, rad
+  double tilt_sigma = 0.0;                               ///< median tilt σ, rad
+  double heading_sigma = 0.0;                            ///< median heading σ, rad
+  double max_tilt_sigma = 0.0;                           ///< largest tilt σ, rad
+  double max_heading_sigma = 0.0;                        ///< largest heading σ, rad
   double max_heading_sigma_time = 0.0;                   ///< where the heading σ is largest, s
   std::string sigma_failure;                             ///< empty if sigma_available
   ImuDataReport data;                       ///< the bad readings skipped (settings.bad_samples = kSkip)

@@ -55,7 +55,8 @@ enum class GyroTiming {
 
 /// The gyro integrated between two nodes (see header).
 struct GyroIncrement {
-  double t0 = 0.0, t1 = 0.0;                                      ///< node times, s
+  double t0 = 0.0;                                                ///< node time i, s
+  double t1 = 0.0;                                                ///< node time j, s
   S3 delta;                                                       ///< Δ_ij at the linearization bias
   Eigen::Matrix3d J_delta_bias = Eigen::Matrix3d::Zero();          ///< J_b, rad per rad/s
   Eigen::Matrix<double, 3, 6> J_delta_scale = Eigen::Matrix<double, 3, 6>::Zero();  ///< J_M, rad per unit
