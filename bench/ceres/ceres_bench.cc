@@ -82,6 +82,7 @@
 #include "ctopt/solver/solver.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
 #include "ctopt/spacecraft/simulation.hpp"
+#include "ctopt/spacecraft/spline_estimator.hpp"
 #include "ctopt/spacecraft/spline_problem.hpp"
 
 namespace {
@@ -172,7 +173,9 @@ FormData make_form_data(Form form) {
 
 template <int O>
 Case make_case(Form form, const FormData& f) {
-  const EstimatorSettings settings = estimator_settings(f.config, f.data, "spl" + std::to_string(O));
+  EstimatorSettings settings = estimator_settings(f.config, f.data);
+  // The spline grid needs the spacing itself: the order's default where the configuration says 0.
+  settings.knot_spacing = *SplineEstimator(O).knot_spacing(settings, f.data.readings.sensor_period);
   const SensorReadings& readings = f.data.readings;
   const double T = readings.duration;
   // Both forms use the sun sensor and the TAM: the q-method sequence (Section IV.E, strategy 1), or

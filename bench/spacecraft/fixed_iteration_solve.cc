@@ -68,7 +68,7 @@ PreparedCase prepare_case(const BenchCase& c) {
   s.model = p.data.config.model;
   s.prior_attitude_mean = p.data.prior_attitude_mean;
   s.knot_spacing = c.knot_spacing;
-  p.knot_spacing = spacecraft::SplineEstimator(c.order).knot_spacing(p.data.readings, s);
+  p.knot_spacing = *spacecraft::SplineEstimator(c.order).knot_spacing(s, p.data.readings.sensor_period);
 
   t0 = Clock::now();
   p.init = spacecraft::qmethod_sequence(p.data.readings, s.noise, p.data.readings.duration);
