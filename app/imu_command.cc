@@ -91,8 +91,6 @@ const char* const kBatchOnly[] = {
 /// Options of the filter only (a usage error with --method batch).
 const char* const kFilterOnly[] = {"--beta", "--zeta"};
 
-std::string d(double x) { return format_double(x); }
-
 CLI::Validator path_check(const std::string& flag) {
   return text_check([flag](const std::string& text) {
     return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
@@ -129,18 +127,18 @@ void define_options(CLI::App& app, ImuOptions& o) {
 
   const char* sensor = "sensor model (--method batch)";
   add(sensor, "--gyro-noise-density", o.gyro_noise_density, "X",
-      "gyro white noise, rad/s/sqrt(Hz), > 0 (default: " + d(def.gyro_noise_density) + ")",
+      "gyro white noise, rad/s/sqrt(Hz), > 0 (default: " + format_double(def.gyro_noise_density) + ")",
       number_check("--gyro-noise-density", positive, "a number of rad/s/sqrt(Hz) > 0"));
   add(sensor, "--gyro-bias-walk", o.gyro_bias_walk, "X",
-      "gyro bias random walk, rad/s/sqrt(s), > 0 (default: " + d(def.gyro_bias_walk) + ")",
+      "gyro bias random walk, rad/s/sqrt(s), > 0 (default: " + format_double(def.gyro_bias_walk) + ")",
       number_check("--gyro-bias-walk", positive, "a number of rad/s/sqrt(s) > 0"));
   add(sensor, "--initial-bias-sigma", o.initial_bias_sigma, "RAD_PER_S",
       "prior sigma of the gyro bias at the start (around the bias seen\nat rest), rad/s, > 0 (default: " +
-          d(def.initial_bias_sigma) + ")",
+          format_double(def.initial_bias_sigma) + ")",
       number_check("--initial-bias-sigma", positive, "a number of rad/s > 0"));
   add(sensor, "--gyro-scale-sigma", o.gyro_scale_sigma, "X",
       "prior sigma of the gyro's scale factors and axis non-orthogonality,\ndimensionless, >= 0; 0 = not "
-      "estimated (default: " + d(def.gyro_scale_sigma) + ")",
+      "estimated (default: " + format_double(def.gyro_scale_sigma) + ")",
       number_check("--gyro-scale-sigma", non_negative, "a dimensionless number >= 0"));
   add(sensor, "--gyro-timing", o.gyro_timing, "NAME",
       "interval: a gyro (and accelerometer) sample is the mean over the\npreceding sample interval; following: over the next one; instant:\nthe value at its "
@@ -148,39 +146,39 @@ void define_options(CLI::App& app, ImuOptions& o) {
       choice_check("--gyro-timing", {"interval", "instant", "following"}, "interval, instant or following"));
   add(sensor, "--accel-noise-density", o.accel_noise_density, "X",
       "sigma of a velocity increment = X sqrt(node interval), m/s^2/sqrt(Hz),\n> 0 (default: " +
-          d(def.accel_noise_density) + ")",
+          format_double(def.accel_noise_density) + ")",
       number_check("--accel-noise-density", positive, "a number of m/s^2/sqrt(Hz) > 0"));
   add(sensor, "--velocity-sigma", o.velocity_sigma, "M_PER_S",
-      "prior sigma of the sensor's velocity while it moves, m/s, > 0\n(default: " + d(def.velocity_sigma) + ")",
+      "prior sigma of the sensor's velocity while it moves, m/s, > 0\n(default: " + format_double(def.velocity_sigma) + ")",
       number_check("--velocity-sigma", positive, "a number of m/s > 0"));
   add(sensor, "--rest-velocity-sigma", o.rest_velocity_sigma, "M_PER_S",
-      "prior sigma of the velocity at rest, m/s, > 0 (default: " + d(def.rest_velocity_sigma) + ")",
+      "prior sigma of the velocity at rest, m/s, > 0 (default: " + format_double(def.rest_velocity_sigma) + ")",
       number_check("--rest-velocity-sigma", positive, "a number of m/s > 0"));
   add(sensor, "--velocity-prior-spacing", o.velocity_prior_spacing, "S",
-      "time between velocity priors, s, > 0 (default: " + d(def.velocity_prior_spacing) + ")",
+      "time between velocity priors, s, > 0 (default: " + format_double(def.velocity_prior_spacing) + ")",
       number_check("--velocity-prior-spacing", positive, "a number of seconds > 0"));
   add(sensor, "--mag-heading-noise", o.mag_heading_noise, "RAD",
       "sigma of the magnetometer's heading at a node while the sensor\nmoves, rad, > 0 (default: " +
-          d(def.mag_heading_noise) + ")",
+          format_double(def.mag_heading_noise) + ")",
       number_check("--mag-heading-noise", positive, "a number of rad > 0"));
   add(sensor, "--mag-heading-noise-rest", o.mag_heading_noise_rest, "RAD",
       "the same at rest (one place, one orientation: its errors do not\naverage out), rad, > 0 (default: " +
-          d(def.mag_heading_noise_rest) + ")",
+          format_double(def.mag_heading_noise_rest) + ")",
       number_check("--mag-heading-noise-rest", positive, "a number of rad > 0"));
   add(sensor, "--field-heading-walk", o.field_heading_walk, "X",
       "random walk of the field's heading while the sensor moves,\nrad/sqrt(s), > 0 (default: " +
-          d(def.field_heading_walk) + ")",
+          format_double(def.field_heading_walk) + ")",
       number_check("--field-heading-walk", positive, "a number of rad/sqrt(s) > 0"));
   add(sensor, "--field-heading-walk-rest", o.field_heading_walk_rest, "X",
-      "the same at rest, rad/sqrt(s), > 0 (default: " + d(def.field_heading_walk_rest) + ")",
+      "the same at rest, rad/sqrt(s), > 0 (default: " + format_double(def.field_heading_walk_rest) + ")",
       number_check("--field-heading-walk-rest", positive, "a number of rad/sqrt(s) > 0"));
   add(sensor, "--field-heading-correlation-time", o.field_heading_correlation_time, "S",
       "correlation time of the field heading's deviation from north, s,\n>= 0: north is the field's mean "
-      "direction; 0: its direction at the\nstart (default: " + d(def.field_heading_correlation_time) + ")",
+      "direction; 0: its direction at the\nstart (default: " + format_double(def.field_heading_correlation_time) + ")",
       number_check("--field-heading-correlation-time", non_negative, "a number of seconds >= 0"));
   add(sensor, "--mag-delay", o.mag_delay, "S",
       "delay of the magnetometer behind the gyro, s, in [0, 1], or auto\n(estimated from the data, up to " +
-          d(imu::ImuSettings::kMaxMagDelay) + " s) (default: auto)",
+          format_double(imu::ImuSettings::kMaxMagDelay) + " s) (default: auto)",
       text_check([](const std::string& text) {
         if (text == "auto") return std::string();
         const std::optional<double> v = to_double(text);
@@ -189,11 +187,11 @@ void define_options(CLI::App& app, ImuOptions& o) {
       }));
   add(sensor, "--mag-norm-tolerance", o.mag_norm_tolerance, "X",
       "relative deviation of the field norm from its median beyond which\nthe field is disturbed, > 0 (default: " +
-          d(def.mag_norm_tolerance) + ")",
+          format_double(def.mag_norm_tolerance) + ")",
       number_check("--mag-norm-tolerance", positive, "a dimensionless number > 0"));
   add(sensor, "--mag-dip-tolerance", o.mag_dip_tolerance, "RAD",
       "deviation of the dip from its median beyond which the field is\ndisturbed, rad, > 0 (default: " +
-          d(def.mag_dip_tolerance) + ")",
+          format_double(def.mag_dip_tolerance) + ")",
       number_check("--mag-dip-tolerance", positive, "a number of rad > 0"));
 
   const char* model = "model (--method batch)";
@@ -204,35 +202,35 @@ void define_options(CLI::App& app, ImuOptions& o) {
                     "an integer in " + std::to_string(imu::ImuSettings::kMinOrder) + " ... " +
                         std::to_string(imu::ImuSettings::kMaxOrder)));
   add(model, "--knot-spacing", o.knot_spacing, "S",
-      "node and attitude-knot spacing, s, > 0, rounded to whole samples\n(default: " + d(def.knot_spacing) + ")",
+      "node and attitude-knot spacing, s, > 0, rounded to whole samples\n(default: " + format_double(def.knot_spacing) + ")",
       number_check("--knot-spacing", positive, "a number of seconds > 0"));
   add(model, "--bias-knot-spacing", o.bias_knot_spacing, "S",
-      "gyro-bias knot spacing, s, > 0 (default: " + d(def.bias_knot_spacing) + ")",
+      "gyro-bias knot spacing, s, > 0 (default: " + format_double(def.bias_knot_spacing) + ")",
       number_check("--bias-knot-spacing", positive, "a number of seconds > 0"));
   add(model, "--field-knot-spacing", o.field_knot_spacing, "S",
-      "field-heading knot spacing, s, > 0 (default: " + d(def.field_knot_spacing) + ")",
+      "field-heading knot spacing, s, > 0 (default: " + format_double(def.field_knot_spacing) + ")",
       number_check("--field-knot-spacing", positive, "a number of seconds > 0"));
   add(model, "--loss", o.loss, "NAME",
       "robust loss on the velocity increments and the heading terms:\nnone, huber or cauchy (default: " +
           imu::to_string(def.loss) + ")",
       choice_check("--loss", {"none", "huber", "cauchy"}, "none, huber or cauchy"));
   add(model, "--velocity-loss-scale", o.velocity_loss_scale, "X",
-      "final robust scale of the velocity increments, sigmas, > 0\n(default: " + d(def.velocity_loss_scale) + ")",
+      "final robust scale of the velocity increments, sigmas, > 0\n(default: " + format_double(def.velocity_loss_scale) + ")",
       number_check("--velocity-loss-scale", positive, "a number of sigmas > 0"));
   add(model, "--mag-loss-scale", o.mag_loss_scale, "X",
-      "final robust scale of the heading terms, sigmas, > 0 (default: " + d(def.mag_loss_scale) + ")",
+      "final robust scale of the heading terms, sigmas, > 0 (default: " + format_double(def.mag_loss_scale) + ")",
       number_check("--mag-loss-scale", positive, "a number of sigmas > 0"));
   add(model, "--initial-loss-scale", o.initial_loss_scale, "X",
       "robust scale of the first solve stage (graduated), sigmas, > 0;\nat most the final scales: one stage "
-      "(default: " + d(def.initial_loss_scale) + ")",
+      "(default: " + format_double(def.initial_loss_scale) + ")",
       number_check("--initial-loss-scale", positive, "a number of sigmas > 0"));
 
   const char* processing = "processing (--method batch)";
   add(processing, "--window-length", o.window_length, "S",
-      "length of one batch window, s, > 0 (default: " + d(def.window_length) + ")",
+      "length of one batch window, s, > 0 (default: " + format_double(def.window_length) + ")",
       number_check("--window-length", positive, "a number of seconds > 0"));
   add(processing, "--window-overlap", o.window_overlap, "S",
-      "overlap of consecutive windows, s, >= 0 and < the window length\n(default: " + d(def.window_overlap) + ")",
+      "overlap of consecutive windows, s, >= 0 and < the window length\n(default: " + format_double(def.window_overlap) + ")",
       number_check("--window-overlap", non_negative, "a number of seconds >= 0"));
   add(processing, "--max-iterations", o.max_iterations, "N",
       "Levenberg-Marquardt iterations per window and solve stage, >= 1\n(default: " +
@@ -249,10 +247,10 @@ void define_options(CLI::App& app, ImuOptions& o) {
 
   const char* filter = "filter baseline (--method madgwick)";
   add(filter, "--beta", o.beta, "X",
-      "gradient-step gain beta, 1/s, >= 0 (default: " + d(filter_def.beta) + ")",
+      "gradient-step gain beta, 1/s, >= 0 (default: " + format_double(filter_def.beta) + ")",
       number_check("--beta", non_negative, "a number of 1/s >= 0"));
   add(filter, "--zeta", o.zeta, "X",
-      "gyro-bias gain zeta, 1/s, >= 0; 0 = no bias compensation\n(default: " + d(filter_def.zeta) + ")",
+      "gyro-bias gain zeta, 1/s, >= 0; 0 = no bias compensation\n(default: " + format_double(filter_def.zeta) + ")",
       number_check("--zeta", non_negative, "a number of 1/s >= 0"));
 
   app.add_flag("--no-mag", o.no_mag,
@@ -337,8 +335,8 @@ ImuMethod make_method(const CLI::App& app, const ImuOptions& o) {
   if (given("--threads")) s.threads = static_cast<int>(*to_integer(o.threads));
   s.use_magnetometer = !o.no_mag;
   if (!m.madgwick && !(s.window_overlap < s.window_length))
-    throw UsageError("--window-overlap " + d(s.window_overlap) + " s: not shorter than --window-length " +
-                     d(s.window_length) + " s, expected an overlap in [0, " + d(s.window_length) + " s[");
+    throw UsageError("--window-overlap " + format_double(s.window_overlap) + " s: not shorter than --window-length " +
+                     format_double(s.window_length) + " s, expected an overlap in [0, " + format_double(s.window_length) + " s[");
   if (!m.madgwick) s.validate();  // what the flags above cannot see (InvalidArgument, exit 2)
 
   number("--beta", o.beta, m.filter.beta);
@@ -477,9 +475,9 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       out << "ctopt imu: --dry-run: the options are valid and " << job.input << " reads; this would run\n";
       row(out, "samples", samples_cell(raw, screened));
       row(out, "duration", g6(rec.duration()) + " s");
-      row(out, "method", job.madgwick ? "madgwick (beta " + d(job.filter.beta) + " 1/s, zeta " + d(job.filter.zeta) + " 1/s)"
+      row(out, "method", job.madgwick ? "madgwick (beta " + format_double(job.filter.beta) + " 1/s, zeta " + format_double(job.filter.zeta) + " 1/s)"
                                       : "batch (order " + std::to_string(job.settings.order) + ", knot spacing " +
-                                            d(job.settings.knot_spacing) + " s, loss " + imu::to_string(job.settings.loss) + ")");
+                                            format_double(job.settings.knot_spacing) + " s, loss " + imu::to_string(job.settings.loss) + ")");
       row(out, "magnetometer", job.settings.use_magnetometer ? "used" : "not used (--no-mag)");
       row(out, "bad samples", screened.report.total() == 0 ? std::string("none") : screened.report.summary());
       row(out, "output", job.output + " (not written)");
@@ -505,7 +503,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     if (job.madgwick) {
       imu::MadgwickEstimate f = imu::madgwick_filter(rec, job.filter);
       attitude = std::move(f.attitude);
-      method = "madgwick (beta " + d(job.filter.beta) + " 1/s, zeta " + d(job.filter.zeta) + " 1/s)";
+      method = "madgwick (beta " + format_double(job.filter.beta) + " 1/s, zeta " + format_double(job.filter.zeta) + " 1/s)";
       if (job.filter.use_magnetometer) dip = g6(f.dip_angle * deg) + " deg (mean of the measured field)";
     } else {
       const imu::ImuSettings& s = job.settings;
@@ -513,7 +511,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
           imu::estimate_orientation(rec, s, [&progress](int done, int total) { progress(done, total); });
       progress.finish();
       attitude = std::move(est.attitude);
-      method = "batch (order " + std::to_string(s.order) + ", knot spacing " + d(s.knot_spacing) + " s, loss " +
+      method = "batch (order " + std::to_string(s.order) + ", knot spacing " + format_double(s.knot_spacing) + " s, loss " +
                imu::to_string(s.loss) + ")";
       windows = std::to_string(est.windows);
       iterations = std::to_string(est.iterations);
