@@ -2,16 +2,12 @@
 // (ctopt/experiments/spacecraft/approximation.hpp). This file only parses flags, calls the module and prints.
 #include "attitude_approximation_command.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "cli_support.hpp"
@@ -209,7 +205,7 @@ void define_options(CLI::App& app, Options& o) {
                    join(quick.amplitudes_deg) + " deg, spacecraft T = " +
                    join(quick.spacecraft_durations, 1.0 / 3600.0) + " h only (flags given override it)");
   add("--json", o.json, "FILE", "write the results as JSON to FILE (layout below)",
-      text_check([](const std::string& t) { return t.empty() ? std::string("option --json needs a non-empty value") : ""; }));
+      path_check("--json"));
   app.set_help_flag("-h,--help", "this text (every option with its default and unit)");
 }
 
@@ -237,19 +233,6 @@ std::string help_text() {
   return app.help();
 }
 
-/// Throws ctopt::InvalidArgument if the JSON file cannot be created (checked before the study).
-void check_writable_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::error_code ec;
-  if (fs::is_directory(p, ec)) throw InvalidArgument("cannot write --json '" + path + "': it is a directory");
-  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InvalidArgument("cannot write --json '" + path + "': directory '" + parent.string() + "' does not exist");
-  if (access(parent.c_str(), W_OK) != 0 || (fs::exists(p, ec) && access(p.c_str(), W_OK) != 0))
-    throw InvalidArgument("cannot write --json '" + path + "': permission denied");
-}
-
 }  // namespace
 
 int run_attitude_approximation(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -273,7 +256,7 @@ int run_attitude_approximation(const std::vector<std::string>& args, std::ostrea
     return 2;
   }
   try {
-    if (!options.json.empty()) check_writable_file(options.json);
+    if (!options.json.empty()) check_writable_file("--json", options.json);
     int last_decile = -1;
     double last_print = 0.0;
     const auto progress = [&](int done, int total, double elapsed) {

@@ -104,27 +104,6 @@ struct AttitudeOptions {
   bool dry_run = false;
 };
 
-std::string d(double x) { return format_double(x); }
-
-/// A validator from a library parse function that throws ctopt::InvalidArgument with the message.
-template <class Parse>
-CLI::Validator library_check(Parse parse) {
-  return text_check([parse](const std::string& text) -> std::string {
-    try {
-      parse(text);
-      return "";
-    } catch (const InvalidArgument& e) {
-      return e.what();
-    }
-  });
-}
-
-CLI::Validator path_check(const std::string& flag) {
-  return text_check([flag](const std::string& text) {
-    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
-  });
-}
-
 void define_options(CLI::App& app, AttitudeOptions& o) {
   const sc::ExperimentConfig def = sc::preset_config("default");
   configure_command(app,
@@ -148,10 +127,10 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
           sc::format_sensor_list(def.sensors) + ")",
       library_check([](const std::string& t) { sc::parse_sensor_list(t); }));
   add("--sensor-period", o.sensor_period, "S",
-      "period of every sensor, s, > 0 and <= T (default: " + d(def.sensor_period) + ")",
+      "period of every sensor, s, > 0 and <= T (default: " + format_double(def.sensor_period) + ")",
       number_check("--sensor-period", positive, "a number of seconds > 0"));
   add("--duration", o.duration, "H",
-      "observation time T, hours, > 0 (default: " + d(def.duration / 3600.0) + ")",
+      "observation time T, hours, > 0 (default: " + format_double(def.duration / 3600.0) + ")",
       number_check("--duration", positive, "a number of hours > 0"));
   std::string names;
   for (const std::string& n : def.estimators) names += (names.empty() ? "" : ",") + n;
@@ -165,55 +144,43 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
       number_check("--knot-spacing", positive, "a number of seconds > 0"));
   add("--noise-factor", o.noise_factor, "F",
       "factor F on every sensor noise sigma and the bias random walk, > 0\n(default: " +
-          d(def.noise_factor) + ")",
+          format_double(def.noise_factor) + ")",
       number_check("--noise-factor", positive, "a number > 0"));
   add("--thruster-factor", o.thruster_factor, "F",
-      "thruster power factor of Eq. (61), >= 0, 1 = 100 % (default: " + d(def.thruster_factor) + ")",
+      "thruster power factor of Eq. (61), >= 0, 1 = 100 % (default: " + format_double(def.thruster_factor) + ")",
       number_check("--thruster-factor", non_negative, "a number >= 0 (1 = 100 %)"));
   add("--prior-error", o.prior_error, "DEG",
       "angle of the prior attitude mean from the true attitude at t = 0,\ndeg, 0 ... 180 (default: " +
-          d(def.prior_error_deg) + ")",
+          format_double(def.prior_error_deg) + ")",
       number_check("--prior-error", [](double x) { return x >= 0.0 && x <= 180.0; }, "an angle in [0, 180] deg"));
   add("--initial-bias", o.initial_bias, "DEG_PER_H",
-      "simulated initial gyro bias on each axis, deg/h (default: " + d(def.initial_bias_deg_per_h) + ")",
+      "simulated initial gyro bias on each axis, deg/h (default: " + format_double(def.initial_bias_deg_per_h) + ")",
       number_check("--initial-bias", [](double) { return true; }, "a finite number of deg/h"));
   add("--made-window", o.made_window, "S",
-      "window Delta T of MADE(Delta T), s, > 0 and <= T (default: " + d(def.made_window) + ")",
+      "window Delta T of MADE(Delta T), s, > 0 and <= T (default: " + format_double(def.made_window) + ")",
       number_check("--made-window", positive, "a number of seconds > 0"));
   add("--accel-penalty", o.accel_penalty, "X",
       "acceleration penalty of the rough initialization fit (Sec. III.G),\n>= 0 (default: " +
-          d(def.accel_penalty) + ")",
+          format_double(def.accel_penalty) + ")",
       number_check("--accel-penalty", non_negative, "a number >= 0"));
   add("--loss", o.loss, "KIND",
       "robust loss of the spline estimators' gyro, sun and TAM residuals:\nnone, huber or cauchy (the MEKF "
       "ignores it; default: " + sc::to_string(def.loss) + ")",
-      library_check([](const std::string& t) {
-        try {
-          sc::parse_robust_loss(t);
-        } catch (const InvalidArgument& e) {
-          throw InvalidArgument("--loss '" + t + "': " + e.what());
-        }
-      }));
+      loss_check("--loss"));
   add("--loss-scale", o.loss_scale, "SIGMA",
       "scale of --loss on the residual norm, in units of the sensor's\nnoise sigma, > 0 (default: " +
-          d(def.loss_scale) + ")",
+          format_double(def.loss_scale) + ")",
       number_check("--loss-scale", positive, "a number of sigma > 0"));
   add("--prior-bias-sigma", o.prior_bias_sigma, "DEG_PER_H",
       "standard deviation of the estimators' gyro-bias prior on each axis,\ndeg/h, > 0 (default: " +
-          d(def.prior_bias_sigma_deg_per_h) + ")",
+          format_double(def.prior_bias_sigma_deg_per_h) + ")",
       number_check("--prior-bias-sigma", positive, "a number of deg/h > 0"));
   add("--initial-guess", o.initial_guess, "KIND",
       "where the batch estimators start: search (q-method with sun and TAM,\n"
       "else the initial-state search over the rigid-body model), section-iv-e\n"
       "(the paper's: q-method, gyro integration in sub-batches or the prior\n"
       "mean), constant-at-prior (default: " + std::string(sc::to_string(def.initial_guess)) + ")",
-      library_check([](const std::string& t) {
-        try {
-          sc::parse_initial_guess(t);
-        } catch (const InvalidArgument& e) {
-          throw InvalidArgument("--initial-guess '" + t + "': " + e.what());
-        }
-      }));
+      library_check("--initial-guess", [](const std::string& t) { sc::parse_initial_guess(t); }));
   add("--seeds", o.seeds, "N", "number of seeds (simulated runs), >= 1 (default: " + std::to_string(def.seeds) + ")",
       integer_check("--seeds", 1, 2147483647, "an integer >= 1"));
   add("--first-seed", o.first_seed, "K",
@@ -440,7 +407,7 @@ class ProgressLine {
 /// " at noise_factor = 2" for a result of a sweep, "" otherwise.
 std::string at_value(const sc::ExperimentConfig& config, const std::optional<double>& value) {
   if (!config.sweep || !value) return "";
-  return " at " + std::string(sc::sweep_parameter_info(config.sweep->parameter).name) + " = " + d(*value);
+  return " at " + std::string(sc::sweep_parameter_info(config.sweep->parameter).name) + " = " + format_double(*value);
 }
 
 }  // namespace
@@ -496,9 +463,7 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
   const bool terminal = &err == &std::cerr && isatty(STDERR_FILENO) == 1;
   ProgressLine progress(err, terminal, config.sweep ? "runs" : "seeds");
   try {
-    if (!options.json.empty())
-      if (const std::string why = unwritable_file_reason("--json", options.json); !why.empty())
-        throw InvalidArgument(why);
+    if (!options.json.empty()) check_writable_file("--json", options.json);
     if (!options.dump.empty()) {
       std::error_code ec;
       std::filesystem::create_directories(options.dump, ec);
@@ -518,7 +483,7 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
           const std::string& log = seed.estimates[k].solver_log;
           text += "-- solver log: " +
                   (seed.value ? std::string(sc::sweep_parameter_info(config.sweep->parameter).name) + " = " +
-                                    d(*seed.value) + ", "
+                                    format_double(*seed.value) + ", "
                               : std::string()) +
                   "seed " + std::to_string(seed.seed) + ", " + config.estimators[k] + " --\n" + log;
           if (!log.empty() && log.back() != '\n') text += "\n";

@@ -76,8 +76,7 @@ int run_attitude_merge(const std::vector<std::string>& args, std::ostream& out, 
     return 2;
   }
   try {
-    if (const std::string why = unwritable_file_reason("--output", options.output); !why.empty())
-      throw InvalidArgument(why);
+    check_writable_file("--output", options.output);
     std::vector<spacecraft::ResultsFile> files;
     for (const std::string& path : options.files) files.push_back({path, load_json_file(path)});
     save_json_file(options.output, spacecraft::merge_results(files));

@@ -126,14 +126,7 @@ void check_files(const Options& o) {
   if (!fs::exists(o.results, ec)) throw InvalidArgument("cannot read '" + o.results + "': no such file");
   if (fs::is_directory(o.results, ec)) throw InvalidArgument("cannot read '" + o.results + "': it is a directory");
   if (access(o.results.c_str(), R_OK) != 0) throw InvalidArgument("cannot read '" + o.results + "': permission denied");
-  const fs::path out(o.output);
-  if (fs::is_directory(out, ec)) throw InvalidArgument("cannot write --output '" + o.output + "': it is a directory");
-  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InvalidArgument("cannot write --output '" + o.output + "': directory '" + parent.string() +
-                          "' does not exist");
-  if (access(parent.c_str(), W_OK) != 0 || (fs::exists(out, ec) && access(out.c_str(), W_OK) != 0))
-    throw InvalidArgument("cannot write --output '" + o.output + "': permission denied");
+  check_writable_file("--output", o.output);
 }
 
 bool is_executable_file(const fs::path& p) {

@@ -11,6 +11,9 @@
 #include <sstream>
 #include <system_error>
 
+#include "ctopt/core/error.hpp"
+#include "ctopt/solver/robust_loss_kind.hpp"
+
 namespace ctopt::app {
 
 HelpFormatter::HelpFormatter(std::string usage, std::size_t column_width) : usage_(std::move(usage)) {
@@ -157,8 +160,52 @@ std::string unwritable_file_reason(const std::string& flag, const std::string& p
   return "";
 }
 
+void check_writable_file(const std::string& flag, const std::string& path) {
+  if (const std::string why = unwritable_file_reason(flag, path); !why.empty()) throw InvalidArgument(why);
+}
+
 CLI::Validator text_check(std::function<std::string(const std::string&)> check) {
   return CLI::Validator([check = std::move(check)](std::string& text) { return check(text); }, "");
+}
+
+CLI::Validator path_check(const std::string& flag) {
+  return text_check([flag](const std::string& text) {
+    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
+  });
+}
+
+CLI::Validator choice_check(const std::string& flag, std::vector<std::string> choices, const std::string& expected) {
+  return text_check([flag, choices = std::move(choices), expected](const std::string& text) {
+    for (const std::string& c : choices)
+      if (text == c) return std::string();
+    return flag + " '" + text + "': unknown, expected " + expected;
+  });
+}
+
+CLI::Validator library_check(std::function<void(const std::string&)> parse) {
+  return text_check([parse = std::move(parse)](const std::string& text) -> std::string {
+    try {
+      parse(text);
+      return "";
+    } catch (const InvalidArgument& e) {
+      return e.what();
+    }
+  });
+}
+
+CLI::Validator library_check(const std::string& flag, std::function<void(const std::string&)> parse) {
+  return text_check([flag, parse = std::move(parse)](const std::string& text) -> std::string {
+    try {
+      parse(text);
+      return "";
+    } catch (const InvalidArgument& e) {
+      return flag + " '" + text + "': " + e.what();
+    }
+  });
+}
+
+CLI::Validator loss_check(const std::string& flag) {
+  return library_check(flag, [](const std::string& text) { parse_robust_loss(text); });
 }
 
 }  // namespace ctopt::app

@@ -81,7 +81,28 @@ CLI::Validator integer_check(std::string flag, std::int64_t min, std::int64_t ma
 /// "" if it can.
 std::string unwritable_file_reason(const std::string& flag, const std::string& path);
 
+/// Throws ctopt::InvalidArgument with unwritable_file_reason's message unless `path` can be written.
+void check_writable_file(const std::string& flag, const std::string& path);
+
 /// A validator that runs `check` on the text: `check` returns "" to accept or the whole message.
 CLI::Validator text_check(std::function<std::string(const std::string&)> check);
+
+/// A validator for a path option: any non-empty text ("option <flag> needs a non-empty value").
+CLI::Validator path_check(const std::string& flag);
+
+/// A validator accepting one of `choices`; otherwise "<flag> '<text>': unknown, expected <expected>".
+CLI::Validator choice_check(const std::string& flag, std::vector<std::string> choices, const std::string& expected);
+
+/// A validator from a library parse function (any callable taking the text) that throws
+/// ctopt::InvalidArgument with a message that names the flag itself: that message as it is.
+CLI::Validator library_check(std::function<void(const std::string&)> parse);
+
+/// A validator from a library parse function (any callable taking the text) that throws
+/// ctopt::InvalidArgument: the message is "<flag> '<text>': <the library's message>", so that the
+/// valid names are those of the library (e.g. ctopt::parse_robust_loss for --loss), not a copy.
+CLI::Validator library_check(const std::string& flag, std::function<void(const std::string&)> parse);
+
+/// The validator of every subcommand's `--loss`: library_check with ctopt::parse_robust_loss.
+CLI::Validator loss_check(const std::string& flag);
 
 }  // namespace ctopt::app

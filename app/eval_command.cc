@@ -100,13 +100,6 @@ std::pair<std::vector<Quantity>, std::string> parse_what(const std::string& list
   return {out, ""};
 }
 
-/// A validator for a path option: any non-empty text.
-CLI::Validator non_empty(const std::string& flag) {
-  return text_check([flag](const std::string& text) {
-    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
-  });
-}
-
 /// Defines the options of `ctopt eval` on `app`, bound to the strings given.
 void define_options(CLI::App& app, std::string& spline, std::string& times, std::string& what) {
   configure_command(app, kEvalUsage, 18);
@@ -114,10 +107,10 @@ void define_options(CLI::App& app, std::string& spline, std::string& times, std:
   app.footer(kEvalFooter);
   app.add_option("--spline", spline, "the spline file (JSON, format below)")
       ->option_text("FILE")
-      ->check(non_empty("--spline"));
+      ->check(path_check("--spline"));
   app.add_option("--times", times, "the times file (text, format below)")
       ->option_text("FILE")
-      ->check(non_empty("--times"));
+      ->check(path_check("--times"));
   app.add_option("--what", what, kWhatDescription)
       ->option_text("LIST")
       ->check(text_check([](const std::string& text) { return parse_what(text).second; }));

@@ -91,20 +91,6 @@ const char* const kBatchOnly[] = {
 /// Options of the filter only (a usage error with --method batch).
 const char* const kFilterOnly[] = {"--beta", "--zeta"};
 
-CLI::Validator path_check(const std::string& flag) {
-  return text_check([flag](const std::string& text) {
-    return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();
-  });
-}
-
-CLI::Validator choice_check(const std::string& flag, std::vector<std::string> choices, const std::string& expected) {
-  return text_check([flag, choices = std::move(choices), expected](const std::string& text) {
-    for (const std::string& c : choices)
-      if (text == c) return std::string();
-    return flag + " '" + text + "': unknown, expected " + expected;
-  });
-}
-
 void define_options(CLI::App& app, ImuOptions& o) {
   const imu::ImuSettings def = imu::ImuSettings::consumer_mems();
   const imu::MadgwickSettings filter_def;
@@ -213,7 +199,7 @@ void define_options(CLI::App& app, ImuOptions& o) {
   add(model, "--loss", o.loss, "NAME",
       "robust loss on the velocity increments and the heading terms:\nnone, huber or cauchy (default: " +
           imu::to_string(def.loss) + ")",
-      choice_check("--loss", {"none", "huber", "cauchy"}, "none, huber or cauchy"));
+      loss_check("--loss"));
   add(model, "--velocity-loss-scale", o.velocity_loss_scale, "X",
       "final robust scale of the velocity increments, sigmas, > 0\n(default: " + format_double(def.velocity_loss_scale) + ")",
       number_check("--velocity-loss-scale", positive, "a number of sigmas > 0"));
@@ -490,7 +476,7 @@ int run_imu(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   WindowProgress progress(err, &err == &std::cerr && isatty(STDERR_FILENO) == 1);
   try {
     for (const std::string& path : {job.output, job.output + ".tmp"})
-      if (const std::string why = unwritable_file_reason("--output", path); !why.empty()) throw InvalidArgument(why);
+      check_writable_file("--output", path);
     const imu::ImuRecording raw = imu::read_imu_csv_file(job.input, job.bad_samples);
     const imu::ScreenedRecording screened(raw, job.bad_samples);  // the estimators then find nothing
     const imu::ImuRecording& rec = screened.recording();

@@ -128,7 +128,7 @@ TEST(ImuCommand, UsageErrorsExitTwoNamingTheFlag) {
       {{"--input", in, "--output", in}, "--output '" + in + "' is the --input file, expected a different file"},
       {{"--input", "", "--output", out}, "option --input needs a non-empty value"},
       {with({"--method", "ekf"}), "--method 'ekf': unknown, expected batch or madgwick"},
-      {with({"--loss", "l1"}), "--loss 'l1': unknown, expected none, huber or cauchy"},
+      {with({"--loss", "l1"}), "--loss 'l1': robust loss 'l1', expected none, huber or cauchy"},
       {with({"--order", "1"}), "--order 1: out of range, expected an integer in 3 ... 6"},
       {with({"--order", "4.5"}), "--order 4.5: not an integer"},
       {with({"--knot-spacing", "0"}), "--knot-spacing 0: out of range, expected a number of seconds > 0"},
