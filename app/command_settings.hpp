@@ -27,7 +27,7 @@ spacecraft::ExperimentConfig attitude_config_from_arguments(const std::vector<st
 /// aside).
 struct ImuMethod {
   bool madgwick = false;  ///< --method madgwick (the filter baseline) instead of batch
-  imu::BadSamplePolicy bad_samples = imu::BadSamplePolicy::kSkip;  ///< --bad-samples
+  imu::BadDataPolicy bad_samples = imu::BadDataPolicy::kSkip;  ///< --bad-samples
   imu::ImuSettings settings;     ///< the batch estimator's settings (validated unless madgwick)
   imu::MadgwickSettings filter;  ///< the filter's settings (validated)
 };

@@ -273,7 +273,7 @@ ImuMethod make_method(const CLI::App& app, const ImuOptions& o) {
   const auto given = [&app](const char* name) { return app.count(name) > 0; };
   ImuMethod m;
   m.madgwick = given("--method") && o.method == "madgwick";
-  if (given("--bad-samples")) m.bad_samples = imu::parse_bad_sample_policy(o.bad_samples);
+  if (given("--bad-samples")) m.bad_samples = imu::parse_bad_data_policy(o.bad_samples);
   const auto only_with = [&given](const auto& flags, const char* method, const char* other) {
     for (const char* flag : flags)
       if (given(flag))

@@ -35,4 +35,4 @@ ctopt_add_module(NAME spacecraft
     src/spline_problem_o8_10.cc
     src/spline_problem_o11_13.cc
     src/spline_problem_o14_16.cc
-  DEPS ctopt::spacecraft_sim ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
+  DEPS ctopt::spacecraft_sim ctopt::attitude ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)

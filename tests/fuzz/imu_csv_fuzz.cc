@@ -22,7 +22,7 @@
 
 namespace {
 
-using ctopt::imu::BadSamplePolicy;
+using ctopt::imu::BadDataPolicy;
 using ctopt::imu::ImuRecording;
 
 bool all_finite(const ImuRecording& rec) {
@@ -38,7 +38,7 @@ bool strictly_increasing(const ImuRecording& rec) {
 }
 
 /// read_imu_csv, or false after checking that a ParseError names the source.
-bool read(const std::string& text, BadSamplePolicy policy, ImuRecording& rec) {
+bool read(const std::string& text, BadDataPolicy policy, ImuRecording& rec) {
   std::istringstream in(text);
   try {
     rec = ctopt::imu::read_imu_csv(in, "fuzz.csv", policy);
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
 
   ImuRecording rec;
-  if (read(text, BadSamplePolicy::kReject, rec)) {
+  if (read(text, BadDataPolicy::kReject, rec)) {
     if (!all_finite(rec) || !strictly_increasing(rec)) std::abort();
     std::ostringstream out;
     ctopt::imu::write_imu_csv(out, rec);
@@ -67,14 +67,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto& b = again.samples[k];
       if (a.t != b.t || a.gyro != b.gyro || a.accel != b.accel || a.mag != b.mag) std::abort();
     }
-    const ctopt::imu::ScreenedRecording screened(rec, BadSamplePolicy::kReject);  // nothing to find
+    const ctopt::imu::ScreenedRecording screened(rec, BadDataPolicy::kReject);  // nothing to find
     if (screened.report.total() != 0) std::abort();
   }
 
   ImuRecording loose;
-  if (!read(text, BadSamplePolicy::kSkip, loose)) return 0;
+  if (!read(text, BadDataPolicy::kSkip, loose)) return 0;
   try {
-    const ctopt::imu::ScreenedRecording screened(loose, BadSamplePolicy::kSkip);
+    const ctopt::imu::ScreenedRecording screened(loose, BadDataPolicy::kSkip);
     const ImuRecording& clean = screened.recording();
     if (!all_finite(clean) || !strictly_increasing(clean)) std::abort();
     if (clean.size() + screened.report.dropped.size() != loose.size()) std::abort();

@@ -113,7 +113,7 @@ TEST(ImuBadData, NonFiniteReadingsAreSkippedAndReported) {
   const std::string summary = "4 bad readings: 1 time (sample dropped), 1 gyro (sample dropped), 1 accel (no term), "
                               "1 mag (no term); first: sample 500 (t = " + t(500) + " s) gyro, sample 700 (t = " +
                               t(700) + " s) accel, sample 900 (t = " + t(900) + " s) mag, sample 1100 (t = nan s) time";
-  const ScreenedRecording screened(bad, BadSamplePolicy::kSkip);
+  const ScreenedRecording screened(bad, BadDataPolicy::kSkip);
   const ImuRecording& kept = screened.recording();
   ASSERT_EQ(kept.size(), bad.size() - 2);
   EXPECT_EQ(screened.report.dropped, (std::vector<std::size_t>{500, 1100}));
@@ -131,9 +131,9 @@ TEST(ImuBadData, NonFiniteReadingsAreSkippedAndReported) {
 TEST(ImuBadData, NonFiniteReadingsRejectedOnRequest) {
   const ImuRecording bad = with_non_finite();
   ImuSettings s = ImuSettings::consumer_mems();
-  s.bad_samples = BadSamplePolicy::kReject;
+  s.bad_samples = BadDataPolicy::kReject;
   MadgwickSettings m;
-  m.bad_samples = BadSamplePolicy::kReject;
+  m.bad_samples = BadDataPolicy::kReject;
   const std::string expected = "IMU recording: sample 500 (t = " + format_double(bad.samples[500].t) +
                                " s) has gyro = " + format_values(bad.samples[500].gyro) +
                                ", expected finite values (bad samples = reject)";
@@ -148,10 +148,6 @@ TEST(ImuBadData, NonFiniteReadingsRejectedOnRequest) {
   time.samples[3].t = std::numeric_limits<double>::infinity();
   EXPECT_EQ(thrown([&] { madgwick_filter(time, m); }),
             "IMU recording: sample 3 has t = inf, expected a finite time (bad samples = reject)");
-  EXPECT_EQ(parse_bad_sample_policy("reject"), BadSamplePolicy::kReject);
-  EXPECT_EQ(parse_bad_sample_policy("skip"), BadSamplePolicy::kSkip);
-  EXPECT_EQ(to_string(BadSamplePolicy::kSkip), "skip");
-  EXPECT_EQ(thrown([] { parse_bad_sample_policy("drop"); }), "bad-sample policy 'drop', expected skip or reject");
 }
 
 TEST(ImuBadData, AllSamplesBadLeavesTooFewSamples) {
@@ -176,18 +172,18 @@ TEST(ImuBadData, CsvNanFieldIsABadReadingOrABadLine) {
                   "number");
   }
   std::istringstream in(text);
-  const ImuRecording r = read_imu_csv(in, "x.csv", BadSamplePolicy::kSkip);
+  const ImuRecording r = read_imu_csv(in, "x.csv", BadDataPolicy::kSkip);
   ASSERT_EQ(r.size(), 4u);
   EXPECT_TRUE(std::isnan(r.samples[1].gyro.x()));
   EXPECT_EQ(r.samples[2].t, 0.01);
   EXPECT_FALSE(std::isfinite(r.samples[3].accel.z()));
-  const ScreenedRecording screened(r, BadSamplePolicy::kSkip);
+  const ScreenedRecording screened(r, BadDataPolicy::kSkip);
   // Sample 1 (gyro) is dropped; sample 2 then follows the kept t = 0 and stays; sample 3's az is zeroed.
   EXPECT_EQ(screened.recording().size(), 3u);
   EXPECT_EQ(screened.report.summary(), "2 bad readings: 1 gyro (sample dropped), 1 accel (no term); first: sample 1 "
                                        "(t = 0.01 s) gyro, sample 3 (t = 0.02 s) accel");
   std::istringstream backwards(std::string(kImuCsvHeader) + "\n0,0,0,0,0,0,9.8,20,0,-40\n-1,0,0,0,0,0,9.8,20,0,-40\n");
-  EXPECT_NE(thrown([&] { read_imu_csv(backwards, "x.csv", BadSamplePolicy::kSkip); })
+  EXPECT_NE(thrown([&] { read_imu_csv(backwards, "x.csv", BadDataPolicy::kSkip); })
                 .find("line 3: time t = -1 s is before t = 0 s of line 2, expected non-decreasing times"),
             std::string::npos);
 }
@@ -218,7 +214,7 @@ TEST(ImuBadData, RepeatedTimesKeepTheFirstSample) {
     EXPECT_EQ(f.attitude[k].coeffs(), cf.attitude[k].coeffs()) << k;
   }
   ImuSettings s = ImuSettings::consumer_mems();
-  s.bad_samples = BadSamplePolicy::kReject;
+  s.bad_samples = BadDataPolicy::kReject;
   const std::string t = format_double(bad.samples[100].t);
   EXPECT_EQ(thrown([&] { estimate_orientation(bad, s); }),
             "IMU recording: sample 101 (t = " + t + " s) repeats the time of sample 100, expected strictly increasing "

@@ -173,7 +173,7 @@ TEST(MadgwickFilter, ErrorPaths) {
   ImuRecording repeated = m.recording;
   repeated.samples[3].t = repeated.samples[2].t;
   EXPECT_EQ(madgwick_filter(repeated, s).data.repeated, 1);
-  s.bad_samples = BadSamplePolicy::kReject;
+  s.bad_samples = BadDataPolicy::kReject;
   EXPECT_THROW(madgwick_filter(repeated, s), InvalidArgument);
 }
 

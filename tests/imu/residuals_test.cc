@@ -1,5 +1,6 @@
 // Finite-difference checks of every IMU residual's Jacobians (ctopt/imu/residuals.hpp) for every
-// supported spline order, and the residuals' values at a known attitude.
+// supported spline order, and the residuals' values at a known attitude. The terms shared with the
+// spacecraft problem (bias rate, priors) are checked in tests/attitude/residuals_test.cc.
 #include <memory>
 #include <random>
 #include <vector>
@@ -53,9 +54,6 @@ void check_order() {
     expect_matches_fd(gyro_error(q, b, t, Eigen::Vector3d(0.5, -1.0, 2.0)), "gyro");
     expect_matches_fd(accel_error(q, t, meas), "accel");
     expect_matches_fd(mag_error(q, &dip, t, meas), "mag");
-    expect_matches_fd(bias_rate_error(b, t), "bias rate");
-    expect_matches_fd(bias_prior_error(b, t, Eigen::Vector3d(1e-3, 0.0, -2e-3)), "bias prior");
-    expect_matches_fd(attitude_prior_error(q, t, S3::exp(Eigen::Vector3d(0.1, 0.2, -0.1))), "attitude prior");
   }
   expect_matches_fd(dip_prior_error(&dip, 1.0), "dip prior");
 

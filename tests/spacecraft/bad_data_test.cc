@@ -181,7 +181,7 @@ TEST(SpacecraftBadData, CleanDataReportsNothing) {
 
 TEST(SpacecraftBadData, NonFiniteReadingsRejectedOnRequest) {
   EstimatorSettings s = settings_for(data());
-  s.bad_readings = BadReadingPolicy::kReject;
+  s.bad_readings = BadDataPolicy::kReject;
   const SensorReadings bad = with_non_finite();
   const std::string rate = format_values(bad.gyro[17].rate);
   for (const char* e : kEstimators) {
@@ -234,7 +234,7 @@ TEST(SpacecraftBadData, RepeatedTimesKeepTheFirstReading) {
 
 TEST(SpacecraftBadData, RepeatedTimesRejectedOnRequest) {
   EstimatorSettings s = settings_for(data());
-  s.bad_readings = BadReadingPolicy::kReject;
+  s.bad_readings = BadDataPolicy::kReject;
   for (const char* e : kEstimators) {
     EXPECT_EQ(thrown([&] { run(e, with_repeats(), s); }),
               std::string(e) + ": gyro reading 101 (t = 100 s) repeats the time of gyro reading 100, expected strictly "
@@ -359,10 +359,6 @@ TEST(SpacecraftBadData, LossScaleAndNamesAreChecked) {
   EXPECT_EQ(parse_robust_loss("cauchy"), RobustLoss::kCauchy);
   EXPECT_EQ(parse_robust_loss("none"), RobustLoss::kNone);
   EXPECT_EQ(thrown([] { parse_robust_loss("tukey"); }), "robust loss 'tukey', expected none, huber or cauchy");
-  EXPECT_EQ(parse_bad_reading_policy("skip"), BadReadingPolicy::kSkip);
-  EXPECT_EQ(parse_bad_reading_policy("reject"), BadReadingPolicy::kReject);
-  EXPECT_EQ(to_string(BadReadingPolicy::kReject), "reject");
-  EXPECT_EQ(thrown([] { parse_bad_reading_policy("drop"); }), "bad-reading policy 'drop', expected skip or reject");
 }
 
 }  // namespace

@@ -90,9 +90,9 @@ void strip_cr(std::string& line) {
 
 }  // namespace
 
-ImuRecording read_imu_csv(std::istream& in, const std::string& source_name, BadSamplePolicy bad_samples) {
+ImuRecording read_imu_csv(std::istream& in, const std::string& source_name, BadDataPolicy bad_samples) {
   // kSkip: non-finite numbers and repeated times are bad readings, left to the estimators' screening.
-  const bool keep_bad = bad_samples == BadSamplePolicy::kSkip;
+  const bool keep_bad = bad_samples == BadDataPolicy::kSkip;
   const std::string expected_rows =
       keep_bad ? std::string("rows of ") + std::to_string(kColumns) + " numbers " + kImuCsvHeader +
                      " (s, rad/s, m/s^2, any unit) with non-decreasing t"
@@ -211,7 +211,7 @@ ImuRecording read_imu_csv(std::istream& in, const std::string& source_name, BadS
   return rec;
 }
 
-ImuRecording read_imu_csv_file(const std::string& path, BadSamplePolicy bad_samples) {
+ImuRecording read_imu_csv_file(const std::string& path, BadDataPolicy bad_samples) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError("cannot open the IMU recording '" + path + "' for reading");
   return read_imu_csv(in, path, bad_samples);

@@ -17,14 +17,6 @@ std::string sample_name(std::size_t k, double t) {
 
 }  // namespace
 
-std::string to_string(BadSamplePolicy policy) { return policy == BadSamplePolicy::kSkip ? "skip" : "reject"; }
-
-BadSamplePolicy parse_bad_sample_policy(const std::string& text) {
-  if (text == "skip") return BadSamplePolicy::kSkip;
-  if (text == "reject") return BadSamplePolicy::kReject;
-  throw InvalidArgument("bad-sample policy '" + text + "', expected skip or reject");
-}
-
 std::string ImuDataReport::summary() const {
   if (total() == 0) return "";
   std::string kinds;
@@ -43,9 +35,9 @@ std::string ImuDataReport::summary() const {
   return text;
 }
 
-ScreenedRecording::ScreenedRecording(const ImuRecording& raw, BadSamplePolicy policy) : input_(&raw) {
+ScreenedRecording::ScreenedRecording(const ImuRecording& raw, BadDataPolicy policy) : input_(&raw) {
   const std::vector<ImuSample>& s = raw.samples;
-  const bool reject = policy == BadSamplePolicy::kReject;
+  const bool reject = policy == BadDataPolicy::kReject;
   bool copying = false;
   const auto start_copy = [&](std::size_t k) {
     if (copying) return;

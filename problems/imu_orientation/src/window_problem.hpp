@@ -32,6 +32,7 @@
 
 #include "ctopt/expr/residual.hpp"
 #include "ctopt/expr/spline.hpp"
+#include "ctopt/expr/spline_parameters.hpp"
 #include "ctopt/imu/preintegration.hpp"
 #include "ctopt/imu/recording.hpp"
 #include "ctopt/imu/settings.hpp"
@@ -130,12 +131,11 @@ class WindowProblem {
   const WindowInput& in_;
   const ImuSettings& s_;
   KnotSequence q_knots_, b_knots_, f_knots_;
-  std::vector<double> q_data_, v_data_, b_data_, f_data_;
   Eigen::Matrix<double, 6, 1> scale_ = Eigen::Matrix<double, 6, 1>::Zero();
-  expr::GroupSplineVariables<S3, O> q_;
-  expr::VectorSplineVariables<3, O> v_;
-  expr::VectorSplineVariables<3, O> b_;
-  expr::VectorSplineVariables<1, O> f_;
+  expr::SplineParameters<S3, O> q_;        // attitude q_SE, on the node knots
+  expr::VectorSplineParameters<3, O> v_;   // velocity v_E, on the node knots
+  expr::VectorSplineParameters<3, O> b_;   // gyro bias, on its own knots
+  expr::VectorSplineParameters<1, O> f_;   // field heading ψ, on its own knots
   Problem problem_;
   expr::ParameterBlockRegistry registry_;
   std::shared_ptr<AdjustableLoss> velocity_loss_, heading_loss_;

@@ -8,6 +8,7 @@
 #include <string>
 #include <type_traits>
 
+#include "ctopt/attitude/weights.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/expr/integral.hpp"
 #include "ctopt/expr/linearize.hpp"
@@ -20,11 +21,6 @@
 #include "window_problem.hpp"
 
 namespace ctopt::imu::detail {
-
-/// 1/σ · 1 (n × n) as a square-root information matrix.
-inline Eigen::MatrixXd isotropic_sqrt_information(int n, double sigma) {
-  return Eigen::MatrixXd::Identity(n, n) / sigma;
-}
 
 /// σ of the smoothness terms of the attitude (rad/s² √s) and velocity (m/s³ √s) splines (see add_terms).
 inline constexpr double kSmoothnessAngularAcceleration = 100.0;
@@ -51,17 +47,6 @@ inline KnotSequence node_knots(const std::vector<double>& node_times, int order)
   return KnotSequence(std::move(knots), order);
 }
 
-/// The value at t of an R^N spline stored at `data` (N doubles per vertex).
-template <int N, int O>
-Eigen::Matrix<double, N, 1> vector_spline_value(const KnotSequence& knots, const std::vector<double>& data, double t) {
-  const BasisValues<O> basis = basis_values<O>(knots, t);
-  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
-  for (int j = 0; j < O; ++j) {
-    x += basis.b(j, 0) * Eigen::Map<const Eigen::Matrix<double, N, 1>>(data.data() + N * (basis.first_vertex + j));
-  }
-  return x;
-}
-
 template <int O>
 WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
     : in_(in),
@@ -71,15 +56,11 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
                                      s.bias_knot_spacing, O)),
       f_knots_(KnotSequence::uniform(in.samples[in.nodes.front()].t, in.samples[in.nodes.back()].t,
                                      s.field_knot_spacing, O)),
-      q_data_(static_cast<std::size_t>(4 * q_knots_.num_control_vertices())),
-      v_data_(static_cast<std::size_t>(3 * q_knots_.num_control_vertices()), 0.0),
-      b_data_(static_cast<std::size_t>(3 * b_knots_.num_control_vertices())),
-      f_data_(static_cast<std::size_t>(f_knots_.num_control_vertices()), in.initial_field_heading),
       scale_(in.initial_scale),
-      q_(q_knots_, q_data_.data(), "q"),
-      v_(q_knots_, v_data_.data(), "v"),
-      b_(b_knots_, b_data_.data(), "b"),
-      f_(f_knots_, f_data_.data(), "psi") {
+      q_(q_knots_, std::vector<S3>(static_cast<std::size_t>(q_knots_.num_control_vertices()), S3::identity()), "q"),
+      v_(q_knots_, Eigen::Vector3d::Zero(), "v"),
+      b_(b_knots_, in.initial_bias, "b"),
+      f_(f_knots_, Eigen::Matrix<double, 1, 1>(in.initial_field_heading), "psi") {
   // Initial vertices: the fit of the initial attitude at the nodes (Section III.G, sign association
   // included); velocity 0, the bias at its initial value, the field heading at its initial value.
   const std::vector<double> times = node_times(in);
@@ -88,13 +69,7 @@ WindowProblem<O>::WindowProblem(const WindowInput& in, const ImuSettings& s)
   // spline's ends) stay smooth.
   FitOptions fit;
   fit.acceleration_penalty = 1e-6;
-  const std::vector<S3> vertices = fit_control_vertices<S3>(q_knots_, times, in.initial_attitude, fit);
-  for (std::size_t k = 0; k < vertices.size(); ++k) {
-    Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
-  }
-  for (int k = 0; k < b_knots_.num_control_vertices(); ++k) {
-    Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = in.initial_bias;
-  }
+  q_.set(fit_control_vertices<S3>(q_knots_, times, in.initial_attitude, fit));
   if (s.loss != RobustLoss::kNone) {
     velocity_loss_ = std::make_shared<AdjustableLoss>(s.loss, s.velocity_loss_scale);
     heading_loss_ = std::make_shared<AdjustableLoss>(s.loss, s.mag_loss_scale);
@@ -121,13 +96,13 @@ void WindowProblem<O>::add_terms() {
     const double sigma = s.gyro_noise_density * std::sqrt(inc.t1 - inc.t0);
     registry_.add(problem_,
                   make_residual_block(gyro_increment_error(q_, b_, scale_.data(), inc, in.increments.linearization_bias[i]),
-                                      isotropic_sqrt_information(3, sigma)),
+                                      attitude::isotropic_sqrt_information(3, sigma)),
                   ResidualBlockName::at_time(gyro_names, inc.t0));
   }
   // The gyro scale: a prior, or held at its initial value.
   if (s.gyro_scale_sigma > 0.0) {
     registry_.add(problem_, make_residual_block(gyro_scale_prior_error(scale_.data(), Eigen::Matrix<double, 6, 1>::Zero()),
-                                                isotropic_sqrt_information(6, s.gyro_scale_sigma)),
+                                                attitude::isotropic_sqrt_information(6, s.gyro_scale_sigma)),
                   "gyro-scale prior");
   } else {
     auto leaf = expr::vector_variable<6>(scale_.data(), "s");
@@ -144,7 +119,7 @@ void WindowProblem<O>::add_terms() {
     velocity_blocks_.push_back(registry_.add(
         problem_,
         make_residual_block(velocity_increment_error(q_, v_, inc, tn[i], tn[i + 1], in.gravity),
-                            isotropic_sqrt_information(3, sigma), velocity_loss_),
+                            attitude::isotropic_sqrt_information(3, sigma), velocity_loss_),
         ResidualBlockName::at_time(velocity_names, tn[i])));
   }
   // The velocity of a hand-held sensor is bounded; zero at rest.
@@ -154,7 +129,7 @@ void WindowProblem<O>::add_terms() {
     if (tn[i] < next_prior - 1e-9) continue;
     next_prior = tn[i] + s.velocity_prior_spacing;
     const double sigma = in.node_rest[i] ? s.rest_velocity_sigma : s.velocity_sigma;
-    registry_.add(problem_, make_residual_block(velocity_prior_error(v_, tn[i]), isotropic_sqrt_information(3, sigma)),
+    registry_.add(problem_, make_residual_block(velocity_prior_error(v_, tn[i]), attitude::isotropic_sqrt_information(3, sigma)),
                   ResidualBlockName::at_time(prior_names, tn[i]));
   }
 
@@ -168,7 +143,7 @@ void WindowProblem<O>::add_terms() {
       heading_blocks_.push_back(registry_.add(
           problem_,
           make_residual_block(heading_error(q_, f_, tn[i], in.node_field[i]),
-                              isotropic_sqrt_information(1, in.node_rest[i] ? s.mag_heading_noise_rest : s.mag_heading_noise),
+                              attitude::isotropic_sqrt_information(1, in.node_rest[i] ? s.mag_heading_noise_rest : s.mag_heading_noise),
                               heading_loss_),
           ResidualBlockName::at_time(heading_names, tn[i])));
     }
@@ -198,7 +173,7 @@ void WindowProblem<O>::add_terms() {
     if (s.field_heading_correlation_time <= 0.0 || in.index > 0) {
       registry_.add(problem_,
                     make_residual_block(field_heading_prior_error(f_, t0, in.prior_field_heading),
-                                        isotropic_sqrt_information(1, in.prior_field_heading_sigma)),
+                                        attitude::isotropic_sqrt_information(1, in.prior_field_heading_sigma)),
                     "field-heading prior at t = " + format_double(t0) + " s");
     }
   }
@@ -214,11 +189,11 @@ void WindowProblem<O>::add_terms() {
     const double w = std::sqrt(smooth_points[j].weight);
     registry_.add(problem_,
                   make_residual_block(attitude_smoothness_error(q_, smooth_points[j].t),
-                                      isotropic_sqrt_information(3, kSmoothnessAngularAcceleration / w)),
+                                      attitude::isotropic_sqrt_information(3, kSmoothnessAngularAcceleration / w)),
                   ResidualBlockName::lazy(smooth_names, static_cast<int>(j)));
     registry_.add(problem_,
                   make_residual_block(velocity_smoothness_error(v_, smooth_points[j].t),
-                                      isotropic_sqrt_information(3, kSmoothnessJerk / w)),
+                                      attitude::isotropic_sqrt_information(3, kSmoothnessJerk / w)),
                   ResidualBlockName::lazy(smooth_names, static_cast<int>(j)));
   }
 
@@ -228,23 +203,19 @@ void WindowProblem<O>::add_terms() {
   const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", t0, t1, bias_nodes);
   for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
            [this](double t) { return bias_rate_error(b_, t); }, t0, t1, bias_nodes, expr::QuadratureRule::kSimpson,
-           isotropic_sqrt_information(3, s.gyro_bias_walk))) {
+           attitude::isotropic_sqrt_information(3, s.gyro_bias_walk))) {
     registry_.add(problem_, block, ResidualBlockName::lazy(node_names, problem_.num_residual_blocks() - first_bias_node));
   }
 
   // Priors at t0 (the sign of μ_A matching the initial q(t0): log is smooth there).
-  std::vector<S3> vertices;
-  for (int k = 0; k < q_knots_.num_control_vertices(); ++k) {
-    vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
-  }
-  const LieSpline<S3, O> initial(q_knots_, vertices);
+  const LieSpline<S3, O> initial = q_.to_spline();
   S3 mean = in.prior_attitude;
   if ((initial.value(t0) * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
   registry_.add(problem_, make_residual_block(attitude_prior_error(q_, t0, mean),
-                                              isotropic_sqrt_information(3, in.prior_attitude_sigma)),
+                                              attitude::isotropic_sqrt_information(3, in.prior_attitude_sigma)),
                 "attitude prior at t = " + format_double(t0) + " s");
   registry_.add(problem_, make_residual_block(bias_prior_error(b_, t0, in.prior_bias),
-                                              isotropic_sqrt_information(3, in.prior_bias_sigma)),
+                                              attitude::isotropic_sqrt_information(3, in.prior_bias_sigma)),
                 "bias prior at t = " + format_double(t0) + " s");
 }
 
@@ -337,20 +308,15 @@ WindowSolution WindowProblem<O>::solve(const SolverOptions& options) {
   out.scale = scale_;
   posterior_sigma(out);
 
-  std::vector<S3> vertices;
-  vertices.reserve(static_cast<std::size_t>(q_knots_.num_control_vertices()));
-  for (int k = 0; k < q_knots_.num_control_vertices(); ++k) {
-    vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
-  }
-  const LieSpline<S3, O> q(q_knots_, std::move(vertices));
+  const LieSpline<S3, O> q = q_.to_spline();
   for (const double t : node_times(in_)) {
     out.node_attitude.push_back(q.value(t));
-    out.field_heading.push_back(s_.use_magnetometer ? vector_spline_value<1, O>(f_knots_, f_data_, t)(0) : 0.0);
+    out.field_heading.push_back(s_.use_magnetometer ? f_.evaluate(t)(0) : 0.0);
   }
   const double t_last = in_.samples[in_.nodes.back()].t;
   out.bias.reserve(in_.samples.size());
   for (const ImuSample& x : in_.samples) {
-    out.bias.push_back(vector_spline_value<3, O>(b_knots_, b_data_, std::min(x.t, t_last)));
+    out.bias.push_back(b_.evaluate(std::min(x.t, t_last)));
   }
   return out;
 }

@@ -29,7 +29,7 @@ std::string reading_name(std::string_view who, const char* sensor, std::size_t k
 
 /// Screens one sensor's list into `out` (only written if something is skipped); true if it was.
 template <class Reading>
-void screen(const std::vector<Reading>& list, const char* sensor, BadReadingPolicy policy, std::string_view who,
+void screen(const std::vector<Reading>& list, const char* sensor, BadDataPolicy policy, std::string_view who,
             SkippedReadings& skipped, std::vector<Reading>& out) {
   const auto skip = [&](std::size_t k, int& counter) {
     if (skipped.total() == 0) out.assign(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(k));
@@ -41,7 +41,7 @@ void screen(const std::vector<Reading>& list, const char* sensor, BadReadingPoli
   for (std::size_t k = 0; k < list.size(); ++k) {
     const Reading& r = list[k];
     if (!finite(r)) {
-      if (policy == BadReadingPolicy::kReject)
+      if (policy == BadDataPolicy::kReject)
         throw InvalidArgument(reading_name(who, sensor, k, r.t) + " has " + values(r) +
                               ", expected finite values (bad readings = reject)");
       skip(k, skipped.non_finite);
@@ -53,7 +53,7 @@ void screen(const std::vector<Reading>& list, const char* sensor, BadReadingPoli
                             format_double(r.t) + " s, expected times in increasing order");
     }
     if (last != nullptr && r.t <= last->t + kSameTime) {
-      if (policy == BadReadingPolicy::kReject)
+      if (policy == BadDataPolicy::kReject)
         throw InvalidArgument(reading_name(who, sensor, k, r.t) + " repeats the time of " + sensor + " reading " +
                               std::to_string(last_index) + ", expected strictly increasing times (bad readings = "
                               "reject)");
@@ -80,14 +80,6 @@ void describe(std::string& text, const SkippedReadings& s, const char* sensor) {
 
 }  // namespace
 
-std::string to_string(BadReadingPolicy policy) { return policy == BadReadingPolicy::kSkip ? "skip" : "reject"; }
-
-BadReadingPolicy parse_bad_reading_policy(const std::string& text) {
-  if (text == "skip") return BadReadingPolicy::kSkip;
-  if (text == "reject") return BadReadingPolicy::kReject;
-  throw InvalidArgument("bad-reading policy '" + text + "', expected skip or reject");
-}
-
 std::string DataReport::summary() const {
   std::string text;
   describe(text, gyro, "gyro");
@@ -96,7 +88,7 @@ std::string DataReport::summary() const {
   return text;
 }
 
-ScreenedReadings::ScreenedReadings(const SensorReadings& readings, const SensorSet& used, BadReadingPolicy policy,
+ScreenedReadings::ScreenedReadings(const SensorReadings& readings, const SensorSet& used, BadDataPolicy policy,
                                    std::string_view who)
     : input_(&readings) {
   if (used.gyro) screen(readings.gyro, "gyro", policy, who, report.gyro, cleaned_.gyro);

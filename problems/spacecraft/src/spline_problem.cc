@@ -110,10 +110,6 @@ void validate_spline_problem(const SensorReadings& readings, const EstimatorSett
 
 namespace ctopt::spacecraft::detail {
 
-Eigen::MatrixXd isotropic_sqrt_information(double sigma) {
-  return Eigen::MatrixXd::Identity(3, 3) / sigma;
-}
-
 int simpson_nodes(int num_knots) { return 2 * num_knots + 1; }
 
 void fill_initialization_gaps(std::vector<double>& times, std::vector<S3>& attitudes, double knot_spacing,

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "ctopt/attitude/weights.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/solver/loss_function.hpp"
@@ -20,8 +21,6 @@ namespace detail {
 
 /// Validates the grid and returns the uniform knots of order O over [0, t_end].
 KnotSequence spline_problem_knots(const SplineGrid& grid, int order);
-/// 1/σ · 1 (3 × 3) as a square-root information matrix.
-Eigen::MatrixXd isotropic_sqrt_information(double sigma);
 /// The robust loss of the measurement residuals (settings.loss at settings.loss_scale), nullptr for
 /// RobustLoss::kNone (ctopt/spacecraft/robust_loss.hpp).
 std::shared_ptr<const LossFunction> measurement_loss(const EstimatorSettings& settings);
@@ -51,11 +50,9 @@ SplineAttitudeProblem<O>::SplineAttitudeProblem(const SensorReadings& readings, 
       gyro_based_(settings.sensors.gyro),
       gyro_term_(grid.gyro_term),
       t_end_(grid.t_end),
-      q_data_(static_cast<std::size_t>(4 * knots_.num_control_vertices())),
-      b_data_(static_cast<std::size_t>(3 * knots_.num_control_vertices())),
-      q_(knots_, q_data_.data(), "q"),
-      b_(knots_, b_data_.data(), "b") {
-  // Rough fit of the attitude sequence (Section III.G); the bias starts at its prior mean.
+      q_(knots_, std::vector<S3>(static_cast<std::size_t>(knots_.num_control_vertices()), S3::identity()), "q"),
+      b_(knots_, settings.prior_bias_mean, "b") {
+  // Rough fit of the attitude sequence (Section III.G); the bias starts at its prior mean (above).
   FitOptions fit;
   fit.acceleration_penalty = settings.accel_penalty;
   if (init_times.size() != init_attitudes.size()) {
@@ -81,11 +78,7 @@ SplineAttitudeProblem<O>::SplineAttitudeProblem(const SensorReadings& readings, 
     attitudes.push_back(attitudes.back());
   }
   detail::fill_initialization_gaps(times, attitudes, grid.knot_spacing, readings.sensor_period);
-  const std::vector<S3> vertices = fit_control_vertices<S3>(knots_, times, attitudes, fit);
-  for (std::size_t k = 0; k < vertices.size(); ++k) {
-    Eigen::Map<Eigen::Vector4d>(q_data_.data() + 4 * k) = vertices[k].coeffs();
-    Eigen::Map<Eigen::Vector3d>(b_data_.data() + 3 * k) = settings.prior_bias_mean;
-  }
+  q_.set(fit_control_vertices<S3>(knots_, times, attitudes, fit));
   // The increments log(q_{k−1}⁻¹ q_k) and their Jacobian factors once per solver evaluation pass,
   // shared by every reading and quadrature node of the segments around them.
   if (settings.cache_segments) q_.cache_segments(problem_);
@@ -99,7 +92,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
   const std::shared_ptr<const LossFunction> loss = detail::measurement_loss(s);  // null: least squares
   // J_y: bearing sensors (Eq. 44, 45).
   const auto add_bearings = [&](const std::vector<BearingReading>& list, double sigma, const char* kind) {
-    const Eigen::MatrixXd S = detail::isotropic_sqrt_information(sigma);
+    const Eigen::MatrixXd S = attitude::isotropic_sqrt_information(3, sigma);
     const std::shared_ptr<const ResidualBlockNamer> names = detail::reading_namer(kind);
     for (const BearingReading& r : list) {
       if (!detail::in_interval(r.t, t_end_)) continue;
@@ -115,13 +108,13 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
   S3 mean = s.prior_attitude_mean;
   if ((q0 * mean.inverse()).w() < 0.0) mean = S3::from_coeffs(-mean.coeffs());
   add_block(make_residual_block(attitude_prior_error(q_, 0.0, mean),
-                                detail::isotropic_sqrt_information(s.prior_attitude_sigma)),
+                                attitude::isotropic_sqrt_information(3, s.prior_attitude_sigma)),
             "attitude prior at t = 0 s");
   ++terms_.priors;
 
   const int nodes = detail::simpson_nodes(knots_.num_knots());
   if (gyro_based_) {
-    const Eigen::MatrixXd Sg = detail::isotropic_sqrt_information(s.noise.gyro_rate);
+    const Eigen::MatrixXd Sg = attitude::isotropic_sqrt_information(3, s.noise.gyro_rate);
     if (gyro_term_ == GyroTerm::kVandersteenStep) {
       // J_step: one discrete kinematic step per pair of consecutive readings, R = σ_g² 1 (see header).
       // Only linear splines have this form (spline_problem_knots rejects other orders), so only
@@ -148,13 +141,13 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
     const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("bias random-walk", 0.0, t_end_, nodes);
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this](double t) { return bias_rate_error(b_, t); }, 0.0, t_end_, nodes, expr::QuadratureRule::kSimpson,
-             detail::isotropic_sqrt_information(s.noise.gyro_bias_walk))) {
+             attitude::isotropic_sqrt_information(3, s.noise.gyro_bias_walk))) {
       add_block(block, ResidualBlockName::lazy(node_names, terms_.bias_rate));
       ++terms_.bias_rate;
     }
     // Prior on the bias at t = 0.
     add_block(make_residual_block(bias_prior_error(b_, 0.0, s.prior_bias_mean),
-                                  detail::isotropic_sqrt_information(s.prior_bias_sigma)),
+                                  attitude::isotropic_sqrt_information(3, s.prior_bias_sigma)),
               "bias prior at t = 0 s");
     ++terms_.priors;
   } else {
@@ -163,7 +156,7 @@ void SplineAttitudeProblem<O>::add_terms(const SensorReadings& readings, const E
     const auto node_names = std::make_shared<const expr::QuadratureNodeNamer>("dynamics", 0.0, t_end_, nodes);
     for (const expr::ResidualBlock& block : expr::integral_residual_blocks(
              [this, &model](double t) { return dynamics_error(q_, model, t); }, 0.0, t_end_, nodes,
-             expr::QuadratureRule::kSimpson, detail::isotropic_sqrt_information(model.torque_noise_density))) {
+             expr::QuadratureRule::kSimpson, attitude::isotropic_sqrt_information(3, model.torque_noise_density))) {
       add_block(block, ResidualBlockName::lazy(node_names, terms_.dynamics));
       ++terms_.dynamics;
     }
@@ -177,24 +170,14 @@ Summary SplineAttitudeProblem<O>::solve(const SolverOptions& options) {
 
 template <int O>
 LieSpline<S3, O> SplineAttitudeProblem<O>::attitude() const {
-  std::vector<S3> vertices;
-  vertices.reserve(static_cast<std::size_t>(knots_.num_control_vertices()));
-  for (int k = 0; k < knots_.num_control_vertices(); ++k) {
-    // The left-chart updates keep |q| = 1 up to round-off; project removes that round-off.
-    vertices.push_back(S3::project(Eigen::Map<const Eigen::Vector4d>(q_data_.data() + 4 * k)));
-  }
-  return LieSpline<S3, O>(knots_, std::move(vertices));
+  // The left-chart updates keep |q| = 1 up to round-off; to_spline projects that round-off away.
+  return q_.to_spline();
 }
 
 template <int O>
 Eigen::Vector3d SplineAttitudeProblem<O>::bias(double t) const {
   if (!gyro_based_) return Eigen::Vector3d::Zero();
-  const BasisValues<O> basis = basis_values<O>(knots_, t);
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  for (int j = 0; j < O; ++j) {
-    v += basis.b(j, 0) * Eigen::Map<const Eigen::Vector3d>(b_data_.data() + 3 * (basis.first_vertex + j));
-  }
-  return v;
+  return b_.evaluate(t);
 }
 
 }  // namespace ctopt::spacecraft

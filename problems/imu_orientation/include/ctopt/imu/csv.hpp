@@ -18,7 +18,7 @@
 ///      * Numbers are decimal or exponent form ("1.5", "-2e-3", a leading '+' accepted), read with
 ///        std::from_chars: the whole field must be the number ("1,5", "0x10", "1.5abc" are rejected).
 ///      * Every row needs exactly 10 finite numbers, and t must increase strictly from row to row
-///        (with BadSamplePolicy::kSkip: non-finite numbers and repeated times pass, see read_imu_csv).
+///        (with BadDataPolicy::kSkip: non-finite numbers and repeated times pass, see read_imu_csv).
 ///
 /// A wrong header, an empty input, a header without rows, fewer than two samples, or any bad row
 /// raise one ctopt::ParseError. For bad rows the message names the source and lists EVERY bad line
@@ -59,11 +59,11 @@ inline constexpr std::size_t kMaxReportedLines = 20;
 /// (ctopt/imu/screening.hpp), not malformed text; a time before the previous row's is still a bad
 /// line ("expected non-decreasing times"), and so is everything else above.
 ImuRecording read_imu_csv(std::istream& in, const std::string& source_name,
-                          BadSamplePolicy bad_samples = BadSamplePolicy::kReject);
+                          BadDataPolicy bad_samples = BadDataPolicy::kReject);
 
 /// Opens `path` and reads it with read_imu_csv (errors name the path); throws ctopt::ParseError if
 /// the file cannot be opened.
-ImuRecording read_imu_csv_file(const std::string& path, BadSamplePolicy bad_samples = BadSamplePolicy::kReject);
+ImuRecording read_imu_csv_file(const std::string& path, BadDataPolicy bad_samples = BadDataPolicy::kReject);
 
 /// Writes `recording` in the input layout (header, %.17g numbers): the inverse of read_imu_csv.
 void write_imu_csv(std::ostream& out, const ImuRecording& recording);

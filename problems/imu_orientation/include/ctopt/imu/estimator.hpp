@@ -77,7 +77,7 @@ using ProgressCallback = std::function<void(int done, int total)>;
 
 /// Estimates the orientation over the whole recording (see header), after screening it with
 /// settings.bad_samples (ctopt/imu/screening.hpp). Throws ctopt::InvalidArgument for unsorted times,
-/// bad samples under BadSamplePolicy::kReject, a screened recording that fails validate_recording,
+/// bad samples under BadDataPolicy::kReject, a screened recording that fails validate_recording,
 /// or settings that fail ImuSettings::validate.
 OrientationEstimate estimate_orientation(const ImuRecording& recording, const ImuSettings& settings,
                                          const ProgressCallback& progress = {});

@@ -66,7 +66,7 @@ struct MadgwickSettings {
   std::optional<S3> initial_attitude; ///< q_SE at the first sample; default: from the first sample's readings
   /// Non-finite values and repeated times: skip (a dropped sample or a zeroed triad is no
   /// correction: propagate only) or reject (ctopt/imu/screening.hpp).
-  BadSamplePolicy bad_samples = BadSamplePolicy::kSkip;
+  BadDataPolicy bad_samples = BadDataPolicy::kSkip;
 
   /// Throws ctopt::InvalidArgument naming the field and value if β or ζ is negative or not finite.
   void validate() const;

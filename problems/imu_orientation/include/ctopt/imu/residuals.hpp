@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "ctopt/attitude/residuals.hpp"
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/spline.hpp"
 #include "ctopt/expr/variable.hpp"
@@ -46,6 +47,11 @@
 #include "ctopt/lie/s3.hpp"
 
 namespace ctopt::imu {
+
+// The terms both attitude problems share (ctopt/attitude/residuals.hpp).
+using attitude::attitude_prior_error;
+using attitude::bias_prior_error;
+using attitude::bias_rate_error;
 
 /// The up axis u_E = (0, 0, 1) of East-North-Up coordinates.
 inline Eigen::Vector3d earth_up() { return Eigen::Vector3d(0.0, 0.0, 1.0); }
@@ -77,25 +83,6 @@ auto mag_error(const expr::GroupSplineVariables<S3, O>& q, double* dip, double t
   const auto reference = expr::cos(d) * expr::constant(Eigen::Vector3d(0.0, 1.0, 0.0), "north") +
                          expr::sin(d) * expr::constant(Eigen::Vector3d(0.0, 0.0, -1.0), "down");
   return mag_direction - expr::rotate(q.value(t), reference);
-}
-
-/// e_b(t) = ḃ(t), the bias-motion error (Eq. 49).
-template <int O>
-auto bias_rate_error(const expr::VectorSplineVariables<3, O>& b, double t) {
-  return b.template derivative<1>(t);
-}
-
-/// e_A = 2 log(q(t0) μ⁻¹): the rotation vector (rad) of the attitude error in the left chart, for a
-/// prior N(μ, P_A) at the window start t0.
-template <int O>
-auto attitude_prior_error(const expr::GroupSplineVariables<S3, O>& q, double t0, const S3& mean) {
-  return 2.0 * expr::log(q.value(t0) * expr::constant(mean.inverse(), "mu_A^-1"));
-}
-
-/// e_b0 = b(t0) − μ_b, for a prior N(μ_b, P_b) on the gyro bias at the window start t0.
-template <int O>
-auto bias_prior_error(const expr::VectorSplineVariables<3, O>& b, double t0, const Eigen::Vector3d& mean) {
-  return b.value(t0) - mean;
 }
 
 /// e_δ = δ − μ_δ, a prior on the dip carried over from the previous window.

@@ -6,11 +6,11 @@
 /// screen their input first with the policy of their settings (`bad_samples`); `ctopt imu` does the
 /// same with `--bad-samples` and prints the report in its summary:
 ///
-///     const ScreenedRecording screened(raw, BadSamplePolicy::kSkip);
+///     const ScreenedRecording screened(raw, BadDataPolicy::kSkip);
 ///     const ImuRecording& rec = screened.recording();   // the input itself when nothing was skipped
 ///     std::cout << screened.report.summary() << "\n";   // "" when nothing was skipped
 ///
-/// The classes and what happens to each with BadSamplePolicy::kSkip (the default):
+/// The classes and what happens to each with BadDataPolicy::kSkip (the default):
 ///
 ///  * a non-finite time, or a non-finite gyro triad: the whole sample is dropped (the gyro drives the
 ///    spline and the filter's propagation between samples; a filter propagates across the gap);
@@ -22,7 +22,7 @@
 ///  * a time before the previous kept sample's (unsorted): always ctopt::InvalidArgument naming both
 ///    samples' indices and times.
 ///
-/// With BadSamplePolicy::kReject every skipped class above is a ctopt::InvalidArgument naming the
+/// With BadDataPolicy::kReject every skipped class above is a ctopt::InvalidArgument naming the
 /// sample (index, time, triad and values) and what was expected. Dropped samples have no estimate:
 /// the estimators' outputs are per sample of the screened recording, and report.dropped lists the
 /// input indices left out. Indices are 0-based positions in the input; times in s.
@@ -32,20 +32,15 @@
 #include <string>
 #include <vector>
 
+#include "ctopt/attitude/bad_data_policy.hpp"
 #include "ctopt/imu/recording.hpp"
 
 namespace ctopt::imu {
 
-/// What the estimators do with non-finite values and repeated times (see header).
-enum class BadSamplePolicy {
-  kSkip,    ///< drop the sample or the triad and report it
-  kReject,  ///< throw ctopt::InvalidArgument naming the sample
-};
-
-/// "skip" or "reject".
-std::string to_string(BadSamplePolicy policy);
-/// Parses "skip" or "reject"; throws ctopt::InvalidArgument naming the text otherwise.
-BadSamplePolicy parse_bad_sample_policy(const std::string& text);
+// The bad-data policy both attitude problems share (ctopt/attitude/bad_data_policy.hpp).
+using attitude::BadDataPolicy;
+using attitude::parse_bad_data_policy;
+using attitude::to_string;
 
 /// What screening left out (see header).
 struct ImuDataReport {
@@ -72,7 +67,7 @@ class ScreenedRecording {
  public:
   /// Screens `raw` (see header). Throws ctopt::InvalidArgument for unsorted times, and with kReject
   /// for any bad reading.
-  ScreenedRecording(const ImuRecording& raw, BadSamplePolicy policy);
+  ScreenedRecording(const ImuRecording& raw, BadDataPolicy policy);
   ScreenedRecording(const ScreenedRecording&) = delete;
   ScreenedRecording& operator=(const ScreenedRecording&) = delete;
   /// The recording to use (valid while the input and this object live).

@@ -65,7 +65,7 @@ struct ImuSettings {
   int threads = 1;                     ///< worker threads of the solver (results do not depend on it)
   /// Non-finite values and repeated times: skip and report them (the default) or reject the
   /// recording (ctopt/imu/screening.hpp; `--bad-samples`).
-  BadSamplePolicy bad_samples = BadSamplePolicy::kSkip;
+  BadDataPolicy bad_samples = BadDataPolicy::kSkip;
 
   // The spline orders estimate_orientation supports (one instantiation each, src/problem_o*.cc).
   static constexpr int kMinOrder = 3;  ///< the lowest supported spline order

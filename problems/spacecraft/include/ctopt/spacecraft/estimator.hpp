@@ -121,7 +121,7 @@ struct EstimatorSettings {
   /// Non-finite readings and repeated times: skip and report them in EstimateResult::data (the
   /// default), or reject the data (ctopt/spacecraft/screening.hpp). Unsorted readings are always
   /// rejected.
-  BadReadingPolicy bad_readings = BadReadingPolicy::kSkip;
+  BadDataPolicy bad_readings = BadDataPolicy::kSkip;
   /// Robust loss of the sun, TAM and gyro residuals of the spline estimators and splVan (the MEKF
   /// ignores it); kNone = plain least squares, the paper's estimators (ctopt/spacecraft/robust_loss.hpp).
   RobustLoss loss = RobustLoss::kNone;

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "ctopt/attitude/residuals.hpp"
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/spline.hpp"
 #include "ctopt/lie/s3.hpp"
@@ -32,6 +33,11 @@
 #include "ctopt/spacecraft/readings.hpp"
 
 namespace ctopt::spacecraft {
+
+// The terms both attitude problems share (ctopt/attitude/residuals.hpp).
+using attitude::attitude_prior_error;
+using attitude::bias_prior_error;
+using attitude::bias_rate_error;
 
 /// e = y − C(q(t)) b_I for one bearing reading (Eq. 44; h = identity, C_SB = 1).
 template <int O>
@@ -74,12 +80,6 @@ auto vandersteen_step_error(const expr::GroupSplineVariables<S3, O>& q, const ex
   return mean_reading - b.value(0.5 * (first.t + second.t)) - step_angular_velocity_body(q, first.t, second.t);
 }
 
-/// e_b(t) = ḃ(t), the bias-motion error (Eq. 49).
-template <int O>
-auto bias_rate_error(const expr::VectorSplineVariables<3, O>& b, double t) {
-  return b.template derivative<1>(t);
-}
-
 /// e_d(t) = I ω̇ + ω × I ω − u(t), the Euler-dynamics error (Eq. 54). ω = ω_b and ω̇ = α_b come from
 /// one shared spline evaluation ([ω_b; α_b], split by head/tail), so its three uses cost one kernel.
 template <int O>
@@ -88,19 +88,6 @@ auto dynamics_error(const expr::GroupSplineVariables<S3, O>& q, const Spacecraft
   const auto rates = expr::share(q.angular_velocity_and_acceleration_body(t), "rates");
   const auto w = expr::share(expr::head<3>(rates), "w");
   return I * expr::tail<3>(rates) + expr::cross(w, I * w) - model.torque(t);
-}
-
-/// e_A = 2 log(q(t0) μ⁻¹): the rotation vector (angle in rad) of the attitude error in the left
-/// chart, for the prior N(μ, P_A) on SO(3) (Section IV.E).
-template <int O>
-auto attitude_prior_error(const expr::GroupSplineVariables<S3, O>& q, double t0, const S3& mean) {
-  return 2.0 * expr::log(q.value(t0) * expr::constant(mean.inverse(), "mu_A^-1"));
-}
-
-/// e_b0 = b(t0) − μ_b, for the prior N(μ_b, P_b) on the gyro bias.
-template <int O>
-auto bias_prior_error(const expr::VectorSplineVariables<3, O>& b, double t0, const Eigen::Vector3d& mean) {
-  return b.value(t0) - mean;
 }
 
 }  // namespace ctopt::spacecraft

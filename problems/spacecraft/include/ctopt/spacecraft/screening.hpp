@@ -12,7 +12,7 @@
 /// The classes of bad reading and what happens to each (docs/SPACECRAFT.md, "Bad data"):
 ///
 ///  * A non-finite value (NaN or ±inf in t, the gyro rate, the measured or the reference vector):
-///    with BadReadingPolicy::kSkip (the default) the reading is left out and counted, so that one
+///    with BadDataPolicy::kSkip (the default) the reading is left out and counted, so that one
 ///    bad sample does not end a long batch; with kReject it is an error (ctopt::InvalidArgument
 ///    naming sensor, index, time and value).
 ///  * A repeated time (a reading at the same time as the previous kept reading of the same sensor,
@@ -33,20 +33,15 @@
 #include <string_view>
 #include <vector>
 
+#include "ctopt/attitude/bad_data_policy.hpp"
 #include "ctopt/spacecraft/readings.hpp"
 
 namespace ctopt::spacecraft {
 
-/// What an estimator does with a non-finite reading or a repeated time (see header).
-enum class BadReadingPolicy {
-  kSkip,    ///< leave the reading out and report it in EstimateResult::data
-  kReject,  ///< throw ctopt::InvalidArgument naming the reading
-};
-
-/// "skip" or "reject".
-std::string to_string(BadReadingPolicy policy);
-/// Parses "skip" or "reject"; throws ctopt::InvalidArgument naming the text otherwise.
-BadReadingPolicy parse_bad_reading_policy(const std::string& text);
+// The bad-data policy both attitude problems share (ctopt/attitude/bad_data_policy.hpp).
+using attitude::BadDataPolicy;
+using attitude::parse_bad_data_policy;
+using attitude::to_string;
 
 /// The readings of one sensor that were left out.
 struct SkippedReadings {
@@ -76,7 +71,7 @@ struct DataReport {
 class ScreenedReadings {
  public:
   /// Screens `readings` (see header); `who` starts every message ("MEKF", "spline estimator").
-  ScreenedReadings(const SensorReadings& readings, const SensorSet& used, BadReadingPolicy policy,
+  ScreenedReadings(const SensorReadings& readings, const SensorSet& used, BadDataPolicy policy,
                    std::string_view who);
   ScreenedReadings(const ScreenedReadings&) = delete;
   ScreenedReadings& operator=(const ScreenedReadings&) = delete;

@@ -64,6 +64,7 @@
 #include "ctopt/expr.hpp"
 #include "ctopt/expr/integral.hpp"
 #include "ctopt/expr/spline.hpp"
+#include "ctopt/expr/spline_parameters.hpp"
 #include "ctopt/expr/residual.hpp"
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/solver/problem.hpp"
@@ -151,10 +152,8 @@ class SplineAttitudeProblem {
   bool gyro_based_;
   GyroTerm gyro_term_;
   double t_end_;
-  std::vector<double> q_data_;  // K × 4 (quaternion vertices [x, y, z, w])
-  std::vector<double> b_data_;  // K × 3 (bias vertices)
-  expr::GroupSplineVariables<S3, O> q_;
-  expr::VectorSplineVariables<3, O> b_;
+  expr::SplineParameters<S3, O> q_;        // the attitude spline, owning its K vertices
+  expr::VectorSplineParameters<3, O> b_;   // the bias spline (gyro-based form), same knots
   Problem problem_;
   expr::ParameterBlockRegistry registry_;
   SplineProblemTerms terms_;
