@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -18,7 +19,7 @@
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/experiments/spacecraft/approximation.hpp"
-#include "ctopt/experiments/spacecraft/sweep.hpp"
+#include "ctopt/experiments/spacecraft/presets.hpp"
 #include "ctopt/spline/order_dispatch.hpp"
 
 namespace ctopt::app {
@@ -50,7 +51,7 @@ per order, the mean error in deg (a '*' marks a fit whose solve did not converge
 goes to standard error.
 
 --json FILE writes
-  {"kind": "approximation-study", "preset": "fig16" or "fig16-quick" (--quick),
+  {"kind": "approximation-study", "preset": "<PRESET>" or "<QUICK>" (--quick),
    "error": "...", "orders": [...], "s_over_n": [...],
    "trajectories": [{"name": "sinusoid A=10deg", "duration_s": 5, "periods": 5,
                      "segments": [S per S/N], "fit_samples": [...], "error_samples": [...],
@@ -173,7 +174,10 @@ void define_options(CLI::App& app, Options& o) {
   const sc::ApproximationStudyConfig quick = sc::quick_approximation_config();
   configure_command(app, "ctopt attitude approximation [options]", 28);
   app.description(kDescription);
-  app.footer(kFooter);
+  std::string footer = kFooter;
+  footer.replace(footer.find("<PRESET>"), 8, def.preset.value_or(""));
+  footer.replace(footer.find("<QUICK>"), 7, quick.preset.value_or(""));
+  app.footer(footer);
   const auto add = [&app](const char* name, std::string& target, const char* placeholder, const std::string& text,
                           const CLI::Validator& check) {
     app.add_option(name, target, text)->option_text(placeholder)->check(check);
@@ -205,7 +209,8 @@ void define_options(CLI::App& app, Options& o) {
           std::to_string(def.threads) + ")",
       integer_check("--threads", 1, 1024, "an integer in [1, 1024]"));
   app.add_flag("--quick", o.quick,
-               "the preset fig16-quick instead of fig16: S/N " + join(quick.s_over_n) + ",\nA = " +
+               "the preset " + quick.preset.value_or("") + " instead of " + def.preset.value_or("") + ": S/N " +
+                   join(quick.s_over_n) + ",\nA = " +
                    join(quick.amplitudes_deg) + " deg, spacecraft T = " +
                    join(quick.spacecraft_durations, 1.0 / 3600.0) + " h only (flags given override it)");
   add("--json", o.json, "FILE", "write the results as JSON to FILE (layout below)",
@@ -250,6 +255,36 @@ void check_writable_file(const std::string& path) {
     throw InvalidArgument("cannot write --json '" + path + "': permission denied");
 }
 
+/// Runs the study of `config` (validated), prints its tables on `out` and progress on `err`, writes
+/// the JSON document to `json` unless empty. Returns 0, or 1 if the study stops with an error or
+/// the file cannot be written.
+int run_study(const sc::ApproximationStudyConfig& config, const std::string& json, std::ostream& out,
+              std::ostream& err) {
+  try {
+    if (!json.empty()) check_writable_file(json);
+    int last_decile = -1;
+    double last_print = 0.0;
+    const auto progress = [&](int done, int total, double elapsed) {
+      const int decile = total > 0 ? 10 * done / total : 10;
+      if (decile <= last_decile && elapsed - last_print < 10.0) return;
+      last_decile = std::max(last_decile, decile);
+      last_print = elapsed;
+      char buffer[128];
+      std::snprintf(buffer, sizeof buffer, "ctopt %s: %d/%d fits done, %.1f s elapsed\n", kName, done, total, elapsed);
+      err << buffer;
+      err.flush();
+    };
+    const sc::ApproximationStudyResults results = sc::run_approximation_study(config, progress);
+    out << sc::format_approximation_table(results);
+    out.flush();
+    if (!json.empty()) sc::save_approximation_study_json(json, results);
+    return 0;
+  } catch (const std::exception& e) {
+    err << "ctopt " << kName << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int run_attitude_approximation(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -272,66 +307,22 @@ int run_attitude_approximation(const std::vector<std::string>& args, std::ostrea
     err << "ctopt " << kName << ": " << e.what() << "\n";
     return 2;
   }
-  try {
-    if (!options.json.empty()) check_writable_file(options.json);
-    int last_decile = -1;
-    double last_print = 0.0;
-    const auto progress = [&](int done, int total, double elapsed) {
-      const int decile = total > 0 ? 10 * done / total : 10;
-      if (decile <= last_decile && elapsed - last_print < 10.0) return;
-      last_decile = std::max(last_decile, decile);
-      last_print = elapsed;
-      char buffer[128];
-      std::snprintf(buffer, sizeof buffer, "ctopt %s: %d/%d fits done, %.1f s elapsed\n", kName, done, total, elapsed);
-      err << buffer;
-      err.flush();
-    };
-    const sc::ApproximationStudyResults results = sc::run_approximation_study(config, progress);
-    out << sc::format_approximation_table(results);
-    out.flush();
-    if (!options.json.empty()) sc::save_approximation_study_json(options.json, results);
-    return 0;
-  } catch (const std::exception& e) {
-    err << "ctopt " << kName << ": error: " << e.what() << "\n";
-    return 1;
-  }
+  return run_study(config, options.json, out, err);
 }
 
 }  // namespace ctopt::app
 
 namespace ctopt::app {
 
-namespace {
-
-/// "a,b,c" of the numbers, at full precision.
-std::string number_list(const std::vector<double>& xs) {
-  std::string list;
-  for (double x : xs) list += (list.empty() ? "" : ",") + format_double(x);
-  return list;
-}
-
-}  // namespace
-
-std::optional<int> run_attitude_fig16_preset(const std::vector<std::string>& args, std::ostream& out,
-                                             std::ostream& err) {
-  // Is fig16 (or fig16-quick) the preset?
-  std::optional<std::string> preset;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--preset" && i + 1 < args.size()) preset = args[i + 1];
-    if (args[i].rfind("--preset=", 0) == 0) preset = args[i].substr(9);
-  }
-  if (preset != "fig16" && preset != "fig16-quick") return std::nullopt;
+int run_attitude_approximation_preset(const std::string& preset, const std::vector<std::string>& args,
+                                      std::ostream& out, std::ostream& err) {
   const char* const name = "attitude";
   const auto usage = [&](const std::string& message) {
     err << "ctopt " << name << ": " << message << "\n";
     return 2;
   };
-  const bool quick = *preset == "fig16-quick";
-  sc::ApproximationStudyConfig base = quick ? sc::quick_approximation_config() : sc::fig16_approximation_config();
-  std::vector<std::string> translated;
-  if (quick) translated.emplace_back("--quick");
-  bool test_cap = false;
-  std::optional<int> points;
+  sc::ApproximationPresetOptions options;
+  std::string json;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i], value;
     const bool inline_value = flag.rfind("--", 0) == 0 && flag.find('=') != std::string::npos;
@@ -348,27 +339,41 @@ std::optional<int> run_attitude_fig16_preset(const std::vector<std::string>& arg
         flag == "--sweep-points" || flag == "--test-max-duration") {
       const std::optional<std::string> v = take_value();
       if (!v) return usage(flag + ": expected a value");
-      if (flag == "--json" || flag == "--threads") translated.insert(translated.end(), {flag, *v});
-      if (flag == "--first-seed") translated.insert(translated.end(), {"--seed", *v});
-      if (flag == "--test-max-duration") test_cap = true;
+      const std::optional<std::int64_t> n = to_integer(*v);
+      if (flag == "--json") {
+        if (v->empty()) return usage("option --json needs a non-empty value");
+        json = *v;
+      }
+      if (flag == "--threads") {
+        if (!n || *n < 1 || *n > 1024) return usage("--threads " + *v + ": out of range, expected an integer in [1, 1024]");
+        options.threads = static_cast<int>(*n);
+      }
+      if (flag == "--first-seed") {
+        if (!n || *n < 0 || *n > (std::int64_t{1} << 53))
+          return usage("--first-seed " + *v + ": out of range, expected an integer in [0, 2^53]");
+        options.first_seed = static_cast<std::uint64_t>(*n);
+      }
+      if (flag == "--test-max-duration") options.test_cap = true;
       if (flag == "--sweep-points") {
-        char* end = nullptr;
-        const long n = std::strtol(v->c_str(), &end, 10);
-        if (end == v->c_str() || *end != '\0' || n < 2 || n > static_cast<long>(base.s_over_n.size()))
-          return usage("--sweep-points '" + *v + "': expected an integer in 2 ... " +
-                       std::to_string(base.s_over_n.size()) + " (the S/N values of --preset " + *preset + ")");
-        points = static_cast<int>(n);
+        if (!n || *n < std::numeric_limits<int>::min() || *n > std::numeric_limits<int>::max())
+          return usage("--sweep-points '" + *v + "': expected an integer (how many of the S/N values of --preset " +
+                       preset + " to run)");
+        options.sweep_points = static_cast<int>(*n);
       }
       continue;  // --preset itself, and --seeds: the study is deterministic
     }
-    return usage("'" + args[i] + "': not an option of --preset " + *preset +
+    return usage("'" + args[i] + "': not an option of --preset " + preset +
                  ", expected --json, --threads, --first-seed, --seeds (no effect), --sweep-points or "
                  "--test-max-duration; the study's own options are those of `ctopt attitude approximation`");
   }
-  if (points) translated.insert(translated.end(), {"--s-over-n", number_list(sc::thin_values(base.s_over_n, *points))});
-  // For tests: one short trajectory and two orders.
-  if (test_cap) translated.insert(translated.end(), {"--durations", "none", "--amplitudes", "10", "--orders", "2,4"});
-  return run_attitude_approximation(translated, out, err);
+  sc::ApproximationStudyConfig config;
+  try {
+    config = sc::approximation_preset_config(preset, options);
+    sc::validate_approximation_study(config);
+  } catch (const InvalidArgument& e) {
+    return usage(e.what());
+  }
+  return run_study(config, json, out, err);
 }
 
 }  // namespace ctopt::app

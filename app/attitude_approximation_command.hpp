@@ -3,7 +3,6 @@
 #pragma once
 
 #include <iosfwd>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,14 +19,16 @@ int run_attitude_approximation(const std::vector<std::string>& args, std::ostrea
 
 namespace ctopt::app {
 
-/// `ctopt attitude --preset fig16 [...]` (and fig16-quick): the approximation study run through the
-/// flags of a figure preset, so that every figure N = 3 … 16 is `--preset figN`. Translates
-/// --json, --threads, --first-seed (the spacecraft trajectory's seed), --sweep-points N (N of the
-/// S/N values, evenly spread, first and last kept) and --test-max-duration (for tests: the 10°
-/// sinusoid and orders 2 and 4 only); --seeds is accepted and has no effect (the study is
-/// deterministic and fits one simulated trajectory per duration); any other flag is a usage error
-/// naming it. Returns nullopt if `args` do not select fig16 or fig16-quick.
-std::optional<int> run_attitude_fig16_preset(const std::vector<std::string>& args, std::ostream& out,
-                                             std::ostream& err);
+/// `ctopt attitude --preset NAME [...]` for a preset of the kind PresetKind::kApproximationStudy
+/// (ctopt/experiments/spacecraft/presets.hpp): the approximation study run through the flags of a
+/// figure preset, so that every figure N = 3 … 16 is `--preset figN`. Takes --json, --threads,
+/// --first-seed (the spacecraft trajectory's seed), --sweep-points N (N of the S/N values, evenly
+/// spread, first and last kept) and --test-max-duration (for tests: the smallest sinusoid and
+/// orders 2 and 4 only) into ApproximationPresetOptions; --seeds is accepted and has no effect (the
+/// study is deterministic and fits one simulated trajectory per duration); any other flag is a
+/// usage error naming it. `preset` is the name given to --preset. Returns 0, 1 or 2 like
+/// run_attitude_approximation.
+int run_attitude_approximation_preset(const std::string& preset, const std::vector<std::string>& args,
+                                      std::ostream& out, std::ostream& err);
 
 }  // namespace ctopt::app

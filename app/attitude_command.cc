@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <stop_token>
@@ -306,21 +307,22 @@ std::string help_text() {
   return app.help();
 }
 
-/// The approximation-study presets, run by `ctopt attitude approximation` (attitude_approximation_command.hpp).
-const std::pair<const char*, const char*> kApproximationPresets[] = {
-    {"fig16", "Fig. 16: pure approximation error of spline fits (no estimation) over S/N per order 2 ... 9; "
-              "sinusoids and the simulated trajectory (= ctopt attitude approximation)"},
-    {"fig16-quick", "Fig. 16, fewer S/N values and trajectories (= ctopt attitude approximation --quick)"},
-};
-
+/// Every preset of the registry with its caption, experiments and approximation studies alike.
 void list_presets(std::ostream& out) {
   std::size_t width = 0;
-  for (const sc::ExperimentPreset& p : sc::experiment_presets()) width = std::max(width, p.name.size());
-  for (const auto& [name, caption] : kApproximationPresets) width = std::max(width, std::string(name).size());
-  for (const sc::ExperimentPreset& p : sc::experiment_presets())
+  for (const sc::PresetEntry& p : sc::preset_entries()) width = std::max(width, p.name.size());
+  for (const sc::PresetEntry& p : sc::preset_entries())
     out << p.name << std::string(width + 2 - p.name.size(), ' ') << p.caption << "\n";
-  for (const auto& [name, caption] : kApproximationPresets)
-    out << name << std::string(width + 2 - std::string(name).size(), ' ') << caption << "\n";
+}
+
+/// The value of the last --preset in `args` ("--preset NAME" or "--preset=NAME"), if any.
+std::optional<std::string> preset_argument(const std::vector<std::string>& args) {
+  std::optional<std::string> preset;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--preset" && i + 1 < args.size()) preset = args[i + 1];
+    if (args[i].rfind("--preset=", 0) == 0) preset = args[i].substr(9);
+  }
+  return preset;
 }
 
 /// "12.3 s", "4 min 05 s", "2 h 07 min".
@@ -459,8 +461,13 @@ sc::ExperimentConfig attitude_config_from_arguments(const std::vector<std::strin
 
 int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (const std::optional<int> code = run_attitude_subcommand(args, out, err)) return *code;
+  // A preset runs what its kind says (the registry knows; app/ never needs a preset's name).
   if (!asks_for_help(args)) {
-    if (const std::optional<int> code = run_attitude_fig16_preset(args, out, err)) return *code;
+    if (const std::optional<std::string> preset = preset_argument(args)) {
+      const sc::PresetEntry* entry = sc::find_preset_entry(*preset);
+      if (entry && entry->kind == sc::PresetKind::kApproximationStudy)
+        return run_attitude_approximation_preset(*preset, args, out, err);
+    }
   }
   if (asks_for_help(args)) {
     out << help_text();

@@ -206,11 +206,13 @@ TEST(AttitudeCommand, ListPresets) {
   const Result r = attitude({"--list-presets"});
   EXPECT_EQ(r.code, 0) << r.err;
   const std::vector<std::string> lines = lines_of(r.out);
-  ASSERT_EQ(lines.size(), spacecraft::experiment_presets().size() + 2);  // + fig16, fig16-quick
+  // Every entry of the registry, experiments and approximation studies (fig16, fig16-quick) alike.
+  ASSERT_EQ(lines.size(), spacecraft::experiment_presets().size() + 2);
+  ASSERT_EQ(lines.size(), spacecraft::preset_entries().size());
   EXPECT_EQ(lines[lines.size() - 2].rfind("fig16 ", 0), 0u);
   EXPECT_EQ(lines.back().rfind("fig16-quick ", 0), 0u);
-  for (std::size_t i = 0; i < spacecraft::experiment_presets().size(); ++i) {
-    const spacecraft::ExperimentPreset& p = spacecraft::experiment_presets()[i];
+  for (std::size_t i = 0; i < spacecraft::preset_entries().size(); ++i) {
+    const spacecraft::PresetEntry& p = spacecraft::preset_entries()[i];
     EXPECT_EQ(lines[i].rfind(p.name + " ", 0), 0u) << lines[i];
     EXPECT_NE(lines[i].find(p.caption), std::string::npos) << lines[i];
   }
@@ -586,6 +588,25 @@ TEST(AttitudePresetsWithBaselines, Fig16RunsTheApproximationStudyWithThePresetFl
   const Result points = attitude({"--preset", "fig16-quick", "--sweep-points", "1"});
   EXPECT_EQ(points.code, 2);
   EXPECT_NE(points.err.find("--sweep-points '1': expected an integer in 2 ... 9 (the S/N values of --preset fig16-quick)"), std::string::npos) << points.err;
+}
+
+// Issue 24 item 6: app/ dispatches on the registry's PresetKind; no source of app/ names a preset of
+// the registry as a string (the names live in experiments/spacecraft/src/presets.cc).
+TEST(AttitudePresetsWithBaselines, TheAppNamesNoPresetOfTheRegistry) {
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(CTOPT_APP_SOURCE_DIR)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".cc" && ext != ".hpp") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    for (const spacecraft::PresetEntry& p : spacecraft::preset_entries()) {
+      if (p.name == "default") continue;  // the configuration without --preset is the preset `default`
+      EXPECT_EQ(text.str().find("\"" + p.name + "\""), std::string::npos) << entry.path() << " names " << p.name;
+    }
+  }
+  EXPECT_GE(files, 10u);  // the folder was found
 }
 
 TEST(AttitudeProgram, TheBuiltProgramRunsAndGivesTheSameResultsWithTwoThreads) {

@@ -295,6 +295,67 @@ TEST(ExperimentConfig, SimulationConfigInTheSimulatorsUnits) {
 
 // ---- presets --------------------------------------------------------------------------------
 
+// Issue 24 item 6: the Fig. 16 presets are registry entries that know their kind, so that a caller
+// dispatches on the kind, not on the name.
+TEST(ExperimentPresets, RegistryListsEveryPresetWithItsKindFig16AsAnApproximationStudy) {
+  const std::vector<PresetEntry>& entries = preset_entries();
+  ASSERT_EQ(entries.size(), experiment_presets().size() + approximation_presets().size());
+  for (std::size_t i = 0; i < experiment_presets().size(); ++i) {
+    EXPECT_EQ(entries[i].name, experiment_presets()[i].name);
+    EXPECT_EQ(entries[i].caption, experiment_presets()[i].caption);
+    EXPECT_EQ(entries[i].kind, PresetKind::kExperiment) << entries[i].name;
+  }
+  for (const char* name : {"fig16", "fig16-quick"}) {
+    const PresetEntry* e = find_preset_entry(name);
+    ASSERT_NE(e, nullptr) << name;
+    EXPECT_EQ(e->kind, PresetKind::kApproximationStudy) << name;
+    EXPECT_NE(e->caption.find("Fig. 16"), std::string::npos) << e->caption;
+    EXPECT_EQ(find_approximation_preset(name).config.preset, std::optional<std::string>(name));
+    EXPECT_NO_THROW(validate_approximation_study(find_approximation_preset(name).config)) << name;
+  }
+  EXPECT_EQ(find_preset_entry("fig5")->kind, PresetKind::kExperiment);
+  EXPECT_EQ(find_preset_entry("fig99"), nullptr);
+  EXPECT_STREQ(to_string(PresetKind::kApproximationStudy), "approximation study");
+  EXPECT_STREQ(to_string(PresetKind::kExperiment), "experiment");
+  // The registry's configurations are the study's documented ones.
+  EXPECT_EQ(find_approximation_preset("fig16").config.s_over_n, fig16_approximation_config().s_over_n);
+  EXPECT_EQ(find_approximation_preset("fig16-quick").config.s_over_n, quick_approximation_config().s_over_n);
+  // Asking for the other kind says which kind the preset is.
+  expect_invalid([] { find_preset("fig16"); },
+                 "--preset 'fig16': an approximation study preset, not an experiment, expected one of default, ");
+  expect_invalid([] { find_approximation_preset("fig5"); },
+                 "--preset 'fig5': an experiment preset, not an approximation study, expected one of fig16, "
+                 "fig16-quick (see --list-presets)");
+  expect_invalid([] { find_approximation_preset("fig99"); }, "--preset 'fig99': unknown preset, expected one of default, ");
+}
+
+TEST(ExperimentPresets, ApproximationPresetTakesTheExperimentOptionsThatApply) {
+  const ApproximationStudyConfig plain = approximation_preset_config("fig16", {});
+  EXPECT_EQ(plain.s_over_n, fig16_approximation_config().s_over_n);
+  EXPECT_EQ(plain.orders, fig16_approximation_config().orders);
+  ApproximationPresetOptions o;
+  o.first_seed = 7;
+  o.threads = 3;
+  o.sweep_points = 3;
+  o.test_cap = true;
+  const ApproximationStudyConfig c = approximation_preset_config("fig16-quick", o);
+  EXPECT_EQ(c.preset, std::optional<std::string>("fig16-quick"));
+  EXPECT_EQ(c.spacecraft_seed, 7u);
+  EXPECT_EQ(c.threads, 3);
+  EXPECT_EQ(c.s_over_n, (std::vector<double>{1, 16, 360}));  // first, middle, last of the 9 values
+  EXPECT_EQ(c.orders, (std::vector<int>{2, 4}));
+  EXPECT_EQ(c.amplitudes_deg, (std::vector<double>{10}));
+  EXPECT_TRUE(c.spacecraft_durations.empty());
+  EXPECT_NO_THROW(validate_approximation_study(c));
+  for (int bad : {1, 10}) {
+    ApproximationPresetOptions b;
+    b.sweep_points = bad;
+    expect_invalid([&] { approximation_preset_config("fig16-quick", b); },
+                   "--sweep-points '" + std::to_string(bad) +
+                       "': expected an integer in 2 ... 9 (the S/N values of --preset fig16-quick)");
+  }
+}
+
 TEST(ExperimentPresets, DefaultIsThePapersDefaultConfiguration) {
   const auto& presets = experiment_presets();
   ASSERT_FALSE(presets.empty());
@@ -342,7 +403,7 @@ TEST(ExperimentPresets, RegistryNamesCaptionsAndLookup) {
   EXPECT_EQ(sun_tam.duration, 720.0);
   expect_invalid([] { find_preset("fig99"); },
                  "--preset 'fig99': unknown preset, expected one of default, gyro-tam, sun-tam, tam, fig3, fig4, fig5, "
-                 "fig6, fig7, fig8, fig9, fig10, fig11, fig12, fig12-gyro, fig15, fig15-gyro, fig13, fig14, fig14-dynamics, fig3-bias-prior, fig3-dynamics, fig3-dynamics-sun-tam (see --list-presets)");
+                 "fig6, fig7, fig8, fig9, fig10, fig11, fig12, fig12-gyro, fig15, fig15-gyro, fig13, fig14, fig14-dynamics, fig3-bias-prior, fig3-dynamics, fig3-dynamics-sun-tam, fig16, fig16-quick (see --list-presets)");
   // A copy is independent of the registry: "flags override" by assignment.
   ExperimentConfig c = preset_config("default");
   c.seeds = 3;

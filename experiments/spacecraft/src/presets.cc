@@ -1,11 +1,14 @@
 // The preset registry (ctopt/experiments/spacecraft/presets.hpp): the paper's default configuration, three
-// sensor variants of it, and one preset per figure of Section V.
+// sensor variants of it, one preset per figure of Section V, and the approximation studies of
+// Fig. 16, each entry with its kind.
 #include "ctopt/experiments/spacecraft/presets.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 #include "ctopt/core/error.hpp"
 #include "ctopt/core/json.hpp"
+#include "ctopt/experiments/spacecraft/sweep.hpp"
 #include "ctopt/spacecraft/metric.hpp"
 
 namespace ctopt::spacecraft {
@@ -235,6 +238,36 @@ std::vector<ExperimentPreset> build_presets() {
   return presets;
 }
 
+std::vector<ApproximationPreset> build_approximation_presets() {
+  return {
+      {"fig16",
+       "Fig. 16: pure approximation error of spline fits (no estimation) over S/N per order 2 ... 9; "
+       "sinusoids and the simulated trajectory (= ctopt attitude approximation)",
+       fig16_approximation_config()},
+      {"fig16-quick", "Fig. 16, fewer S/N values and trajectories (= ctopt attitude approximation --quick)",
+       quick_approximation_config()},
+  };
+}
+
+std::vector<PresetEntry> build_entries() {
+  std::vector<PresetEntry> entries;
+  for (const ExperimentPreset& p : experiment_presets()) entries.push_back({p.name, p.caption, PresetKind::kExperiment});
+  for (const ApproximationPreset& p : approximation_presets())
+    entries.push_back({p.name, p.caption, PresetKind::kApproximationStudy});
+  return entries;
+}
+
+/// "a, b, c" of the names of the entries of `kind` (of every entry if nullopt).
+std::string names_of(std::optional<PresetKind> kind) {
+  std::string names;
+  for (const PresetEntry& e : preset_entries()) {
+    if (kind && e.kind != *kind) continue;
+    names += names.empty() ? "" : ", ";
+    names += e.name;
+  }
+  return names;
+}
+
 }  // namespace
 
 const std::vector<ExperimentPreset>& experiment_presets() {
@@ -242,15 +275,66 @@ const std::vector<ExperimentPreset>& experiment_presets() {
   return presets;
 }
 
+const std::vector<ApproximationPreset>& approximation_presets() {
+  static const std::vector<ApproximationPreset> presets = build_approximation_presets();
+  return presets;
+}
+
+const std::vector<PresetEntry>& preset_entries() {
+  static const std::vector<PresetEntry> entries = build_entries();
+  return entries;
+}
+
+const char* to_string(PresetKind kind) {
+  return kind == PresetKind::kExperiment ? "experiment" : "approximation study";
+}
+
+const PresetEntry* find_preset_entry(std::string_view name) {
+  const auto& entries = preset_entries();
+  const auto it = std::find_if(entries.begin(), entries.end(), [&](const PresetEntry& e) { return e.name == name; });
+  return it == entries.end() ? nullptr : &*it;
+}
+
 const ExperimentPreset& find_preset(std::string_view name) {
-  std::string known;
-  for (const ExperimentPreset& p : experiment_presets()) {
+  for (const ExperimentPreset& p : experiment_presets())
     if (p.name == name) return p;
-    known += known.empty() ? "" : ", ";
-    known += p.name;
+  const PresetEntry* other = find_preset_entry(name);
+  throw InvalidArgument("--preset '" + std::string(name) + "': " +
+                        (other ? "an " + std::string(to_string(other->kind)) + " preset, not an experiment"
+                               : std::string("unknown preset")) +
+                        ", expected one of " + names_of(other ? std::optional(PresetKind::kExperiment) : std::nullopt) +
+                        " (see --list-presets)");
+}
+
+const ApproximationPreset& find_approximation_preset(std::string_view name) {
+  for (const ApproximationPreset& p : approximation_presets())
+    if (p.name == name) return p;
+  const PresetEntry* other = find_preset_entry(name);
+  throw InvalidArgument("--preset '" + std::string(name) + "': " +
+                        (other ? "an " + std::string(to_string(other->kind)) + " preset, not an approximation study"
+                               : std::string("unknown preset")) +
+                        ", expected one of " + names_of(other ? std::optional(PresetKind::kApproximationStudy) : std::nullopt) +
+                        " (see --list-presets)");
+}
+
+ApproximationStudyConfig approximation_preset_config(std::string_view name, const ApproximationPresetOptions& options) {
+  ApproximationStudyConfig c = find_approximation_preset(name).config;
+  if (options.first_seed) c.spacecraft_seed = *options.first_seed;
+  if (options.threads) c.threads = *options.threads;
+  if (options.sweep_points) {
+    const int n = *options.sweep_points;
+    if (n < 2 || n > static_cast<int>(c.s_over_n.size()))
+      throw InvalidArgument("--sweep-points '" + std::to_string(n) + "': expected an integer in 2 ... " +
+                            std::to_string(c.s_over_n.size()) + " (the S/N values of --preset " + std::string(name) +
+                            ")");
+    c.s_over_n = thin_values(c.s_over_n, n);
   }
-  throw InvalidArgument("--preset '" + std::string(name) + "': unknown preset, expected one of " +
-                        known + " (see --list-presets)");
+  if (options.test_cap) {
+    c.spacecraft_durations.clear();
+    if (!c.amplitudes_deg.empty()) c.amplitudes_deg = {*std::min_element(c.amplitudes_deg.begin(), c.amplitudes_deg.end())};
+    c.orders = {2, 4};
+  }
+  return c;
 }
 
 ExperimentConfig preset_config(std::string_view name) { return find_preset(name).config; }

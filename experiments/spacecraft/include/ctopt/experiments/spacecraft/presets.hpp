@@ -46,12 +46,27 @@
 /// per-estimate measurements beyond the MADE: such a preset sets ExperimentPreset::series, which
 /// `ctopt attitude` installs as RunHooks::series, and each series becomes a per-seed member of the
 /// results (ctopt/experiments/spacecraft/results.hpp; merged like the MADE by ctopt/experiments/spacecraft/merge.hpp).
+///
+/// The registry holds presets of two kinds (PresetKind): the experiments above (experiment_presets,
+/// run by run_experiment) and the approximation studies of Fig. 16 (approximation_presets, run by
+/// run_approximation_study, ctopt/experiments/spacecraft/approximation.hpp):
+///
+///     fig16        the pure approximation error of spline fits over S/N per order 2 ... 9
+///     fig16-quick  the same with fewer S/N values and trajectories
+///
+/// A caller (`ctopt attitude --preset NAME`) asks find_preset_entry for the kind and dispatches on
+/// it; no caller needs to know a preset's name. An approximation study takes the experiment options
+/// that make sense for it (ApproximationPresetOptions: the trajectory's seed, threads, fewer sweep
+/// values, the test cap) through approximation_preset_config.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "ctopt/experiments/spacecraft/approximation.hpp"
 #include "ctopt/experiments/spacecraft/experiment.hpp"
 
 namespace ctopt::spacecraft {
@@ -65,12 +80,70 @@ struct ExperimentPreset {
   SeriesHook series;
 };
 
-/// Every preset, `default` first.
+/// Every experiment preset, `default` first.
 const std::vector<ExperimentPreset>& experiment_presets();
 
-/// The preset called `name`; throws ctopt::InvalidArgument naming `--preset`, the name and the
-/// known presets.
+/// The experiment preset called `name`; throws ctopt::InvalidArgument naming `--preset` and the
+/// name: for an unknown name with every preset of the registry, for an approximation-study preset
+/// saying so, with the experiment presets.
 const ExperimentPreset& find_preset(std::string_view name);
+
+/// What a preset of the registry runs.
+enum class PresetKind {
+  kExperiment,          ///< an ensemble of seeds through the estimators, once or over a sweep (ExperimentPreset)
+  kApproximationStudy,  ///< the pure approximation study of Fig. 16, no estimation (ApproximationPreset)
+};
+
+/// "experiment", "approximation study".
+const char* to_string(PresetKind kind);
+
+/// A named approximation-study configuration (Fig. 16).
+struct ApproximationPreset {
+  std::string name;                 ///< as given to --preset
+  std::string caption;              ///< one line for --list-presets
+  ApproximationStudyConfig config;  ///< config.preset == name
+};
+
+/// Every approximation-study preset: fig16 (= fig16_approximation_config()), then fig16-quick
+/// (= quick_approximation_config()).
+const std::vector<ApproximationPreset>& approximation_presets();
+
+/// One preset of the registry, of either kind.
+struct PresetEntry {
+  std::string name;     ///< as given to --preset
+  std::string caption;  ///< one line for --list-presets
+  PresetKind kind;      ///< what it runs
+};
+
+/// Every preset of the registry, as --list-presets prints them: experiment_presets() in their order
+/// (`default` first), then approximation_presets().
+const std::vector<PresetEntry>& preset_entries();
+
+/// The entry called `name`, or null if there is none.
+const PresetEntry* find_preset_entry(std::string_view name);
+
+/// The approximation-study preset called `name`; throws ctopt::InvalidArgument like find_preset
+/// (for an experiment preset's name, with the approximation-study presets).
+const ApproximationPreset& find_approximation_preset(std::string_view name);
+
+/// The options of an experiment (`ctopt attitude`) that an approximation-study preset takes; each
+/// unset one keeps the preset's value.
+struct ApproximationPresetOptions {
+  std::optional<std::uint64_t> first_seed;  ///< --first-seed: the seed of the simulated trajectory
+  std::optional<int> threads;               ///< --threads: cells in parallel (>= 1)
+  /// --sweep-points N: N of the preset's S/N values, evenly spread, the first and the last kept
+  /// (thin_values, ctopt/experiments/spacecraft/sweep.hpp), 2 <= N <= the number of values.
+  std::optional<int> sweep_points;
+  /// --test-max-duration (for tests): only the preset's smallest sinusoid amplitude, no
+  /// spacecraft trajectory, and orders 2 and 4, so that the study runs in a second.
+  bool test_cap = false;
+};
+
+/// The configuration of the approximation-study preset `name` with `options` applied. Throws
+/// ctopt::InvalidArgument like find_approximation_preset, and for a sweep_points outside 2 … the
+/// number of S/N values: "--sweep-points 'N': expected an integer in 2 ... L (the S/N values of
+/// --preset NAME)".
+ApproximationStudyConfig approximation_preset_config(std::string_view name, const ApproximationPresetOptions& options);
 
 /// The configuration of the preset called `name` (config.preset set to the name); throws like
 /// find_preset.
