@@ -90,8 +90,14 @@ seed at one value).
   estimate_<name>.csv    t,qx,qy,qz,qw at the truth times (not written if <name> failed)
 
 exit status: 0 on success (also when seeds failed); 1 if the run stops with an error or an
-output file cannot be written; 2 for a usage error (unknown option, a value out of range, an
-unknown sensor, estimator or preset, no bearing sensor).
+output file cannot be written, or if an estimate is not observable: its posterior attitude
+sigma exceeds 10 deg on some axis (the table's warning names the axis; e.g. gyro + sun without
+TAM), so its MADE is no accuracy the sensors support; the table, --json and --dump are written
+first, and --allow-unobservable makes such a run exit 0; 2 for a usage error (unknown option, a
+value out of range, an unknown sensor, estimator or preset, no bearing sensor). A mean NEES
+above 30 (a covariance that understates the error, e.g. the MEKF from a far prior) is a warning
+only: it is a statistical finding over the seeds against the simulated truth, which the MADE
+column already reports.
 )";
 
 /// The option texts, bound to CLI11 and converted after parsing.
@@ -101,6 +107,7 @@ struct AttitudeOptions {
       first_seed, threads, preset, json, dump,
       sweep_points, shard, test_max_duration;
   bool list_presets = false;
+  bool allow_unobservable = false;
   bool verbose = false;
   bool dry_run = false;
 };
@@ -241,6 +248,9 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
   add("--json", o.json, "FILE", "write the results as JSON to FILE (layout below)", path_check("--json"));
   add("--dump", o.dump, "DIR", "write the first seed's truth, readings and estimates as CSV into\nDIR (below)",
       path_check("--dump"));
+  app.add_flag("--allow-unobservable", o.allow_unobservable,
+               "exit 0 although an estimate's posterior attitude sigma exceeds 10\ndeg on some axis "
+               "(default: exit 1, see exit status below)");
   app.add_flag("--verbose", o.verbose,
                "print the solver's iteration log of every solve on standard error,\nin seed order");
   app.add_flag("--dry-run", o.dry_run,
@@ -439,6 +449,13 @@ class ProgressLine {
   double last_print_ = 0.0;
 };
 
+/// A posterior sigma in deg with three significant digits.
+std::string sigma_text(double deg) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", deg);
+  return buffer;
+}
+
 /// " at noise_factor = 2" for a result of a sweep, "" otherwise.
 std::string at_value(const sc::ExperimentConfig& config, const std::optional<double>& value) {
   if (!config.sweep || !value) return "";
@@ -550,7 +567,19 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
       const sc::DumpReport report = sc::write_first_seed_dump(options.dump, results);
       for (const std::string& line : report.skipped) err << "ctopt attitude: --dump: " << line << "\n";
     }
-    return 0;
+    // An unobservable estimate is no answer (issue 24): exit 1 unless the user accepts it.
+    int code = 0;
+    for (const sc::EstimatorResults& r : results.estimators) {
+      const std::optional<std::size_t> i = r.unobservable_seed();
+      if (!i || options.allow_unobservable) continue;
+      err << "ctopt attitude: " << r.estimator << at_value(config, r.value)
+          << ": not observable with these sensors and this T (posterior sigma "
+          << sigma_text(r.worst_axis[*i]->sigma_deg) << " deg > " << d(sc::kUnobservableSigmaDeg)
+          << " deg on seed " << results.seeds.at(*i)
+          << "; see the warning), so the run exits 1 (--allow-unobservable accepts it)\n";
+      code = 1;
+    }
+    return code;
   } catch (const std::exception& e) {
     progress.stop();
     err << "ctopt attitude: error: " << e.what() << "\n";

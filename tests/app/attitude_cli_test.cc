@@ -549,6 +549,10 @@ TEST(AttitudePresetsWithBaselines, EveryPresetRunsShortenedWithItsOwnEstimators)
     const std::string json = temp_path("preset-" + p.name + ".json");
     std::vector<std::string> args{"--preset", p.name, "--seeds", "1", "--test-max-duration", "0.025", "--json", json};
     if (p.config.sweep) args.insert(args.end(), {"--sweep-points", "2"});
+    // T is capped at 90 s, where some presets' attitude is not observable (TAM only: posterior sigma
+    // 30-47 deg; fig3-bias-prior's bias prior of 1000 deg/h: 20 deg), which exits 1 unless accepted;
+    // at their own T every preset is observable (docs/RESULTS.md).
+    args.push_back("--allow-unobservable");
     const Result r = attitude(args);
     ASSERT_EQ(r.code, 0) << p.name << ": " << r.err;
     const JsonValue doc = load_json_file(json);
@@ -588,6 +592,40 @@ TEST(AttitudePresetsWithBaselines, Fig16RunsTheApproximationStudyWithThePresetFl
   const Result points = attitude({"--preset", "fig16-quick", "--sweep-points", "1"});
   EXPECT_EQ(points.code, 2);
   EXPECT_NE(points.err.find("--sweep-points '1': expected an integer in 2 ... 9 (the S/N values of --preset fig16-quick)"), std::string::npos) << points.err;
+}
+
+// Issue 24: an estimate flagged as not observable (posterior sigma > 10 deg on some axis) is no
+// answer: the run prints its table, writes its files and exits 1, unless --allow-unobservable.
+// Gyro + sun without the TAM: the rotation about the sun line is not observable in 0.05 h.
+TEST(AttitudeCommand, UnobservableEstimateExitsOneUnlessAllowed) {
+  const std::string json = temp_path("unobservable.json");
+  std::filesystem::remove(json);
+  const std::vector<std::string> args{"--sensors", "gyro,sun", "--estimators", "spl4", "--duration", "0.05",
+                                      "--seeds", "1", "--json", json};
+  const Result r = attitude(args);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("deg from the sun direction, is not observable with the sensors gyro,sun"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("ctopt attitude: spl4: not observable with these sensors and this T (posterior sigma "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(" deg > 10 deg on seed 0; see the warning), so the run exits 1 (--allow-unobservable accepts it)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::exists(json));  // the results are written before the exit status is decided
+  const Result allowed = attitude(with(args, {"--allow-unobservable"}));
+  EXPECT_EQ(allowed.code, 0) << allowed.err;
+  EXPECT_NE(allowed.out.find("is not observable with the sensors gyro,sun"), std::string::npos) << allowed.out;
+  EXPECT_EQ(allowed.err.find("not observable with these sensors"), std::string::npos) << allowed.err;
+  // With the TAM the same run is observable and exits 0 without the flag.
+  const Result observable = attitude({"--sensors", "gyro,sun,tam", "--estimators", "spl4", "--duration", "0.05",
+                                      "--seeds", "1"});
+  EXPECT_EQ(observable.code, 0) << observable.err;
+  EXPECT_EQ(observable.out.find("is not observable"), std::string::npos) << observable.out;
+  // --help documents the flag and the exit status.
+  const Result help = attitude({"--help"});
+  EXPECT_NE(help.out.find("--allow-unobservable"), std::string::npos);
+  EXPECT_NE(help.out.find("or if an estimate is not observable"), std::string::npos);
 }
 
 // Issue 24 item 6: app/ dispatches on the registry's PresetKind; no source of app/ names a preset of
