@@ -40,4 +40,10 @@ void expect_invalid(F&& f, const std::string& part) {
   expect_throw_with<InvalidArgument>(std::forward<F>(f), {part});
 }
 
+/// Expects ctopt::InvalidArgument whose message contains every one of `parts`.
+template <class F>
+void expect_invalid(F&& f, std::initializer_list<std::string> parts) {
+  expect_throw_with<InvalidArgument>(std::forward<F>(f), parts);
+}
+
 }  // namespace ctopt::test_support

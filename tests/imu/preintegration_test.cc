@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
 #include "ctopt/core/error.hpp"
 #include "ctopt/imu/initialization.hpp"
 #include "ctopt/imu/preintegration.hpp"
@@ -20,16 +21,7 @@
 namespace ctopt::imu {
 namespace {
 
-template <class F>
-void expect_invalid(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const InvalidArgument& e) {
-    const std::string m = e.what();
-    for (const std::string& p : parts) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
-  }
-}
+using test_support::expect_invalid;
 
 /// Samples of a random smooth rate history at `rate` Hz (fixed seed).
 std::vector<ImuSample> random_samples(std::size_t n, double rate, unsigned seed) {
