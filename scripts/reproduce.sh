@@ -46,8 +46,12 @@ for p in $presets; do
   t0=$(date +%s)
   run_threads=$threads
   [[ "$p" == fig13 ]] && run_threads=1
-  # (fig16, the approximation study, is deterministic: --seeds has no effect on it)
-  "$ctopt" attitude --preset "$p" --seeds "$seeds" --threads "$run_threads" --json "results/$p.json" | tee "results/$p.txt"
+  # (fig16, the approximation study, is deterministic: --seeds has no effect on it). Some figures
+  # reproduce configurations that are bad by design (Fig. 14's dynamics form from a constant start):
+  # --allow-unobservable records them, and the table still carries the warnings.
+  extra=()
+  [[ "$p" != fig16 ]] && extra=(--allow-unobservable)
+  "$ctopt" attitude --preset "$p" --seeds "$seeds" --threads "$run_threads" "${extra[@]}" --json "results/$p.json" | tee "results/$p.txt"
   "$ctopt" attitude plot "results/$p.json" --output "results/$p.png"
   cp "results/$p.png" "docs/figures/$p.png"
   elapsed=$(( $(date +%s) - t0 ))
