@@ -25,6 +25,8 @@ ctopt_add_module(NAME spacecraft
     src/initialization.cc
     src/initial_state_search.cc
     src/screening.cc
+    src/readings_file.cc
+    src/telemetry.cc
     src/estimator.cc
     src/vandersteen_estimator.cc
     src/mekf_model.cc

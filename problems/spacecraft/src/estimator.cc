@@ -28,6 +28,7 @@ namespace {
 struct SplineSolve {
   AnySpline<S3> attitude;
   Eigen::Vector3d final_bias;
+  std::shared_ptr<const AnySpline<Rn<3>>> bias;  ///< gyro-based form only
   Summary summary;
   std::vector<AttitudeCovarianceSample> covariance;  ///< at the requested times
   std::string covariance_message;                   ///< why covariance is empty, if it is
@@ -77,7 +78,12 @@ SplineSolve solve_spline(int order, const SensorReadings& readings, const Estima
       });
     }
     Summary summary = problem.solve(options);
-    SplineSolve out{AnySpline<S3>(problem.attitude()), problem.bias(grid.t_end), std::move(summary), {}, {}};
+    SplineSolve out{AnySpline<S3>(problem.attitude()), problem.bias(grid.t_end), nullptr, std::move(summary), {}, {}};
+    if (problem.gyro_based()) {
+      std::vector<Rn<3>> b;
+      for (const double* v : problem.bias_variables().vertices()) b.emplace_back(Eigen::Vector3d(v[0], v[1], v[2]));
+      out.bias = std::make_shared<const AnySpline<Rn<3>>>(problem.knots(), std::move(b));
+    }
     if (covariance_times != nullptr && !covariance_times->empty()) {
       try {
         out.covariance = attitude_covariance(problem, *covariance_times);
@@ -268,6 +274,7 @@ EstimateResult estimate_with_spline(int order, double spacing, GyroTerm gyro_ter
       if (it.iteration > 0) result.iteration_seconds.push_back(it.iteration_time_seconds);
     }
     result.trajectory = std::make_shared<SplineTrajectory>(final_solve.attitude);
+    result.bias = final_solve.bias;
     result.converged = s.converged() && std::isfinite(s.final_cost);
     result.message = s.brief_report();
     result.iterations = s.iterations;

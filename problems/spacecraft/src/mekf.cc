@@ -61,7 +61,7 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
   if (s.sensors.tam) check_positive(s.noise.tam, "noise.tam");
   check_positive(s.prior_attitude_sigma, "prior_attitude_sigma");
   if (s.sensors.gyro) {
-    check_positive(readings.sensor_period, "sensor_period");
+    check_positive(readings.gyro_period_or_common(), "gyro period");
     check_positive(s.noise.gyro_rate, "noise.gyro_rate");
     check_positive(s.noise.gyro_bias_walk, "noise.gyro_bias_walk");
     check_positive(s.prior_bias_sigma, "prior_bias_sigma");
@@ -180,8 +180,8 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
     const double sr = settings.prior_rate_sigma;
     x.covariance.bottomRightCorner<3, 3>() = (sr * sr) * Eigen::Matrix3d::Identity();
   }
-  // σ_v² = σ_g² · period: the per-reading σ at the sensor period as a rate-noise density.
-  const double sigma_v = gyro_form ? settings.noise.gyro_rate * std::sqrt(readings.sensor_period) : 0.0;
+  // σ_v² = σ_g² · period: the per-reading σ at the gyro's period as a rate-noise density.
+  const double sigma_v = gyro_form ? settings.noise.gyro_rate * std::sqrt(readings.gyro_period_or_common()) : 0.0;
   const double sigma_u = settings.noise.gyro_bias_walk;
   const mekf::DynamicsPropagation dynamics(settings.model);
 

@@ -105,6 +105,9 @@ ScreenedReadings::ScreenedReadings(const SensorReadings& readings, const SensorS
   if (report.total() == 0) return;
   cleaned_.duration = readings.duration;
   cleaned_.sensor_period = readings.sensor_period;
+  cleaned_.gyro_period = readings.gyro_period;
+  cleaned_.sun_period = readings.sun_period;
+  cleaned_.tam_period = readings.tam_period;
   if (report.gyro.total() == 0) cleaned_.gyro = readings.gyro;
   if (report.sun.total() == 0) cleaned_.sun = readings.sun;
   if (report.tam.total() == 0) cleaned_.tam = readings.tam;

@@ -32,8 +32,9 @@ std::optional<double> VandersteenEstimator::knot_spacing(const EstimatorSettings
 }
 
 EstimateResult VandersteenEstimator::estimate(const SensorReadings& readings, const EstimatorSettings& settings) const {
-  check_configuration(settings, readings.sensor_period);
-  const double spacing = readings.sensor_period;
+  // Knots at the gyro readings: the gyro's own period (the common one for simulated readings).
+  const double spacing = readings.gyro_period_or_common();
+  check_configuration(settings, spacing);
   return detail::estimate_with_spline(2, spacing, GyroTerm::kVandersteenStep, readings, settings);
 }
 

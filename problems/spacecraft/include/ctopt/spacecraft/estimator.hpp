@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "ctopt/lie/rn.hpp"
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/solver/solver_options.hpp"
 #include "ctopt/spacecraft/attitude_covariance.hpp"
@@ -38,6 +39,7 @@
 #include "ctopt/spacecraft/robust_loss.hpp"
 #include "ctopt/spacecraft/screening.hpp"
 #include "ctopt/spacecraft/trajectory.hpp"
+#include "ctopt/spline/any_spline.hpp"
 
 namespace ctopt::spacecraft {
 
@@ -156,6 +158,10 @@ struct EstimateResult {
   /// Why attitude_covariance is empty although requested (e.g. "the Hessian is not positive
   /// definite"); "" otherwise.
   std::string covariance_message;
+  /// Gyro-based spline estimators (splO and splVan with the gyro): the gyro-bias spline b(t) of
+  /// the final solve (rad/s, body frame; the attitude spline's knots and order; the curve
+  /// Σ_j B_j(t) b_j of Eq. 47 as a cumulative R3 spline). Null for the dynamics form and filters.
+  std::shared_ptr<const AnySpline<Rn<3>>> bias;
   /// The readings left out as bad (non-finite, repeated time; ctopt/spacecraft/screening.hpp);
   /// data.summary() is also appended to message when something was skipped.
   DataReport data;

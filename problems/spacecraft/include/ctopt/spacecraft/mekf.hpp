@@ -18,12 +18,13 @@
 ///
 /// The chart (q = Exp(δθ) q̂, δθ the rotation vector in the left chart), F, G, H, Φ and Q of both
 /// forms are in ctopt/spacecraft/mekf_model.hpp. Gyro noise: σ_v² = noise.gyro_rate² ·
-/// readings.sensor_period (the per-reading σ at the sensor period as a rate-noise density),
+/// readings.gyro_period_or_common() (the per-reading σ at the gyro's period as a rate-noise density),
 /// σ_u = noise.gyro_bias_walk.
 ///
 /// Filter times: the union of the times of all readings of the used sensors in [0, T] (all sensors
 /// share the grid k · sensor_period, so normally every k; a reading missing at some time just
-/// contributes nothing there). The filter starts at t = 0 with the priors of the splines,
+/// contributes nothing there; telemetry with sensors at different rates propagates to every gyro
+/// time and updates wherever a bearing reading is). The filter starts at t = 0 with the priors of the splines,
 ///
 ///     q̂(0) = prior_attitude_mean, P_δθ = prior_attitude_sigma² 1,
 ///     gyro form:     b̂(0) = prior_bias_mean, P_Δb = prior_bias_sigma² 1,

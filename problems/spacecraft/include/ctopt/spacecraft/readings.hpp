@@ -64,9 +64,24 @@ struct BearingReading {
 };
 
 /// Everything a sensor suite delivered over [0, duration]; readings are sorted by time.
+///
+/// Rates. The simulator reads every sensor every sensor_period s and leaves the per-sensor
+/// periods at 0 ("the common period"). Telemetry read from files (ctopt/spacecraft/readings_file.hpp)
+/// has one period per sensor (its median reading interval) and sets sensor_period to the reference
+/// period the estimators scale with: the default knot spacing (Section IV.E: one or two sensor
+/// periods), the initialization's gap threshold, the first window of the initial-state search.
+/// What belongs to one sensor uses that sensor's period: the MEKF's gyro noise density
+/// σ_v² = σ_g² · gyro period and splVan's knots at the gyro readings.
 struct SensorReadings {
   double duration = 0.0;        ///< T, seconds
-  double sensor_period = 1.0;   ///< seconds between readings (all sensors)
+  double sensor_period = 1.0;   ///< reference period, s (the common period of all sensors when simulated)
+  double gyro_period = 0.0;     ///< s between gyro readings; 0 = sensor_period
+  double sun_period = 0.0;      ///< s between sun readings; 0 = sensor_period
+  double tam_period = 0.0;      ///< s between TAM readings; 0 = sensor_period
+  /// gyro_period, or sensor_period if it is 0 (the same for sun and tam below).
+  double gyro_period_or_common() const { return gyro_period > 0.0 ? gyro_period : sensor_period; }
+  double sun_period_or_common() const { return sun_period > 0.0 ? sun_period : sensor_period; }  ///< see gyro
+  double tam_period_or_common() const { return tam_period > 0.0 ? tam_period : sensor_period; }  ///< see gyro
   std::vector<GyroReading> gyro;    ///< gyroscope readings, in time order
   std::vector<BearingReading> sun;  ///< sun-sensor readings, in time order
   std::vector<BearingReading> tam;  ///< magnetometer readings, in time order

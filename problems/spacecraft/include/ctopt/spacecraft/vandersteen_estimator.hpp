@@ -59,7 +59,8 @@ class VandersteenEstimator final : public Estimator {
   /// settings.sensors, or with a settings.knot_spacing > 0 that differs from `sensor_period` by more
   /// than 1e-9 of it.
   void check_configuration(const EstimatorSettings& settings, double sensor_period) const override;
-  /// The knot spacing used: always `sensor_period` (knots at the sensor times; check_configuration
+  /// The knot spacing used: always `sensor_period` (knots at the sensor times; estimate() passes
+  /// the readings' gyro period, SensorReadings::gyro_period_or_common; check_configuration
   /// rejects any other settings.knot_spacing).
   std::optional<double> knot_spacing(const EstimatorSettings& settings, double sensor_period) const override;
 };
