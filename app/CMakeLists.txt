@@ -3,7 +3,7 @@
 # (tests/app/); it is not installed.
 # Options are parsed with CLI11 (Debian: libcli11-dev, header-only), through cli_support.hpp.
 find_package(CLI11 CONFIG REQUIRED)
-add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc attitude_command.cc attitude_merge_command.cc
+add_library(ctopt_app_commands STATIC demo_command.cc eval_command.cc attitude_command.cc attitude_merge_command.cc attitude_estimate_command.cc
   cli_support.cc attitude_subcommands.cc attitude_approximation_command.cc attitude_plot_command.cc
   imu_command.cc times_file.cc)
 target_include_directories(ctopt_app_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -132,6 +132,7 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
                     "       ctopt attitude merge FILE... --output FILE      (join shards)\n"
                     "       ctopt attitude plot RESULTS.json --output FIG.png  (draw a figure)\n"
                     "       ctopt attitude approximation [options]           (Fig. 16)\n"
+                    "       ctopt attitude estimate --gyro F --sun F --tam F  (your telemetry)\n"
                     "       ctopt attitude SUBCOMMAND --help",
                     28);
   app.description(kDescription);

@@ -13,6 +13,8 @@ const std::vector<Command>& attitude_subcommands() {
        run_attitude_merge},
       {"approximation", "the pure approximation study of Fig. 16 (spline fits to known trajectories)",
        run_attitude_approximation},
+      {"estimate", "run an estimator on telemetry files (gyro.csv, sun.csv, tam.csv as --dump writes them)",
+       run_attitude_estimate},
       {"plot", "draw a results JSON of ctopt attitude (run, sweep or approximation study) as PNG",
        run_attitude_plot},
   };

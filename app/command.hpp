@@ -35,6 +35,13 @@ int run_attitude(const std::vector<std::string>& args, std::ostream& out, std::o
 /// output) or 2 (usage error).
 int run_attitude_merge(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// `ctopt attitude estimate --gyro FILE --sun FILE --tam FILE ...`: one of the spacecraft
+/// estimators on telemetry files (the --dump layout; see `ctopt attitude estimate --help`): the
+/// summary on `out`, progress and warnings on `err`, the attitude CSV, spline files and JSON as
+/// asked. Returns 0, 1 (a bad file, files that do not belong together, no convergence, an
+/// unwritable output) or 2 (usage error).
+int run_attitude_estimate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 /// `ctopt imu --input FILE --output FILE`: estimates a strapdown IMU's orientation from a CSV
 /// recording with the batch estimator or the Madgwick filter (see `ctopt imu --help`): q_SE at every
 /// sample to the output CSV, a summary table on `out`, progress on `err`. Returns 0, 1 (an input that

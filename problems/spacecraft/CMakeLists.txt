@@ -27,6 +27,7 @@ ctopt_add_module(NAME spacecraft
     src/screening.cc
     src/readings_file.cc
     src/telemetry.cc
+    src/model_file.cc
     src/estimator.cc
     src/vandersteen_estimator.cc
     src/mekf_model.cc

@@ -187,9 +187,12 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
 
   std::vector<double> out_times;
   std::vector<S3> out_attitudes;
+  std::vector<Eigen::Vector3d> out_rates;
   out_times.reserve(times.size());
   out_attitudes.reserve(times.size());
+  out_rates.reserve(times.size());
   std::size_t next_gyro = 0, next_sun = 0, next_tam = 0;
+  std::size_t rate_gyro = 0;  // the latest gyro reading at or before the current filter time
   while (next_gyro < readings.gyro.size() && readings.gyro[next_gyro].t < 0.0) ++next_gyro;
   double t = 0.0;
   std::string failure;
@@ -231,6 +234,13 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
       }
       out_times.push_back(tk);
       out_attitudes.push_back(x.attitude);
+      if (gyro_form) {
+        const std::vector<GyroReading>& gyro = readings.gyro;
+        while (rate_gyro + 1 < gyro.size() && gyro[rate_gyro + 1].t <= tk + kTimeMatch) ++rate_gyro;
+        out_rates.push_back(gyro[rate_gyro].rate - x.additive);
+      } else {
+        out_rates.push_back(x.additive);
+      }
       while (next_covariance < covariance_times.size() && covariance_times[next_covariance] < tk - kTimeMatch)
         ++next_covariance;
       if (next_covariance < covariance_times.size() && std::abs(covariance_times[next_covariance] - tk) <= kTimeMatch)
@@ -245,6 +255,7 @@ EstimateResult MekfEstimator::estimate(const SensorReadings& input, const Estima
   EstimateResult result;
   if (!out_times.empty())
     result.trajectory = std::make_shared<SampledTrajectory>(std::move(out_times), std::move(out_attitudes));
+  result.sample_rates = std::move(out_rates);
   result.converged = failure.empty();
   if (result.converged) result.attitude_covariance = std::move(covariance);
   if (settings.uncertainty_window > 0.0 && result.attitude_covariance.empty())

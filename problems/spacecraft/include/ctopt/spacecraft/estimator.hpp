@@ -158,6 +158,10 @@ struct EstimateResult {
   /// Why attitude_covariance is empty although requested (e.g. "the Hessian is not positive
   /// definite"); "" otherwise.
   std::string covariance_message;
+  /// Filters (the MEKF): the a-posteriori body rate ω̂_b, rad/s, at each of the trajectory's
+  /// sample_times(): gyro form the latest gyro reading at or before that time minus b̂, dynamics
+  /// form the rate state ω̂. Empty for continuous estimates (their spline has the rate, Eq. 36).
+  std::vector<Eigen::Vector3d> sample_rates;
   /// Gyro-based spline estimators (splO and splVan with the gyro): the gyro-bias spline b(t) of
   /// the final solve (rad/s, body frame; the attitude spline's knots and order; the curve
   /// Σ_j B_j(t) b_j of Eq. 47 as a cumulative R3 spline). Null for the dynamics form and filters.
