@@ -36,7 +36,7 @@ if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds < 1)); then
   exit 2
 fi
 shift || true
-all=(json spline_file imu_csv times cli_eval cli_attitude cli_imu)
+all=(json spline_file imu_csv readings_file times cli_eval cli_attitude cli_imu)
 targets=("$@")
 ((${#targets[@]})) || targets=("${all[@]}")
 for t in "${targets[@]}"; do

@@ -19,6 +19,7 @@ ctopt_add_fuzzer(fuzz_json SOURCES json_fuzz.cc DEPS ctopt::core)
 ctopt_add_fuzzer(fuzz_spline_file SOURCES spline_file_fuzz.cc DEPS ctopt::spline)
 if(CTOPT_BUILD_PROBLEMS)
   ctopt_add_fuzzer(fuzz_imu_csv SOURCES imu_csv_fuzz.cc DEPS ctopt::imu)
+  ctopt_add_fuzzer(fuzz_readings_file SOURCES readings_file_fuzz.cc DEPS ctopt::spacecraft)
   # The times file and the command lines live in the ctopt program's internal library (app/).
   ctopt_add_fuzzer(fuzz_times SOURCES times_fuzz.cc DEPS ctopt_app_commands)
   ctopt_add_fuzzer(fuzz_cli_eval SOURCES cli_eval_fuzz.cc DEPS ctopt_app_commands)
