@@ -39,6 +39,11 @@ namespace sc = ctopt::spacecraft;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
+/// A sensor's residual RMS per component (in its σ) above this is a warning: about 1 when the σ
+/// fit the data (less for the gyro, whose information the spline absorbs); over hundreds of readings
+/// its sampling spread is a few percent, so 1.5 means a σ wrong by half or data that disagree.
+constexpr double kResidualWarningRms = 1.5;
+
 constexpr const char* kUsage =
     "ctopt attitude estimate (--sun FILE | --tam FILE) [--gyro FILE] [options]";
 
@@ -567,7 +572,7 @@ int run_attitude_estimate(const std::vector<std::string>& args, std::ostream& ou
     for (const auto& [name, st] : {std::pair<const char*, const ResidualStats*>{"gyro", &rs_gyro},
                                    {"sun", &rs_sun},
                                    {"tam", &rs_tam}})
-      if (st->n > 0 && st->rms_per_component() > 3.0)
+      if (st->n > 0 && st->rms_per_component() > kResidualWarningRms)
         warnings.push_back(std::string(name) + " residuals are " + brief(st->rms_per_component()) +
                            " sigma RMS: its assumed sigma is too small or the data disagree (check the reference "
                            "vectors, time tags and frames; raise --" + name + "-sigma or use --loss huber)");

@@ -285,6 +285,34 @@ TEST_F(GyroRoundTrip, BadTelemetryIsSkippedOrNamed) {
       << outside.err;
 }
 
+TEST_F(GyroRoundTrip, WarningsForBiasedSensorsAndUnobservableAxes) {
+  // 300 nT on the TAM's x: the residuals say the data disagree with the assumed sigma.
+  std::istringstream in(read_file(dir_ + "/tam.csv"));
+  std::string line, text;
+  std::getline(in, line);
+  text = line + "\n";
+  while (std::getline(in, line)) {
+    const std::size_t a = line.find(','), b = line.find(',', a + 1);
+    text += line.substr(0, a + 1) + format_double(std::stod(line.substr(a + 1, b - a - 1)) + 300.0) + line.substr(b) +
+            "\n";
+  }
+  const std::string tam = temp_path("biased_tam.csv");
+  write_file(tam, text);
+  const Result biased = attitude({"estimate", "--gyro", dir_ + "/gyro.csv", "--sun", dir_ + "/sun.csv", "--tam", tam});
+  ASSERT_EQ(biased.code, 0) << biased.err;
+  EXPECT_NE(biased.err.find("warning: tam residuals are "), std::string::npos) << biased.err;
+  EXPECT_NE(biased.err.find("sigma RMS: its assumed sigma is too small or the data disagree"), std::string::npos);
+  const Result clean = attitude(files());
+  EXPECT_EQ(clean.err.find("warning"), std::string::npos) << clean.err;
+  EXPECT_NE(clean.out.find("  warnings          none"), std::string::npos) << clean.out;
+  // Gyro and sun alone over 180 s: the rotation about the sun line is not determined; no q-method.
+  const Result sun_only = attitude({"estimate", "--gyro", dir_ + "/gyro.csv", "--sun", dir_ + "/sun.csv"});
+  ASSERT_EQ(sun_only.code, 0) << sun_only.err;
+  EXPECT_NE(sun_only.err.find("prior attitude: identity (one bearing sensor): no q-method"), std::string::npos)
+      << sun_only.err;
+  EXPECT_NE(sun_only.err.find("is poorly determined: posterior sigma "), std::string::npos) << sun_only.err;
+}
+
 TEST(AttitudeEstimateCommand, DynamicsEstimateIsTheInProcessOneBitForBit) {
   const std::vector<std::string> run{"--duration", "0.05", "--made-window", "60", "--seeds", "1", "--estimators",
                                      "spl4", "--sensors", "sun,tam", "--thruster-factor", "0.5"};
