@@ -53,7 +53,8 @@ a sun sensor and a three-axis magnetometer (TAM), any subset with the sun sensor
 at its own rate and with its own gaps. With the gyro the estimators use it (Sec. IV.A); without
 it they use the dynamics model (Sec. IV.B; inertia and known torque from --model). The files are
 those `ctopt attitude --dump DIR` writes (gyro.csv, sun.csv, tam.csv), so a simulated run can be
-repeated on its dumped readings and gives the same estimate bit for bit with the same settings.
+repeated on its dumped readings: with the same settings and the run's prior mean
+(--prior-attitude) it gives the same estimate bit for bit.
 Times may start anywhere (all files on one clock, in seconds): the estimators see t - t0, t0 the
 earliest reading; every output is in the files' time again. The default knot spacing follows the
 gyro's period (without the gyro the shortest bearing period), as in Sec. IV.E.
@@ -143,6 +144,13 @@ CLI::Validator list_check(const std::string& flag, std::size_t n, const std::str
   });
 }
 
+/// "3 significant digits" formatting for tables.
+std::string brief(double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
+}
+
 void define_options(CLI::App& app, EstimateOptions& o) {
   const sc::ExperimentConfig def = sc::preset_config("default");
   const sc::EstimatorSettings es;
@@ -173,10 +181,10 @@ void define_options(CLI::App& app, EstimateOptions& o) {
       "factor F on the default sensor sigmas and bias random walk below,\n> 0 (default: 1)",
       number_check("--noise-factor", positive, "a number > 0"));
   add("--gyro-sigma", o.gyro_sigma, "RAD_PER_S",
-      "gyro noise sigma per reading, rad/s, > 0 (default: F x " + d(paper.gyro_rate) + ")",
+      "gyro noise sigma per reading, rad/s, > 0 (default: F x sqrt(10)\n1e-7 = F x " + brief(paper.gyro_rate) + ")",
       number_check("--gyro-sigma", positive, "a number of rad/s > 0"));
-  add("--bias-walk-sigma", o.bias_walk_sigma, "RAD_PER_S15",
-      "gyro-bias random walk sigma_u, rad/s^(3/2), > 0 (default: F x\n" + d(paper.gyro_bias_walk) + ")",
+  add("--bias-walk-sigma", o.bias_walk_sigma, "SIGMA_U",
+      "gyro-bias random walk sigma_u, rad/s^(3/2), > 0 (default: F x\nsqrt(10) 1e-10 = F x " + brief(paper.gyro_bias_walk) + ")",
       number_check("--bias-walk-sigma", positive, "a number of rad/s^(3/2) > 0"));
   add("--sun-sigma", o.sun_sigma, "RAD",
       "sun-sensor sigma per component of the unit direction, rad, > 0\n(default: F x " + d(paper.sun) + ")",
@@ -315,12 +323,6 @@ Plan make_plan(const CLI::App& app, const EstimateOptions& o) {
 
 std::string seconds(double t) { return format_double(t) + " s"; }
 
-/// "3 significant digits" formatting for tables.
-std::string brief(double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3g", x);
-  return buffer;
-}
 
 /// The q-method prior from the first sun reading and the TAM reading nearest to it in time.
 struct QMethodPrior {

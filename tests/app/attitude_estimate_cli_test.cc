@@ -308,7 +308,7 @@ TEST_F(GyroRoundTrip, WarningsForBiasedSensorsAndUnobservableAxes) {
   // Gyro and sun alone over 180 s: the rotation about the sun line is not determined; no q-method.
   const Result sun_only = attitude({"estimate", "--gyro", dir_ + "/gyro.csv", "--sun", dir_ + "/sun.csv"});
   ASSERT_EQ(sun_only.code, 0) << sun_only.err;
-  EXPECT_NE(sun_only.err.find("prior attitude: identity (one bearing sensor): no q-method"), std::string::npos)
+  EXPECT_NE(sun_only.err.find("prior attitude: identity (one bearing sensor: no q-method;"), std::string::npos)
       << sun_only.err;
   EXPECT_NE(sun_only.err.find("is poorly determined: posterior sigma "), std::string::npos) << sun_only.err;
 }

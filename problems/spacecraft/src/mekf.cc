@@ -61,7 +61,7 @@ void check_settings(const SensorReadings& readings, const EstimatorSettings& s) 
   if (s.sensors.tam) check_positive(s.noise.tam, "noise.tam");
   check_positive(s.prior_attitude_sigma, "prior_attitude_sigma");
   if (s.sensors.gyro) {
-    check_positive(readings.gyro_period_or_common(), "gyro period");
+    check_positive(readings.gyro_period_or_common(), readings.gyro_period > 0.0 ? "gyro_period" : "sensor_period");
     check_positive(s.noise.gyro_rate, "noise.gyro_rate");
     check_positive(s.noise.gyro_bias_walk, "noise.gyro_bias_walk");
     check_positive(s.prior_bias_sigma, "prior_bias_sigma");
