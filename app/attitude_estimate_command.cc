@@ -77,7 +77,8 @@ constexpr const char* kFooter = R"(input files (CSV, a header row, one reading p
 
 outputs:
   --output FILE  CSV t,qx,qy,qz,qw,wx,wy,wz,sigma_deg,sigma_t: q = q_BI (inertial to body,
-                 [eps; eta]), the body rate omega_b in rad/s (Eq. 36; MEKF: gyro minus its bias
+                 [eps; eta]), the body rate omega_b in rad/s (Eq. 36; piecewise constant for
+                 spl2 and splVan, at a knot the next segment's; MEKF: gyro minus its bias
                  estimate, or its rate state), and the posterior sigma = sqrt(trace P) of the
                  attitude, deg, at the covariance sample sigma_t nearest to t (--sigma-samples of
                  them over the whole interval); at the sensor times (default), at --rate HZ or at
@@ -548,7 +549,10 @@ int run_attitude_estimate(const std::vector<std::string>& args, std::ostream& ou
     };
     if (settings.sensors.sun) bearing_stats(readings.sun, settings.noise.sun, rs_sun);
     if (settings.sensors.tam) bearing_stats(readings.tam, settings.noise.tam, rs_tam);
-    if (settings.sensors.gyro && view.spline() != nullptr && result.bias) {
+    // splVan's gyro term is the kinematic step between neighbouring knots, not the rate of its
+    // linear spline at the reading (piecewise constant, undefined at the knots, which are the
+    // gyro times): no rate residual to report for it.
+    if (settings.sensors.gyro && view.spline() != nullptr && result.bias && plan.name != "splVan") {
       for (const sc::GyroReading& g : readings.gyro)
         if (view.contains(g.t))
           add_residual(rs_gyro, g.rate - view.at(g.t).omega - result.bias->value(g.t).translation(), settings.noise.gyro_rate,

@@ -372,6 +372,14 @@ TEST(AttitudeEstimateCommand, UsageErrorsExitTwo) {
   usage({"--sun", "s.csv", "--frobnicate"}, "unknown option '--frobnicate'");
 }
 
+TEST_F(GyroRoundTrip, VandersteenReportsNoRateResidual) {
+  const Result r = attitude(with(files(), {"--estimator", "splVan"}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("  residuals         sun "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  knot spacing      1 s"), std::string::npos) << r.out;
+}
+
 TEST_F(GyroRoundTrip, EstimatorConfigurationErrorsExitTwo) {
   const Result van = attitude({"estimate", "--sun", dir_ + "/sun.csv", "--tam", dir_ + "/tam.csv", "--estimator",
                                "splVan"});
