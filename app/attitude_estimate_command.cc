@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -586,7 +587,6 @@ int run_attitude_estimate(const std::vector<std::string>& args, std::ostream& ou
 
     // The output times (relative).
     std::vector<double> out_times;
-    std::vector<int> out_lines;
     if (!o.output.empty()) {
       if (!times_file.empty()) {
         for (const TimeEntry& e : times_file) {
@@ -606,8 +606,9 @@ int run_attitude_estimate(const std::vector<std::string>& args, std::ostream& ou
       } else if (view.spline() == nullptr) {
         out_times = view.sample_times();
       } else {
-        for (const auto* list : {&readings.gyro}) for (const auto& g : *list) out_times.push_back(g.t);
-        for (const auto* list : {&readings.sun, &readings.tam}) for (const auto& b : *list) out_times.push_back(b.t);
+        for (const sc::GyroReading& g : readings.gyro) out_times.push_back(g.t);
+        for (const sc::BearingReading& b : readings.sun) out_times.push_back(b.t);
+        for (const sc::BearingReading& b : readings.tam) out_times.push_back(b.t);
         std::sort(out_times.begin(), out_times.end());
         out_times.erase(std::unique(out_times.begin(), out_times.end()), out_times.end());
         out_times.erase(std::remove_if(out_times.begin(), out_times.end(), [&](double t) { return !view.contains(t); }),
