@@ -85,7 +85,8 @@ seed at one value).
   truth.csv              t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz  (10 Hz; q = q_BI, rad/s)
   gyro.csv, sun.csv, tam.csv (the sensors used)
                          t,x,y,z / t,x,y,z,sx,sy,sz / t,x,y,z,bx,by,bz (measured in the body
-                         frame, then the true inertial direction or field; rad/s, nT)
+                         frame, then the true inertial direction or field; rad/s, nT;
+                         read back by `ctopt attitude estimate`)
   estimate_<name>.csv    t,qx,qy,qz,qw at the truth times (not written if <name> failed)
 
 exit status: 0 on success (also when seeds failed); 1 if the run stops with an error or an
