@@ -83,6 +83,7 @@ seed at one value).
                 "solve_seconds": [per seed]}, ... one per value and estimator]}
 --dump DIR writes, for the first seed, CSV with a header row at full precision:
   truth.csv              t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz  (10 Hz; q = q_BI, rad/s)
+  prior_attitude.txt     x,y,z,w: the estimators' prior mean (for estimate --prior-attitude)
   gyro.csv, sun.csv, tam.csv (the sensors used)
                          t,x,y,z / t,x,y,z,sx,sy,sz / t,x,y,z,bx,by,bz (measured in the body
                          frame, then the true inertial direction or field; rad/s, nT;

@@ -107,6 +107,8 @@ class GyroRoundTrip : public ::testing::Test {
     const Result r = attitude(args);
     ASSERT_EQ(r.code, 0) << r.err;
     prior_ = simulated_prior(kGyroRun);
+    // The dump's prior_attitude.txt is that prior at full precision.
+    ASSERT_EQ(read_file(dir_ + "/prior_attitude.txt"), prior_ + "\n");
   }
   std::vector<std::string> files() const {
     return {"estimate", "--gyro", dir_ + "/gyro.csv", "--sun", dir_ + "/sun.csv", "--tam", dir_ + "/tam.csv"};

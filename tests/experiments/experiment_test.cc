@@ -707,7 +707,7 @@ TEST(ExperimentDump, WritesTheFirstSeedsCsvFiles) {
       std::filesystem::path(::testing::TempDir()) / ("ctopt_dump_" + std::to_string(getpid())) / "nested";
   std::filesystem::remove_all(dir);
   const DumpReport report = write_first_seed_dump(dir.string(), r);
-  EXPECT_EQ(report.written.size(), 5u);
+  EXPECT_EQ(report.written.size(), 6u);
   ASSERT_EQ(report.skipped.size(), 1u);
   EXPECT_NE(report.skipped[0].find("estimate_never.csv not written: never failed on seed 7 (did not converge"),
             std::string::npos)
@@ -740,6 +740,12 @@ TEST(ExperimentDump, WritesTheFirstSeedsCsvFiles) {
   const std::vector<double> sun_row = parse_row(read_lines(dir / "sun.csv")[3]);
   EXPECT_EQ(sun_row[1], d.readings.sun[2].measured.x());
   EXPECT_EQ(sun_row[6], d.readings.sun[2].reference.z());
+  // The prior mean the estimators were given, x,y,z,w at full precision.
+  const std::vector<std::string> prior_lines = read_lines(dir / "prior_attitude.txt");
+  ASSERT_EQ(prior_lines.size(), 1u);
+  const std::vector<double> prior = parse_row(prior_lines[0]);
+  ASSERT_EQ(prior.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(prior[static_cast<std::size_t>(i)], d.prior_attitude_mean.coeffs()(i));
   // The estimate: in the truth's hemisphere, 10 deg from it.
   const std::vector<double> q = parse_row(read_lines(dir / "estimate_rot10.csv")[101]);
   const S3 estimate = S3::from_coeffs(Eigen::Vector4d(q[1], q[2], q[3], q[4]));
@@ -751,7 +757,7 @@ TEST(ExperimentDump, WritesTheFirstSeedsCsvFiles) {
   ExperimentResults sun_tam = r;
   sun_tam.config.sensors = SensorSet{false, true, true};
   std::filesystem::remove_all(dir);
-  EXPECT_EQ(write_first_seed_dump(dir.string(), sun_tam).written.size(), 4u);
+  EXPECT_EQ(write_first_seed_dump(dir.string(), sun_tam).written.size(), 5u);
   EXPECT_FALSE(std::filesystem::exists(dir / "gyro.csv"));
   ExperimentResults none = r;
   none.first_seed.reset();

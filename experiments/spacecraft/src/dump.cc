@@ -91,6 +91,12 @@ DumpReport write_first_seed_dump(const std::string& directory, const ExperimentR
     truth += row + "\n";
   }
   write_file(dir / "truth.csv", truth, report);
+  // The prior mean the estimators were given, x,y,z,w: `ctopt attitude estimate --prior-attitude
+  // $(cat prior_attitude.txt)` on the readings below repeats the run's estimates bit for bit.
+  const Eigen::Vector4d prior = data.prior_attitude_mean.coeffs();
+  std::string prior_text = format_double(prior(0));
+  for (int i = 1; i < 4; ++i) append(prior_text, prior(i));
+  write_file(dir / "prior_attitude.txt", prior_text + "\n", report);
 
   const SensorSet& used = results.config.sensors;
   if (used.gyro) {

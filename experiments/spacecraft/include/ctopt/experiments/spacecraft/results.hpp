@@ -55,6 +55,7 @@
 /// CSV dump (write_first_seed_dump), first seed only, a header row, numbers at full precision:
 ///
 ///     truth.csv               t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz   (10 Hz: q_BI, ω_b rad/s, bias rad/s)
+///     prior_attitude.txt      x,y,z,w                           (the estimators' prior mean μ_A; no header)
 ///     gyro.csv                t,x,y,z                           (ϖ, rad/s)
 ///     sun.csv                 t,x,y,z,sx,sy,sz                  (measured unit vector in B, true s_I)
 ///     tam.csv                 t,x,y,z,bx,by,bz                  (measured field in B, true B_I, nT)
