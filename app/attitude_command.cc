@@ -84,9 +84,11 @@ seed at one value).
                 "solve_seconds": [per seed]}, ... one per value and estimator]}
 --dump DIR writes, for the first seed, CSV with a header row at full precision:
   truth.csv              t,qx,qy,qz,qw,wx,wy,wz,bx,by,bz  (10 Hz; q = q_BI, rad/s)
+  prior_attitude.txt     x,y,z,w: the estimators' prior mean (for estimate --prior-attitude)
   gyro.csv, sun.csv, tam.csv (the sensors used)
                          t,x,y,z / t,x,y,z,sx,sy,sz / t,x,y,z,bx,by,bz (measured in the body
-                         frame, then the true inertial direction or field; rad/s, nT)
+                         frame, then the true inertial direction or field; rad/s, nT;
+                         read back by `ctopt attitude estimate`)
   estimate_<name>.csv    t,qx,qy,qz,qw at the truth times (not written if <name> failed)
 
 exit status: 0 on success (also when seeds failed); 1 if the run stops with an error or an
@@ -119,6 +121,7 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
                     "       ctopt attitude merge FILE... --output FILE      (join shards)\n"
                     "       ctopt attitude plot RESULTS.json --output FIG.png  (draw a figure)\n"
                     "       ctopt attitude approximation [options]           (Fig. 16)\n"
+                    "       ctopt attitude estimate --gyro F --sun F --tam F  (your telemetry)\n"
                     "       ctopt attitude SUBCOMMAND --help",
                     28);
   app.description(kDescription);

@@ -641,6 +641,12 @@ TEST(AttitudePresetsWithBaselines, TheAppNamesNoPresetOfTheRegistry) {
     text << in.rdbuf();
     for (const spacecraft::PresetEntry& p : spacecraft::preset_entries()) {
       if (p.name == "default") continue;  // the configuration without --preset is the preset `default`
+      // The preset `tam` (TAM only) shares its name with the sensor, which app/ names as a sensor
+      // (labels, file names of ctopt attitude estimate); a dispatch on it would read `preset == "tam"`.
+      if (p.name == "tam") {
+        EXPECT_EQ(text.str().find("== \"tam\""), std::string::npos) << entry.path() << " compares with tam";
+        continue;
+      }
       EXPECT_EQ(text.str().find("\"" + p.name + "\""), std::string::npos) << entry.path() << " names " << p.name;
     }
   }

@@ -11,3 +11,5 @@ ctopt_add_test(spacecraft_mekf_test SOURCES mekf_test.cc sampled_trajectory_test
 ctopt_add_test(spacecraft_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_initial_state_search_test SOURCES initial_state_search_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_uncertainty_test SOURCES uncertainty_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_readings_file_test SOURCES readings_file_test.cc model_file_test.cc DEPS ctopt::spacecraft)
+ctopt_add_test(spacecraft_telemetry_estimate_test SOURCES telemetry_estimate_test.cc DEPS ctopt::spacecraft)
