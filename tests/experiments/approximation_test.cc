@@ -47,7 +47,7 @@ TEST(SinusoidAttitude, RotatesByTheSineAngleAboutTheFixedAxis) {
 
 TEST(ApproximationStudy, ErrorDecreasesWithSOverNForEveryOrderOnTheSinusoid) {
 #ifdef CTOPT_SANITIZED
-  const std::vector<int> orders{2, 5, 9};
+  const std::vector<int> orders{2, 5};  // orders 3 ... 9 are the Release build's (order 9: the Greville test)
 #else
   const std::vector<int> orders{2, 3, 4, 5, 6, 7, 8, 9};
 #endif
@@ -141,13 +141,17 @@ TEST(ApproximationStudy, TheGrevilleStartWinsWhereTheRoughFitIsAPoorStart) {
   const AnySpline<S3> best = best_approximation(knots, times, attitudes, &report);
   EXPECT_EQ(report.start, "Greville");
   EXPECT_TRUE(report.converged) << report.message;
+  const double best_error = angle_errors(best, eval_times, eval_attitudes).mean_deg;
+  EXPECT_LT(best_error, 1e-3);
+#ifndef CTOPT_SANITIZED
+  // The error of the solve from the rough fit, again (best_approximation compared the two starts'
+  // costs, which the report's start "Greville" states; the sanitizer build does not repeat the solve).
   FitOptions plain;
   plain.acceleration_penalty = 0.0;
   const AnySpline<S3> from_rough =
       refine_best_approximation(fit_any_spline<S3>(knots, times, attitudes, plain), times, attitudes);
-  const double best_error = angle_errors(best, eval_times, eval_attitudes).mean_deg;
-  EXPECT_LT(best_error, 1e-3);
   EXPECT_LE(best_error, angle_errors(from_rough, eval_times, eval_attitudes).mean_deg);
+#endif
 
   const std::vector<double> backwards{0.5, 0.25};
   const std::vector<S3> two(2);
@@ -199,7 +203,12 @@ TEST(ApproximationStudy, SpacecraftTrajectoryAtSOverN360IsBelow1e4DegForOrdersFr
 }
 
 TEST(ApproximationStudy, ResultsDoNotDependOnTheThreadCountAndTheJsonHasTheLayout) {
-  ApproximationStudyConfig c = sinusoid_study({2, 5}, {4, 8}, {10.0, 180.0});
+#ifdef CTOPT_SANITIZED
+  const int second_order = 3;  // the cost of a cell grows with the order; the sanitizer build runs 2 and 3
+#else
+  const int second_order = 5;
+#endif
+  ApproximationStudyConfig c = sinusoid_study({2, second_order}, {4, 8}, {10.0, 180.0});
   c.preset = "fig16";
   const ApproximationStudyResults one = run_approximation_study(c);
   c.threads = 2;
@@ -223,7 +232,7 @@ TEST(ApproximationStudy, ResultsDoNotDependOnTheThreadCountAndTheJsonHasTheLayou
   EXPECT_EQ(j.find("kind")->as_string(), "approximation-study");
   EXPECT_EQ(j.find("preset")->as_string(), "fig16");
   EXPECT_EQ(j.find("orders")->as_array().size(), 2u);
-  EXPECT_EQ(j.find("orders")->as_array()[1].as_number(), 5.0);
+  EXPECT_EQ(j.find("orders")->as_array()[1].as_number(), second_order);
   EXPECT_EQ(j.find("s_over_n")->as_array()[1].as_number(), 8.0);
   const auto& trajectories = j.find("trajectories")->as_array();
   ASSERT_EQ(trajectories.size(), 2u);
@@ -244,7 +253,7 @@ TEST(ApproximationStudy, ResultsDoNotDependOnTheThreadCountAndTheJsonHasTheLayou
 
   const std::string table = format_approximation_table(two);
   EXPECT_NE(table.find("sinusoid A=180deg (T = 5 s, N = 5)"), std::string::npos) << table;
-  EXPECT_NE(table.find("O=5"), std::string::npos) << table;
+  EXPECT_NE(table.find("O=" + std::to_string(second_order)), std::string::npos) << table;
   EXPECT_NE(table.find("(preset fig16)"), std::string::npos) << table;
 }
 

@@ -33,7 +33,11 @@ TEST(Initialization, TamOnlyDynamicsModelFindsTheRightMinimumOnEverySeed) {
   c.estimators = {"spl5", "MEKF"};
   c.prior_error_deg = 75.0;
   c.duration = 0.15 * 3600.0;
+#ifdef CTOPT_SANITIZED
+  c.seeds = 4;  // seeds 100-103 under the sanitizers, the same bounds; the claim "every seed" is the Release build's
+#else
   c.seeds = 12;
+#endif
   c.first_seed = 100;
   c.threads = 2;
   const ExperimentResults r = run_experiment(c);
@@ -102,15 +106,25 @@ TEST(Convergence, ASlowTailFromAConstantStartIsNotAFailedSeed) {
   // the solve ended on MAX_ITERATIONS already at spl8's accuracy and the seed counted as failed
   // (issue 24); it converges on FUNCTION_TOLERANCE after about 120 iterations with the same MADE.
   ExperimentConfig c = preset_config("fig14");
+#ifdef CTOPT_SANITIZED
+  // spl10 only under the sanitizers (the solve that used to hit the iteration limit); its MADE
+  // against spl8's is checked in the Release build.
+  c.estimators = {"spl10"};
+#else
   c.estimators = {"spl8", "spl10"};
+#endif
   c.seeds = 1;
   c.first_seed = 4;
   c.threads = 2;
   const ExperimentResults r = run_experiment(c);
-  ASSERT_TRUE(r.at(0, 1).failed.empty()) << r.at(0, 1).failures[0];
-  EXPECT_GT(r.at(0, 1).iterations[0], 100);
-  ASSERT_TRUE(r.at(0, 0).made_deg[0] && r.at(0, 1).made_deg[0]);
-  EXPECT_NEAR(*r.at(0, 1).made_deg[0], *r.at(0, 0).made_deg[0], 1e-3);
+  const EstimatorResults& spl10 = r.at(0, c.estimators.size() - 1);
+  ASSERT_TRUE(spl10.failed.empty()) << spl10.failures[0];
+  EXPECT_GT(spl10.iterations[0], 100);
+  ASSERT_TRUE(spl10.made_deg[0]);
+  if (c.estimators.size() == 2) {
+    ASSERT_TRUE(r.at(0, 0).made_deg[0]);
+    EXPECT_NEAR(*spl10.made_deg[0], *r.at(0, 0).made_deg[0], 1e-3);
+  }
 }
 
 }  // namespace

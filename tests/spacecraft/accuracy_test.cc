@@ -33,9 +33,10 @@ namespace ctopt::spacecraft {
 namespace {
 
 #if defined(CTOPT_SANITIZED)
-// The sanitizer build checks memory and undefined behaviour on two seeds (ten take minutes there);
-// the accuracy claims are made by the Release build's ten.
-constexpr int kSeeds = 2;
+// The sanitizer build checks memory and undefined behaviour on one seed, with the same bounds (each
+// estimate takes about 7 s there; ten seeds would take minutes); the accuracy claims over seeds are
+// made by the Release build's ten.
+constexpr int kSeeds = 1;
 #else
 constexpr int kSeeds = 10;
 #endif

@@ -42,7 +42,12 @@ double angle_deg(const S3& a, const S3& b) { return angular_distance_deg(a, b); 
 TEST(InitialStateSearch, FindsTheTruthWhereTheConstantStartEndsInAWrongMinimum) {
   // Seeds 3, 5 and 8 of the `tam` preset: from the constant start at the prior mean spl4 converged
   // 89, 77 and 128 deg off (cost 53103 ... 268963 against about 1050 at the right minimum).
-  for (std::uint64_t seed : {3, 5, 8}) {
+#ifdef CTOPT_SANITIZED
+  const std::uint64_t seeds[] = {3};  // one of them under the sanitizers (each search takes about 8 s there)
+#else
+  const std::uint64_t seeds[] = {3, 5, 8};
+#endif
+  for (std::uint64_t seed : seeds) {
     const SimulatedRun r = make_run(seed, {false, false, true});
     const double T = r.data.readings.duration;
     const InitialStateSearch s = search_initial_state(r.data.readings, r.settings, T, r.settings.search);
@@ -88,7 +93,11 @@ TEST(InitialStateSearch, GyroFormEstimatesALargeBias) {
 
 TEST(InitialStateSearch, IsDeterministic) {
   const SimulatedRun r = make_run(5, {false, false, true});
+#ifdef CTOPT_SANITIZED
+  const double T = 120.0;  // windows 30, 60, 120 s under the sanitizers
+#else
   const double T = 300.0;
+#endif
   const InitialStateSearch a = search_initial_state(r.data.readings, r.settings, T, r.settings.search);
   const InitialStateSearch b = search_initial_state(r.data.readings, r.settings, T, r.settings.search);
   ASSERT_EQ(a.minima.size(), b.minima.size());
