@@ -32,18 +32,25 @@ function(ctopt_add_module)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
-# ctopt_add_test(<name> SOURCES ... [DEPS ...])
+# ctopt_add_test(<name> SOURCES ... [DEPS ...] [COST <seconds>])
 #   One GoogleTest executable registered with CTest (tests discovered per TEST()). The options in
 #   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-O1 by default in optimized
 #   builds, -O0 in scripts/test.sh's sanitizer build: the tests are template-heavy and run briefly,
 #   the libraries they test keep the build type's flags; docs/BUILDING.md).
+#   COST: about the seconds of the executable's longest test under the sanitizers; every test of the
+#   executable gets it as CTest's COST, so that `ctest -j` starts the long ones first in a build
+#   folder that has no timings yet (CTest then uses the measured times in Testing/Temporary/).
 function(ctopt_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "COST" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   if(CTOPT_TEST_COMPILE_OPTIONS)
     target_compile_options(${name} PRIVATE ${CTOPT_TEST_COMPILE_OPTIONS})
   endif()
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_COST)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${T_COST})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()

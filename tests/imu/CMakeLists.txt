@@ -2,15 +2,15 @@
 ctopt_add_test(imu_settings_test SOURCES settings_test.cc DEPS ctopt::imu)
 ctopt_add_test(imu_simulation_test SOURCES simulation_test.cc DEPS ctopt::imu)
 ctopt_add_test(imu_residuals_test SOURCES residuals_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_accuracy_test SOURCES accuracy_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_windowing_test SOURCES windowing_test.cc DEPS ctopt::imu)
+ctopt_add_test(imu_accuracy_test SOURCES accuracy_test.cc DEPS ctopt::imu COST 22)
+ctopt_add_test(imu_windowing_test SOURCES windowing_test.cc DEPS ctopt::imu COST 65)
 ctopt_add_test(imu_no_mag_test SOURCES no_mag_test.cc DEPS ctopt::imu)
 ctopt_add_test(imu_csv_test SOURCES csv_test.cc DEPS ctopt::imu)
 ctopt_add_test(imu_filter_baseline_test SOURCES filter_baseline_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_comparison_test SOURCES comparison_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::imu)
+ctopt_add_test(imu_comparison_test SOURCES comparison_test.cc DEPS ctopt::imu COST 65)
+ctopt_add_test(imu_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::imu COST 30)
 ctopt_add_test(imu_preintegration_test SOURCES preintegration_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_real_effects_test SOURCES real_effects_test.cc DEPS ctopt::imu)
+ctopt_add_test(imu_real_effects_test SOURCES real_effects_test.cc DEPS ctopt::imu COST 150)
 # bench/imu_real.sh on real recordings with the accuracy bounds of docs/IMU.md ("Real recordings"),
 # when the environment variable CTOPT_IMU_REAL_DIR names a directory of them (.ci/run may set it where
 # the data exist); skipped, with a message, otherwise (exit 77).

@@ -17,7 +17,7 @@ if(CTOPT_WITH_CHOLMOD)
   target_compile_definitions(solver_failure_modes_test PRIVATE CTOPT_HAVE_CHOLMOD)
 endif()
 # The streamed normal equations and the candidate evaluation policy; reaches lib/solver/src.
-ctopt_add_test(solver_streaming_assembly_test SOURCES streaming_assembly_test.cc DEPS ctopt::solver GTest::gmock)
+ctopt_add_test(solver_streaming_assembly_test SOURCES streaming_assembly_test.cc DEPS ctopt::solver GTest::gmock COST 24)
 target_include_directories(solver_streaming_assembly_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/solver/src)
 # The Levenberg–Marquardt policy against a fake linear solver, and the stopping rules; reach lib/solver/src.
 ctopt_add_test(solver_levenberg_marquardt_policy_test SOURCES levenberg_marquardt_policy_test.cc DEPS ctopt::solver)
