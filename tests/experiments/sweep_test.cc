@@ -899,7 +899,7 @@ TEST(SweepPresets, EveryPresetRunsShortenedWithSplines) {
 #ifdef CTOPT_SANITIZED
     c.estimators.resize(1);  // one estimator per preset under the sanitizers
     if (!c.sensors.gyro && !c.sensors.sun) continue;  // TAM only (tam, fig8): slowest to converge
-    if (c.sweep) c.sweep->values.erase(c.sweep->values.begin());  // and a sweep's last point only (the widest)
+    if (c.sweep) c.sweep->values.erase(c.sweep->values.begin());  // and a sweep's last point only (the largest)
 #endif
     SCOPED_TRACE(p.name);
     const ExperimentResults r = run_experiment(c);
