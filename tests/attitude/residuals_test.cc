@@ -3,40 +3,20 @@
 // closed form.
 #include "ctopt/attitude/residuals.hpp"
 
-#include <memory>
 #include <random>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "ctopt/expr/jacobian_checker.hpp"
-#include "ctopt/expr/residual.hpp"
+#include "common/jacobian_check_support.hpp"
 #include "ctopt/expr/spline_parameters.hpp"
 #include "ctopt/spline/knot_sequence.hpp"
 
 namespace ctopt::attitude {
 namespace {
 
-/// The expression's value and the analytic Jacobians against central differences in the charts.
-template <class E>
-Eigen::VectorXd value_and_check_jacobians(const E& e, const char* what) {
-  const expr::ResidualBlock block = expr::make_residual_block(e);
-  std::vector<const double*> params;
-  std::vector<std::shared_ptr<const Manifold>> charts;
-  for (const expr::VariableSlot& v : block.variables) {
-    params.push_back(v.data);
-    charts.push_back(std::make_shared<expr::ChartManifold>(v));
-  }
-  expr::JacobianCheckOptions o;
-  o.relative_tolerance = 1e-5;
-  o.absolute_tolerance = 1e-7;
-  const expr::JacobianCheckResult res = expr::check_jacobians(*block.function, params, charts, o);
-  EXPECT_TRUE(res.ok) << what << ": " << res.report();
-  Eigen::VectorXd r(block.function->residual_dim());
-  EXPECT_TRUE(block.function->evaluate(params.data(), r.data(), nullptr)) << what;
-  return r;
-}
+using test_support::expect_jacobians_match_fd;
 
 /// Random attitude and bias splines of order O (own knots each, as in the IMU problem).
 template <int O>
@@ -54,9 +34,9 @@ void check_order() {
   const expr::VectorSplineParameters<3, O> b(bk, std::span<const Eigen::Vector3d>(bv), "b");
   const S3 mean = S3::exp(Eigen::Vector3d(0.1, 0.2, -0.1));
   for (const double t : {0.0, 0.31, 1.0, 1.77, 2.0}) {
-    value_and_check_jacobians(bias_rate_error(b, t), "bias rate");
-    value_and_check_jacobians(bias_prior_error(b, t, Eigen::Vector3d(1e-3, 0.0, -2e-3)), "bias prior");
-    value_and_check_jacobians(attitude_prior_error(q, t, mean), "attitude prior");
+    expect_jacobians_match_fd(bias_rate_error(b, t), "bias rate");
+    expect_jacobians_match_fd(bias_prior_error(b, t, Eigen::Vector3d(1e-3, 0.0, -2e-3)), "bias prior");
+    expect_jacobians_match_fd(attitude_prior_error(q, t, mean), "attitude prior");
   }
 }
 
@@ -76,11 +56,11 @@ TEST(AttitudeResiduals, AttitudePriorIsTheRotationVectorOfTheError) {
   const Eigen::Vector3d w(0.05, -0.02, 0.03);
   const S3 q0 = S3::exp(w) * mean;
   const expr::SplineParameters<S3, 4> q(k, std::vector<S3>(static_cast<std::size_t>(k.num_control_vertices()), q0));
-  const Eigen::VectorXd e = value_and_check_jacobians(attitude_prior_error(q, 0.5, mean), "attitude prior");
+  const Eigen::VectorXd e = expect_jacobians_match_fd(attitude_prior_error(q, 0.5, mean), "attitude prior");
   EXPECT_LT((e - 2.0 * w).norm(), 1e-14) << e.transpose();
   // The sign of μ does not matter to the rotation, and the error is taken in μ's hemisphere.
   const Eigen::VectorXd at_mean =
-      value_and_check_jacobians(attitude_prior_error(q, 0.5, q0), "attitude prior at the mean");
+      expect_jacobians_match_fd(attitude_prior_error(q, 0.5, q0), "attitude prior at the mean");
   EXPECT_LT(at_mean.norm(), 1e-15);
 }
 
@@ -95,10 +75,10 @@ TEST(AttitudeResiduals, BiasTermsReadLikeTheirEquations) {
   for (int i = 0; i < k.num_control_vertices(); ++i) c.push_back(static_cast<double>(i) * d);
   const expr::VectorSplineParameters<3, O> b(k, std::span<const Eigen::Vector3d>(c));
   for (const double t : {0.0, 1.3, 3.0}) {
-    const Eigen::VectorXd rate = value_and_check_jacobians(bias_rate_error(b, t), "bias rate");
+    const Eigen::VectorXd rate = expect_jacobians_match_fd(bias_rate_error(b, t), "bias rate");
     EXPECT_LT((rate - d / h).norm(), 1e-15) << t;
     const Eigen::Vector3d mu(0.1, 0.2, 0.3);
-    const Eigen::VectorXd prior = value_and_check_jacobians(bias_prior_error(b, t, mu), "bias prior");
+    const Eigen::VectorXd prior = expect_jacobians_match_fd(bias_prior_error(b, t, mu), "bias prior");
     EXPECT_LT((prior - (b.evaluate(t) - mu)).norm(), 1e-15) << t;
   }
 }

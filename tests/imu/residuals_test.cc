@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/jacobian_check_support.hpp"
 #include "ctopt/expr/jacobian_checker.hpp"
 #include "ctopt/expr/residual.hpp"
 #include "ctopt/imu/preintegration.hpp"
@@ -19,18 +20,7 @@ namespace {
 /// Checks the analytic Jacobians of the expression e against central differences in the charts.
 template <class E>
 void expect_matches_fd(const E& e, const char* what) {
-  const expr::ResidualBlock block = expr::make_residual_block(e);
-  std::vector<const double*> params;
-  std::vector<std::shared_ptr<const Manifold>> charts;
-  for (const expr::VariableSlot& v : block.variables) {
-    params.push_back(v.data);
-    charts.push_back(std::make_shared<expr::ChartManifold>(v));
-  }
-  expr::JacobianCheckOptions o;
-  o.relative_tolerance = 1e-5;
-  o.absolute_tolerance = 1e-7;
-  const expr::JacobianCheckResult res = expr::check_jacobians(*block.function, params, charts, o);
-  EXPECT_TRUE(res.ok) << what << ": " << res.report();
+  test_support::expect_jacobians_match_fd(e, what);
 }
 
 template <int O>

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "common/expect_error.hpp"
+#include "common/jacobian_check_support.hpp"
 #include "ctopt/expr/jacobian_checker.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
 #include "ctopt/spacecraft/metric.hpp"
@@ -254,18 +255,7 @@ void expect_all_blocks_match_fd(const SensorSet& sensors) {
   const auto& b = p.bias_variables();
   // Tolerances relative to the residual's scale (the TAM residual is in nT, |B| ≈ 4e4).
   const auto check = [](const auto& e, const char* what, double scale = 1.0) {
-    const expr::ResidualBlock block = expr::make_residual_block(e);
-    std::vector<const double*> params;
-    std::vector<std::shared_ptr<const Manifold>> charts;
-    for (const expr::VariableSlot& v : block.variables) {
-      params.push_back(v.data);
-      charts.push_back(std::make_shared<expr::ChartManifold>(v));
-    }
-    expr::JacobianCheckOptions o;
-    o.relative_tolerance = 1e-5;
-    o.absolute_tolerance = 1e-6 * scale;
-    const expr::JacobianCheckResult res = expr::check_jacobians(*block.function, params, charts, o);
-    EXPECT_TRUE(res.ok) << what << ": " << res.report();
+    test_support::expect_jacobians_match_fd(e, what, 1e-6 * scale);
   };
   for (double t : {0.0, 3.3, 10.0, 19.1}) {
     check(bearing_error(q, r.sun[static_cast<std::size_t>(t)]), "sun");
