@@ -94,8 +94,9 @@ struct LinearFixture {
 };
 
 TEST(Solver, LinearProblemEqualsNormalEquationSolution) {
-  for (const LinearSolverType type : {LinearSolverType::kCholmod, LinearSolverType::kEigenSimplicialLDLT}) {
-    if (type == LinearSolverType::kCholmod && !cholmod_available()) continue;
+  for (const LinearSolverType type :
+       {LinearSolverType::kCholmod, LinearSolverType::kEigenSimplicialLDLT, LinearSolverType::kCholmodSimplicial}) {
+    if (type != LinearSolverType::kEigenSimplicialLDLT && !cholmod_available()) continue;
     LinearFixture f(30);
     const Eigen::MatrixXd h = f.a_dense.transpose() * f.a_dense;
     const Eigen::VectorXd expected = h.ldlt().solve(f.a_dense.transpose() * f.b_dense);
@@ -122,6 +123,19 @@ TEST(Solver, CholmodAndEigenBackendsAgree) {
   const Summary sb = solve(b.problem, o);
   EXPECT_NEAR((a.stacked() - b.stacked()).norm() / a.stacked().norm(), 0.0, 1e-12);
   EXPECT_NEAR(sa.final_cost, sb.final_cost, 1e-12 * sa.final_cost);
+}
+
+TEST(Solver, CholmodSimplicialAgreesWithCholmod) {
+  if (!cholmod_available()) GTEST_SKIP() << "built without CHOLMOD";
+  LinearFixture a(60, 7), b(60, 7);
+  SolverOptions o;
+  o.linear_solver = LinearSolverType::kCholmod;
+  const Summary sa = solve(a.problem, o);
+  o.linear_solver = LinearSolverType::kCholmodSimplicial;
+  const Summary sb = solve(b.problem, o);
+  EXPECT_NEAR((a.stacked() - b.stacked()).norm() / a.stacked().norm(), 0.0, 1e-12);
+  EXPECT_NEAR(sa.final_cost, sb.final_cost, 1e-12 * sa.final_cost);
+  EXPECT_EQ(sb.linear_solver, "CHOLMOD_SIMPLICIAL");
 }
 
 TEST(Solver, CholmodRequestedWithoutCholmodThrows) {

@@ -49,10 +49,10 @@ std::string cholmod_failure(const char* doing, const char* call, int status, std
 
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() {
+  explicit CholmodSolver(bool always_simplicial) : always_simplicial_(always_simplicial) {
     cholmod_start(&common_);
     common_.print = 0;           // report failures through our own messages
-    common_.supernodal = CHOLMOD_AUTO;
+    common_.supernodal = always_simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
     // The matrix arrives already in a fill-reducing block order (detail::Program), so CHOLMOD
     // factorizes it as given: with the natural ordering a simplicial factorization of the upper
     // triangle needs no permuted copy (no allocation per factorization).
@@ -72,7 +72,7 @@ class CholmodSolver final : public LinearSolver {
   CholmodSolver(const CholmodSolver&) = delete;
   CholmodSolver& operator=(const CholmodSolver&) = delete;
 
-  const char* name() const override { return "CHOLMOD"; }
+  const char* name() const override { return always_simplicial_ ? "CHOLMOD_SIMPLICIAL" : "CHOLMOD"; }
 
   FactorizationStatus analyze(const SymmetricCscMatrix& m, std::string* message) override {
     set_view(m);
@@ -249,6 +249,7 @@ class CholmodSolver final : public LinearSolver {
   }
 
   cholmod_common common_{};
+  bool always_simplicial_ = false;  // common_.supernodal = CHOLMOD_SIMPLICIAL (kCholmodSimplicial)
   cholmod_sparse a_{};
   cholmod_factor* factor_ = nullptr;
   cholmod_dense* x_ = nullptr;
@@ -260,6 +261,8 @@ class CholmodSolver final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+std::unique_ptr<LinearSolver> make_cholmod_solver(bool always_simplicial) {
+  return std::make_unique<CholmodSolver>(always_simplicial);
+}
 
 }  // namespace ctopt::detail

@@ -1,5 +1,6 @@
 #include "ctopt/solver/linear_solver.hpp"
 
+#include <string>
 #include <utility>
 
 #include "ctopt/core/error.hpp"
@@ -23,6 +24,7 @@ const char* to_string(LinearSolverType type) {
   switch (type) {
     case LinearSolverType::kCholmod: return "CHOLMOD";
     case LinearSolverType::kEigenSimplicialLDLT: return "EIGEN_SIMPLICIAL_LDLT";
+    case LinearSolverType::kCholmodSimplicial: return "CHOLMOD_SIMPLICIAL";
   }
   return "UNKNOWN";
 }
@@ -30,12 +32,13 @@ const char* to_string(LinearSolverType type) {
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverType type) {
   switch (type) {
     case LinearSolverType::kCholmod:
+    case LinearSolverType::kCholmodSimplicial:
 #ifdef CTOPT_HAVE_CHOLMOD
-      return detail::make_cholmod_solver();
+      return detail::make_cholmod_solver(type == LinearSolverType::kCholmodSimplicial);
 #else
-      throw InvalidArgument(
-          "make_linear_solver: CHOLMOD was requested but this ctopt build has no CHOLMOD "
-          "(configured with CTOPT_WITH_CHOLMOD=OFF); use LinearSolverType::kEigenSimplicialLDLT");
+      throw InvalidArgument(std::string("make_linear_solver: ") + to_string(type) +
+                            " was requested but this ctopt build has no CHOLMOD "
+                            "(configured with CTOPT_WITH_CHOLMOD=OFF); use LinearSolverType::kEigenSimplicialLDLT");
 #endif
     case LinearSolverType::kEigenSimplicialLDLT:
       return detail::make_eigen_ldlt_solver();

@@ -10,7 +10,8 @@ namespace ctopt::detail {
 
 std::unique_ptr<LinearSolver> make_eigen_ldlt_solver();
 #ifdef CTOPT_HAVE_CHOLMOD
-std::unique_ptr<LinearSolver> make_cholmod_solver();
+/// CHOLMOD with its own choice of simplicial or supernodal (kCholmod), or always simplicial.
+std::unique_ptr<LinearSolver> make_cholmod_solver(bool always_simplicial);
 #endif
 
 /// Makes a LinearSolver of the given type.

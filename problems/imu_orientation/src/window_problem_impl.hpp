@@ -26,6 +26,15 @@ namespace ctopt::imu::detail {
 inline constexpr double kSmoothnessAngularAcceleration = 100.0;
 inline constexpr double kSmoothnessJerk = 1000.0;
 
+/// The sparse Cholesky of a window's solve and posterior covariance: CHOLMOD's simplicial one. The
+/// window's matrix is long and narrow-banded (thousands of knots, a few variables each), so CHOLMOD's
+/// automatic choice, the supernodal factorization, works on thousands of tiny supernodes and spends
+/// most of its time opening an OpenMP parallel region for each (Debian's CHOLMOD): 5.1 s of user and
+/// 1.2 s of system CPU on BROAD trial 04 against 3.5 and 0.2 s simplicial (docs/PERFORMANCE.md).
+inline LinearSolverType window_linear_solver() {
+  return cholmod_available() ? LinearSolverType::kCholmodSimplicial : LinearSolverType::kEigenSimplicialLDLT;
+}
+
 /// The node times of a window.
 inline std::vector<double> node_times(const WindowInput& in) {
   std::vector<double> t;
@@ -259,6 +268,7 @@ void WindowProblem<O>::posterior_sigma(WindowSolution& out) {
   try {
     CovarianceOptions options;
     options.num_threads = s_.threads;
+    options.linear_solver = window_linear_solver();
     const Covariance cov = compute_covariance(problem_, blocks, options);
     for (std::size_t j = 0; j < picks.size(); ++j) {
       const auto& l = lin[j];
@@ -328,6 +338,7 @@ WindowSolution solve_window_order(const WindowInput& input, const ImuSettings& s
   options.num_threads = settings.threads;
   options.function_tolerance = 1e-6;
   options.parameter_tolerance = 1e-8;
+  options.linear_solver = window_linear_solver();
   WindowProblem<O> problem(input, settings);
   return problem.solve(options);
 }

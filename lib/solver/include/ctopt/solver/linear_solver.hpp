@@ -24,6 +24,11 @@
 ///    simplicial as CHOLMOD chooses (its supernodal module is GPL; see docs). The simplicial
 ///    factorization reads the upper triangle in place and allocates nothing after the first call;
 ///    the supernodal one (chosen by CHOLMOD for dense fill) makes one transposed copy per call.
+///  * kCholmodSimplicial: CHOLMOD's simplicial L D Lᵀ whatever the fill (LGPL modules only). For
+///    long, narrow-banded matrices with many small supernodes (a spline over thousands of knots) it
+///    is faster than the supernodal one: Debian's CHOLMOD is built with OpenMP and opens a parallel
+///    region per supernode whatever OMP_NUM_THREADS says, which costs more than the supernode's
+///    arithmetic (docs/PERFORMANCE.md, "`ctopt imu` on real recordings").
 ///  * kEigenSimplicialLDLT: Eigen's SimplicialLDLT (MPL2), always available; used as a cross-check
 ///    and for builds without CHOLMOD. Eigen may allocate temporaries inside factorize().
 #pragma once
@@ -35,13 +40,13 @@
 namespace ctopt {
 
 /// Which sparse Cholesky backend to use.
-enum class LinearSolverType { kCholmod, kEigenSimplicialLDLT };
+enum class LinearSolverType { kCholmod, kEigenSimplicialLDLT, kCholmodSimplicial };
 
 /// kCholmod if the library was built with CHOLMOD, else kEigenSimplicialLDLT.
 LinearSolverType default_linear_solver_type();
 /// True if the kCholmod backend is compiled in.
 bool cholmod_available();
-/// "CHOLMOD" / "EIGEN_SIMPLICIAL_LDLT".
+/// "CHOLMOD" / "EIGEN_SIMPLICIAL_LDLT" / "CHOLMOD_SIMPLICIAL".
 const char* to_string(LinearSolverType type);
 
 /// Upper triangle of a symmetric matrix in CSC form; see the header comment.
@@ -81,7 +86,8 @@ class LinearSolver {
   virtual void pivots(double* d) const = 0;
 };
 
-/// Creates a backend; throws ctopt::InvalidArgument for kCholmod in a build without CHOLMOD.
+/// Creates a backend; throws ctopt::InvalidArgument for kCholmod or kCholmodSimplicial in a build
+/// without CHOLMOD.
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverType type);
 
 }  // namespace ctopt
