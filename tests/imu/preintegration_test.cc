@@ -157,11 +157,10 @@ TEST(ImuPreintegration, VelocityIncrementIsTheRotatedSpecificForce) {
   const std::vector<Eigen::Vector3d> lin{Eigen::Vector3d::Zero()};
   const Preintegration p = preintegrate(x, nodes, lin, GyroTiming::kPrecedingInterval);
   EXPECT_LT((p.velocity[0].alpha - 0.1 * a_e).norm(), 1e-12) << p.velocity[0].alpha.transpose();
-  // A missing reading makes the increment invalid; a jump in the accelerometer is its jerk.
+  // A missing reading makes the increment invalid.
   x[4].accel = Eigen::Vector3d::Zero();
   const Preintegration q = preintegrate(x, nodes, lin, GyroTiming::kPrecedingInterval);
   EXPECT_FALSE(q.velocity[0].valid);
-  EXPECT_GT(q.velocity[0].max_jerk, 9.0);
 }
 
 TEST(ImuPreintegration, BadInputNamesTheValues) {

@@ -149,7 +149,6 @@ Preintegration preintegrate(std::span<const ImuSample> samples, std::span<const 
       const Eigen::Vector3d a = step_accel(samples, k, timing);
       if (!has_reading(a)) v.valid = false;
       v.alpha += h * (delta.rotation_matrix().transpose() * a);
-      v.max_jerk = std::max(v.max_jerk, (samples[k + 1].accel - samples[k].accel).cwiseAbs().maxCoeff());
     }
     g.delta = S3::project(delta.coeffs());
     g.J_delta_bias = jb;

@@ -68,7 +68,6 @@ struct VelocityIncrement {
   Eigen::Vector3d alpha = Eigen::Vector3d::Zero();  ///< α_ij, m/s
   double duration = 0.0;                            ///< t_j − t_i, s
   bool valid = true;                                ///< false if a zero (missing) accelerometer reading is inside
-  double max_jerk = 0.0;  ///< max |a_{k+1} − a_k| (per axis) inside the increment, m/s² (impact detection)
 };
 
 /// The increments of one window.
