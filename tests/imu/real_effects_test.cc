@@ -91,17 +91,21 @@ TEST(ImuRealEffects, APassingMagnetDoesNotPullTheHeading) {
   EXPECT_LT(e.heading, 1.0);
 }
 
-// Known limitation, disabled: measured heading 2.8° RMS (the field-heading walk of 0.1°/√s is too
-// stiff to take a 3° turn at the start of the motion; a looser walk costs accuracy on the homogeneous
-// synthetic fields). docs/IMU.md, "Limitations".
-TEST(ImuRealEffects, DISABLED_AFieldTurnedWhereTheSensorMovesIsToldFromAHeadingChange) {
-  // The field of the volume the sensor moves in is turned by 3° against the field where it rests
-  // (north); a filter that follows the field is 3° off while moving.
+// A documented limitation (docs/IMU.md, "Limitations"), tested as one: the field of the volume the
+// sensor moves in is turned by 3° against the field where it rests (north). A filter that follows the
+// field is 3° off in heading while moving; the field-heading walk (0.1°/√s while moving) is too stiff
+// to take the whole turn at the start of the motion and too loose to refuse it, so the estimate ends
+// between: measured 2.8° heading RMS. The test holds what the estimator does achieve — a heading
+// error below the turn itself (better than following the field), the tilt untouched — so that a
+// change that makes the turn worse fails; a fix of the limitation should tighten the heading bound.
+TEST(ImuRealEffects, AFieldTurnedWhereTheSensorMovesCostsLessThanTheTurnInHeading) {
   SimulationSettings cfg = broad_like(35);
   cfg.max_rate = 2.0;
-  cfg.motion_field_rotation = 3.0 * std::numbers::pi / 180.0;
+  const double turn_deg = 3.0;
+  cfg.motion_field_rotation = turn_deg * std::numbers::pi / 180.0;
   const Errors e = run(cfg, "field turned by 3 deg where it moves");
-  EXPECT_LT(e.heading, 1.5);
+  EXPECT_LT(e.heading, turn_deg);
+  EXPECT_LT(e.tilt, 0.5);
 }
 
 }  // namespace
