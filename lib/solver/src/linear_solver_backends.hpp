@@ -11,7 +11,7 @@ namespace ctopt::detail {
 std::unique_ptr<LinearSolver> make_eigen_ldlt_solver();
 #ifdef CTOPT_HAVE_CHOLMOD
 /// CHOLMOD with its own choice of simplicial or supernodal (kCholmod), or always simplicial.
-std::unique_ptr<LinearSolver> make_cholmod_solver(bool always_simplicial);
+std::unique_ptr<LinearSolver> make_cholmod_solver(bool always_simplicial = false);
 #endif
 
 /// Makes a LinearSolver of the given type.
