@@ -2,7 +2,7 @@
 ctopt_add_test(spacecraft_environment_test SOURCES environment_test.cc DEPS ctopt::spacecraft_sim)
 ctopt_add_test(spacecraft_simulation_test SOURCES simulation_test.cc random_test.cc model_test.cc readings_test.cc DEPS ctopt::spacecraft_sim)
 ctopt_add_test(spacecraft_metric_test SOURCES metric_test.cc qmethod_test.cc DEPS ctopt::spacecraft)
-ctopt_add_test(spacecraft_estimator_test SOURCES estimator_test.cc DEPS ctopt::spacecraft COST 18)
+ctopt_add_test(spacecraft_estimator_test SOURCES estimator_test.cc spline_problem_test.cc residuals_test.cc initialization_test.cc DEPS ctopt::spacecraft COST 18)
 ctopt_add_test(spacecraft_accuracy_test SOURCES accuracy_test.cc DEPS ctopt::spacecraft COST 20)
 ctopt_add_test(spacecraft_star_tracker_example_test SOURCES star_tracker_example_test.cc DEPS ctopt::spacecraft COST 37)
 ctopt_add_test(spacecraft_iterates_test SOURCES iterates_test.cc DEPS ctopt::spacecraft)

@@ -1,7 +1,6 @@
-// The spline estimators (ctopt/spacecraft/spline_estimator.hpp, spline_problem.hpp, residuals.hpp,
-// initialization.hpp) on synthetic data made here in closed form, independent of the simulator:
-// a rotation at a constant body rate, so that q(t) = exp(−½ ω t) q0 (q̇ = −½ (Vω) q, Eq. 36),
-// with fixed inertial reference directions.
+// The spline estimators (ctopt/spacecraft/spline_estimator.hpp) on the closed-form scenario of
+// scenario_fixture.hpp; the problem builder, the residuals and the initialization have their own
+// files (spline_problem_test.cc, residuals_test.cc, initialization_test.cc).
 #include <cmath>
 #include <map>
 #include <memory>
@@ -14,84 +13,20 @@
 #include <gtest/gtest.h>
 
 #include "common/expect_error.hpp"
-#include "common/jacobian_check_support.hpp"
-#include "ctopt/expr/jacobian_checker.hpp"
 #include "ctopt/spacecraft/initialization.hpp"
 #include "ctopt/spacecraft/metric.hpp"
 #include "ctopt/spacecraft/residuals.hpp"
 #include "ctopt/spacecraft/spline_estimator.hpp"
 #include "ctopt/spacecraft/spline_problem.hpp"
+#include "spacecraft/scenario_fixture.hpp"
 
 namespace ctopt::spacecraft {
 namespace {
 
 using test_support::expect_invalid;
-constexpr double kPi = 3.14159265358979323846;
-
-/// Closed-form scenario: constant body rate ω, constant gyro bias, fixed references.
-struct Scenario {
-  double T = 120.0;
-  double period = 1.0;
-  S3 q0 = S3::exp(Eigen::Vector3d(0.3, -0.5, 0.2));
-  Eigen::Vector3d omega{0.004, -0.006, 0.0087};
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();  // the prior mean: noise-free data agree with it
-  Eigen::Vector3d sun{0.6, 0.64, 0.48};
-  Eigen::Vector3d field{2.0e4, -1.2e4, 3.1e4};
-  double noise_scale = 0.0;  // multiplies the paper's σ's for the readings (0: noise-free)
-  unsigned seed = 1;
-
-  S3 attitude(double t) const { return S3::exp(-0.5 * t * omega) * q0; }
-  /// The inertial field turns slowly (as along an orbit), so that one bearing sensor and the gyro
-  /// observe every axis.
-  Eigen::Vector3d field_at(double t) const {
-    return Eigen::AngleAxisd(0.005 * t, Eigen::Vector3d(0.2, 1.0, -0.3).normalized()) * field;
-  }
-
-  SensorReadings readings() const {
-    SensorReadings r;
-    r.duration = T;
-    r.sensor_period = period;
-    const SensorNoise n = SensorNoise::paper(1.0);
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> g(0.0, 1.0);
-    const auto noise = [&](double sigma) {
-      Eigen::Vector3d v;
-      for (int i = 0; i < 3; ++i) v(i) = g(rng) * sigma * noise_scale;
-      return v;
-    };
-    for (int k = 0; k * period <= T + 1e-9; ++k) {
-      const double t = k * period;
-      const S3 q = attitude(t);
-      r.gyro.push_back({t, omega + bias + noise(n.gyro_rate)});
-      r.sun.push_back({t, q.act(sun) + noise(n.sun), sun});
-      r.tam.push_back({t, q.act(field_at(t)) + noise(n.tam), field_at(t)});
-    }
-    return r;
-  }
-  std::vector<TruthSample> truth() const {
-    std::vector<TruthSample> out;
-    for (int k = 0; k * 0.1 <= T + 1e-9; ++k) out.push_back({0.1 * k, attitude(0.1 * k), omega, bias});
-    return out;
-  }
-  /// μ_A `deg` degrees off the true q(0).
-  EstimatorSettings settings(SensorSet sensors, double prior_deg = 120.0) const {
-    EstimatorSettings s;
-    s.sensors = sensors;
-    s.prior_attitude_mean = S3::exp(0.5 * prior_deg * kPi / 180.0 * Eigen::Vector3d(1, -1, 2).normalized()) * q0;
-    return s;
-  }
-};
-
-/// Constant-rate rotation about the z principal axis: torque-free Euler motion (ω × I ω = 0).
-Scenario principal_axis_scenario() {
-  Scenario s;
-  s.omega = Eigen::Vector3d(0, 0, 0.0087);
-  return s;
-}
-
-double made_of(const Scenario& sc, const EstimateResult& r, double window = 100.0) {
-  return made(sc.truth(), *r.trajectory, sc.T, window);
-}
+using test::made_of;
+using test::principal_axis_scenario;
+using test::Scenario;
 
 // ---- the estimator on noise-free data -------------------------------------------------------
 
@@ -173,166 +108,7 @@ TEST(SplineEstimator, DefaultKnotSpacingFollowsSectionIVE) {
   EXPECT_EQ(SplineEstimator(4).knot_spacing(given, 0.5), 3.0);
 }
 
-// ---- the problem builder --------------------------------------------------------------------
-
-TEST(SplineAttitudeProblem, HasOneBlockPerReadingQuadratureNodeAndPrior) {
-  const Scenario sc;
-  const SensorReadings r = sc.readings();
-  const AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
-  const SplineAttitudeProblem<4> gyro(r, sc.settings({true, true, true}), {sc.T, 2.0}, init.times, init.attitudes);
-  const int n = static_cast<int>(r.gyro.size());  // 121
-  const int knots = gyro.knots().num_knots();     // 60 segments + 2·4 − 1 = 67
-  EXPECT_EQ(knots, 67);
-  EXPECT_TRUE(gyro.gyro_based());
-  EXPECT_EQ(gyro.terms().bearing, 2 * n);
-  EXPECT_EQ(gyro.terms().gyro, n);
-  EXPECT_EQ(gyro.terms().bias_rate, 2 * knots + 1);
-  EXPECT_EQ(gyro.terms().dynamics, 0);
-  EXPECT_EQ(gyro.terms().priors, 2);
-
-  const SplineAttitudeProblem<6> dyn(r, sc.settings({false, false, true}), {60.0, 2.0}, init.times, init.attitudes);
-  EXPECT_FALSE(dyn.gyro_based());
-  EXPECT_EQ(dyn.terms().bearing, 61);  // TAM readings in [0, 60]
-  EXPECT_EQ(dyn.terms().gyro, 0);
-  EXPECT_EQ(dyn.terms().bias_rate, 0);
-  EXPECT_EQ(dyn.terms().dynamics, 2 * dyn.knots().num_knots() + 1);
-  EXPECT_EQ(dyn.terms().priors, 1);
-}
-
-TEST(SplineAttitudeProblem, EveryResidualBlockIsNamedBySensorAndTime) {
-  const Scenario sc;
-  const SensorReadings r = sc.readings();
-  const AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
-  SplineAttitudeProblem<4> p(r, sc.settings({true, true, true}), {sc.T, 2.0}, init.times, init.attitudes);
-  const Problem& problem = p.problem();
-  std::map<std::string, int> kinds;  // name up to " at t = " / " from t = "
-  for (int k = 0; k < problem.num_residual_blocks(); ++k) {
-    const std::string& name = problem.residual_block_name(ResidualBlockId{k});
-    ASSERT_FALSE(name.empty()) << "residual block " << k;
-    ++kinds[name.substr(0, name.find(" t = "))];
-  }
-  const int n = static_cast<int>(r.gyro.size());
-  EXPECT_EQ(kinds["sun reading at"], n);
-  EXPECT_EQ(kinds["TAM reading at"], n);
-  EXPECT_EQ(kinds["gyro reading at"], n);
-  EXPECT_EQ(kinds["bias random-walk at"], p.terms().bias_rate);
-  EXPECT_EQ(kinds["attitude prior at"], 1);
-  EXPECT_EQ(kinds["bias prior at"], 1);
-  EXPECT_EQ(problem.describe_residual_block(ResidualBlockId{1}), "residual block 1 ('sun reading at t = 1 s')");
-  const int nodes = p.terms().bias_rate;
-  EXPECT_EQ(problem.residual_block_name(ResidualBlockId{problem.num_residual_blocks() - 2}),
-            "bias random-walk at t = 120 s (quadrature node " + std::to_string(nodes - 1) + " of " +
-                std::to_string(nodes) + ")");
-}
-
-TEST(SplineAttitudeProblem, InitialFitFollowsTheSequence) {
-  const Scenario sc;
-  const SensorReadings r = sc.readings();
-  const AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
-  const SplineAttitudeProblem<5> p(r, sc.settings({true, true, true}), {sc.T, 2.0}, init.times, init.attitudes);
-  const LieSpline<S3, 5> q = p.attitude();
-  // A rough fit: the acceleration penalty (1e4) bends the ends a little.
-  for (double t : {0.0, 33.3, 77.0, 120.0}) EXPECT_LT(angular_distance_deg(q.value(t), sc.attitude(t)), 0.05) << t;
-  EXPECT_EQ(p.bias(50.0), Eigen::Vector3d::Zero());  // the prior mean
-}
-
-/// Every residual block's Jacobians against finite differences in the left chart.
-template <int O>
-void expect_all_blocks_match_fd(const SensorSet& sensors) {
-  Scenario sc = principal_axis_scenario();
-  sc.T = 20.0;
-  sc.noise_scale = 1.0;
-  SensorReadings r = sc.readings();
-  AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
-  // Perturb the sequence so that residuals and rates are far from zero.
-  std::mt19937 rng(5);
-  std::normal_distribution<double> g(0.0, 0.05);
-  for (S3& q : init.attitudes) q = S3::exp(Eigen::Vector3d(g(rng), g(rng), g(rng))) * q;
-  EstimatorSettings s = sc.settings(sensors);
-  s.model.thruster_factor = 1.0;
-  SplineAttitudeProblem<O> p(r, s, {sc.T, 2.0}, init.times, init.attitudes);
-  const auto& q = p.attitude_variables();
-  const auto& b = p.bias_variables();
-  // Tolerances relative to the residual's scale (the TAM residual is in nT, |B| ≈ 4e4).
-  const auto check = [](const auto& e, const char* what, double scale = 1.0) {
-    test_support::expect_jacobians_match_fd(e, what, 1e-6 * scale);
-  };
-  for (double t : {0.0, 3.3, 10.0, 19.1}) {
-    check(bearing_error(q, r.sun[static_cast<std::size_t>(t)]), "sun");
-    check(bearing_error(q, r.tam[static_cast<std::size_t>(t)]), "tam", r.tam[0].reference.norm());
-    check(gyro_error(q, b, {t, Eigen::Vector3d(0.01, 0.02, -0.03)}), "gyro");
-    check(bias_rate_error(b, t), "bias rate");
-    check(dynamics_error(q, s.model, t), "dynamics");
-    check(bias_prior_error(b, t, Eigen::Vector3d(1e-4, 0, -2e-4)), "bias prior");
-  }
-  check(attitude_prior_error(q, 0.0, s.prior_attitude_mean), "attitude prior");
-}
-
-TEST(Residuals, JacobiansMatchFiniteDifferences) {
-  expect_all_blocks_match_fd<2>({true, true, true});
-  expect_all_blocks_match_fd<4>({true, true, true});
-  expect_all_blocks_match_fd<7>({true, true, true});
-}
-
-TEST(Residuals, ReadLikeTheEquations) {
-  Scenario sc;
-  sc.T = 10.0;
-  const SensorReadings r = sc.readings();
-  const AttitudeSequence init = qmethod_sequence(r, SensorNoise::paper(1.0), sc.T);
-  const SplineAttitudeProblem<4> p(r, sc.settings({true, true, true}), {sc.T, 2.0}, init.times, init.attitudes);
-  EXPECT_NE(expr::to_string(gyro_error(p.attitude_variables(), p.bias_variables(), r.gyro[3])).find("omega_body q(t=3)"),
-            std::string::npos);
-  const std::string d = expr::to_string(dynamics_error(p.attitude_variables(), SpacecraftModel{}, 2.5));
-  EXPECT_NE(d.find("tail<3>(rates)"), std::string::npos) << d;
-  EXPECT_NE(d.find("cross(w, "), std::string::npos) << d;
-  EXPECT_NE(expr::to_string(attitude_prior_error(p.attitude_variables(), 0.0, S3::identity())).find("mu_A^-1"),
-            std::string::npos);
-}
-
 // ---- initialization ------------------------------------------------------------------------
-
-TEST(Initialization, StrategyFollowsTheSensorSet) {
-  EXPECT_EQ(initialization_strategy({true, true, true}), InitializationStrategy::kQMethod);
-  EXPECT_EQ(initialization_strategy({false, true, true}), InitializationStrategy::kQMethod);
-  EXPECT_EQ(initialization_strategy({true, false, true}), InitializationStrategy::kGyroIntegration);
-  EXPECT_EQ(initialization_strategy({true, true, false}), InitializationStrategy::kGyroIntegration);
-  EXPECT_EQ(initialization_strategy({false, true, false}), InitializationStrategy::kConstant);
-  EXPECT_STREQ(to_string(InitializationStrategy::kGyroIntegration), "gyro integration");
-}
-
-TEST(Initialization, GyroIntegrationIsExactForAConstantRate) {
-  const Scenario sc;
-  const SensorReadings r = sc.readings();
-  const AttitudeSequence seq = integrate_gyro(r.gyro, 10.0, 50.0, sc.attitude(10.0), sc.bias);
-  ASSERT_EQ(seq.times.size(), 41u);
-  for (std::size_t k = 0; k < seq.times.size(); ++k) {
-    EXPECT_EQ(seq.times[k], 10.0 + static_cast<double>(k));
-    EXPECT_LT(angular_distance_deg(seq.attitudes[k], sc.attitude(seq.times[k])), 1e-10);
-  }
-  // A start between readings: the first element is the start itself.
-  const AttitudeSequence mid = integrate_gyro(r.gyro, 10.5, 12.0, sc.attitude(10.5), sc.bias);
-  ASSERT_EQ(mid.times.size(), 3u);
-  EXPECT_EQ(mid.times[0], 10.5);
-  EXPECT_LT(angular_distance_deg(mid.attitudes[2], sc.attitude(12.0)), 1e-10);
-  expect_invalid([&] { (void)integrate_gyro(r.gyro, 500.0, 600.0, S3::identity(), sc.bias); },
-                 "integrate_gyro: no gyro reading in [500, 600] s");
-}
-
-TEST(Initialization, QMethodSequenceAndBearingTimes) {
-  const Scenario sc;
-  SensorReadings r = sc.readings();
-  const AttitudeSequence seq = qmethod_sequence(r, SensorNoise::paper(1.0), 30.0);
-  ASSERT_EQ(seq.times.size(), 31u);
-  for (std::size_t k = 0; k < seq.times.size(); ++k) {
-    EXPECT_LT(angular_distance_deg(seq.attitudes[k], sc.attitude(seq.times[k])), 1e-9);
-  }
-  EXPECT_EQ(bearing_times(r, {false, true, true}, 5.0), (std::vector<double>{0, 1, 2, 3, 4, 5}));
-  const AttitudeSequence c = constant_sequence({1.0, 2.0}, sc.q0);
-  EXPECT_EQ(c.attitudes.size(), 2u);
-  r.tam.clear();
-  expect_invalid([&] { (void)qmethod_sequence(r, SensorNoise::paper(1.0), 30.0); },
-                 "qmethod_sequence: no time in [0, 30] s with both a sun and a TAM reading");
-}
 
 // ---- configuration errors ------------------------------------------------------------------
 
