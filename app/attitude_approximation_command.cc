@@ -175,9 +175,7 @@ void define_options(CLI::App& app, Options& o) {
   footer.replace(footer.find("<QUICK>"), 7, quick.preset.value_or(""));
   app.footer(footer);
   const auto add = [&app](const char* name, std::string& target, const char* placeholder, const std::string& text,
-                          const CLI::Validator& check) {
-    app.add_option(name, target, text)->option_text(placeholder)->check(check);
-  };
+                          const CLI::Validator& check) { add_checked_option(app, name, target, placeholder, text, check); };
   add("--orders", o.orders, "LIST",
       "spline orders O: a range A..B or a comma-separated list, each\n" + std::to_string(kMinOrder) + ".." +
           std::to_string(kMaxOrder) + " (default: 2..9)",

@@ -127,9 +127,7 @@ void define_options(CLI::App& app, AttitudeOptions& o) {
   app.description(kDescription);
   app.footer(kFooter);
   const auto add = [&app](const char* name, std::string& target, const char* placeholder, const std::string& text,
-                          const CLI::Validator& check) {
-    app.add_option(name, target, text)->option_text(placeholder)->check(check);
-  };
+                          const CLI::Validator& check) { add_checked_option(app, name, target, placeholder, text, check); };
   const auto positive = [](double x) { return x > 0.0; };
   const auto non_negative = [](double x) { return x >= 0.0; };
   add("--sensors", o.sensors, "LIST",

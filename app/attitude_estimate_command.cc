@@ -143,9 +143,7 @@ void define_options(CLI::App& app, EstimateOptions& o) {
   app.description(kDescription);
   app.footer(kFooter);
   const auto add = [&app](const char* name, std::string& target, const char* placeholder, const std::string& text,
-                          const CLI::Validator& check) {
-    app.add_option(name, target, text)->option_text(placeholder)->check(check);
-  };
+                          const CLI::Validator& check) { add_checked_option(app, name, target, placeholder, text, check); };
   const auto positive = [](double x) { return x > 0.0; };
   const auto non_negative = [](double x) { return x >= 0.0; };
   add("--gyro", o.gyro, "FILE", "gyroscope readings (t,x,y,z; rad/s); without it the dynamics model", path_check("--gyro"));

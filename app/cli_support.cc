@@ -168,6 +168,11 @@ CLI::Validator text_check(std::function<std::string(const std::string&)> check) 
   return CLI::Validator([check = std::move(check)](std::string& text) { return check(text); }, "");
 }
 
+CLI::Option* add_checked_option(CLI::App& app, const char* name, std::string& target, const char* placeholder,
+                                const std::string& text, const CLI::Validator& check) {
+  return app.add_option(name, target, text)->option_text(placeholder)->check(check);
+}
+
 CLI::Validator path_check(const std::string& flag) {
   return text_check([flag](const std::string& text) {
     return text.empty() ? "option " + flag + " needs a non-empty value" : std::string();

@@ -87,6 +87,11 @@ void check_writable_file(const std::string& flag, const std::string& path);
 /// A validator that runs `check` on the text: `check` returns "" to accept or the whole message.
 CLI::Validator text_check(std::function<std::string(const std::string&)> check);
 
+/// Adds the string option `name` bound to `target`, shown as "<name> <placeholder>" with `text` in
+/// the help and validated by `check` (the one way every subcommand defines a valued option).
+CLI::Option* add_checked_option(CLI::App& app, const char* name, std::string& target, const char* placeholder,
+                                const std::string& text, const CLI::Validator& check);
+
 /// A validator for a path option: any non-empty text ("option <flag> needs a non-empty value").
 CLI::Validator path_check(const std::string& flag);
 

@@ -99,7 +99,7 @@ void define_options(CLI::App& app, ImuOptions& o) {
   app.footer(kFooter);
   const auto add = [&app](const char* group, const char* name, std::string& target, const char* placeholder,
                           const std::string& text, const CLI::Validator& check) {
-    app.add_option(name, target, text)->option_text(placeholder)->check(check)->group(group);
+    add_checked_option(app, name, target, placeholder, text, check)->group(group);
   };
   const auto positive = [](double x) { return x > 0.0; };
   const auto non_negative = [](double x) { return x >= 0.0; };
