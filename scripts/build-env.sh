@@ -3,15 +3,22 @@
 #   - every build with Ninja (Debian's ninja-build; CMAKE_GENERATOR is read by every cmake -S -B here
 #     and in the helper scripts);
 #   - ccache as the compiler launcher when it is installed, with paths relative to the checkout so
-#     that another clone hits the same cache entries: ctopt_launcher holds the cmake argument;
+#     that another clone hits the same cache entries;
+#   - LLVM's linker lld (Debian's lld) for every executable and library when it is installed: it links
+#     the test executables about twice as fast as GNU ld (docs/BUILDING.md, "Linking with lld");
+#   - ctopt_cmake_args holds the cmake arguments of both, for every configure of the two commands;
 #   - ctopt_use_ninja DIR...: a build folder configured earlier with another generator (Make, before
 #     these scripts used Ninja) cannot be reconfigured with Ninja, so its CMake cache is removed (the
 #     objects are still in ccache).
 export CMAKE_GENERATOR=Ninja
-ctopt_launcher=()
+ctopt_cmake_args=()
 if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$PWD"
-  ctopt_launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  ctopt_cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+if command -v ld.lld >/dev/null; then
+  ctopt_cmake_args+=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=lld
+                     -DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=lld)
 fi
 ctopt_use_ninja() {
   local dir

@@ -52,17 +52,15 @@ for tool in clang clang++; do
   fi
 done
 jobs=$(nproc 2>/dev/null || echo 2)
-launcher=()
-# Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache then
-# must not hash the build directory into the key, or no other checkout would reuse the objects.
-if command -v ccache >/dev/null; then
-  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+# ccache and lld as in the README commands (scripts/build-env.sh). Line tables only (enough for the
+# sanitizers' stack traces, cheaper to compile than -g); ccache then must not hash the build directory
+# into the key, or no other checkout would reuse the objects.
+source scripts/build-env.sh
+export CCACHE_NOHASHDIR=1
 if ((configure)); then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -gline-tables-only" \
     -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
-    -DCTOPT_BUILD_EXAMPLES=OFF "${launcher[@]}" >/dev/null
+    -DCTOPT_BUILD_EXAMPLES=OFF "${ctopt_cmake_args[@]}" >/dev/null
 fi
 cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}" ctopt_cli
 mkdir -p "$build/artifacts" "$build/dict"

@@ -27,6 +27,7 @@ packages=(
   python3-matplotlib   # ctopt attitude plot (scripts/plot_results.py)
   doxygen              # API reference and its documentation check (scripts/api-docs.sh)
   clang libclang-rt-14-dev  # libFuzzer and clang's sanitizer runtimes (scripts/fuzz.sh, tests/fuzz)
+  lld                  # LLVM's linker, for both builds (scripts/build-env.sh: faster links than GNU ld)
   # The Python package ctopt (python/, docs/PYTHON.md; CMake option CTOPT_BUILD_PYTHON): the module's
   # headers, numpy, pybind11 and the pytest suite; venv, setuptools and wheel for
   # `pip install --no-build-isolation ./python` in a virtual environment.

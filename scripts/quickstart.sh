@@ -10,7 +10,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 source scripts/build-env.sh
 ctopt_use_ninja build/release
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF \
-  "${ctopt_launcher[@]}" >/dev/null
+  "${ctopt_cmake_args[@]}" >/dev/null
 cmake --build build/release --target ctopt_cli -j "$jobs"
 echo
 if (($#)); then

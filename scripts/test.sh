@@ -61,7 +61,7 @@ report() {
 
 release_configure() {
   cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON \
-    -DCTOPT_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON "${ctopt_launcher[@]}" >/dev/null
+    -DCTOPT_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_configure() {
   # Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache
@@ -71,7 +71,7 @@ sanitize_configure() {
     -DCTOPT_LONG_TEST_COMPILE_OPTIONS=-O1 \
     -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF \
     -DCTOPT_BUILD_EXAMPLES=OFF \
-    "${ctopt_launcher[@]}" >/dev/null
+    "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_build() { CCACHE_NOHASHDIR=1 cmake --build build/sanitize -j "$jobs"; }
 sanitize_tests() {
