@@ -60,7 +60,11 @@ TEST(Initialization, GyroWithAnUnknownLargeBiasFindsTheRightMinimumOnEverySeed) 
   c.initial_bias_deg_per_h = 700.0;
   c.prior_bias_sigma_deg_per_h = 700.0;
   c.duration = 0.12 * 3600.0;
+#ifdef CTOPT_SANITIZED
+  c.seeds = 4;  // seeds 200-203 under the sanitizers, the same bounds; the claim "every seed" is the Release build's
+#else
   c.seeds = 10;
+#endif
   c.first_seed = 200;
   c.threads = 2;
   const ExperimentResults r = run_experiment(c);
@@ -92,7 +96,11 @@ TEST(Initialization, Fig3DynamicsConvergesOnEverySeedFromHalfAnHour) {
   c.sweep.reset();
   c.duration = 1800.0;
   c.estimators = {"spl4", "MEKF"};
+#ifdef CTOPT_SANITIZED
+  c.seeds = 1;  // seed 0 under the sanitizers, the same bounds; the claim "every seed" is the Release build's
+#else
   c.seeds = 3;
+#endif
   c.threads = 2;
   const ExperimentResults r = run_experiment(c);
   EXPECT_TRUE(r.at(0, 0).failed.empty());

@@ -71,10 +71,7 @@ const std::vector<S3>& clean_filter() {
   return q;
 }
 
-/// The RMS error against the truth of the batch estimator (filter) on `rec`, deg.
-double batch_error(const ImuRecording& rec, const ImuSettings& s = ImuSettings::consumer_mems()) {
-  return rms_angle(rec, batch(rec, s), sim().truth, "batch");
-}
+/// The RMS error against the truth of the filter on `rec`, deg.
 double filter_error(const ImuRecording& rec) { return rms_angle(rec, filter(rec), sim().truth, "madgwick"); }
 /// How far the bad data moved the batch estimate (filter estimate) from the clean run's: RMS angle
 /// between the two at the kept samples, deg. This isolates the effect of the bad data from the
@@ -242,9 +239,10 @@ TEST(ImuBadData, DroppedSamples) {
   // Measured (40 s): shifts 0.063° (batch; 0.42° before a step across a dropped sample was bridged by
   // the mean of its neighbours, step_rate) and 0.046° (filter); the batch error against the truth
   // 1.11× the clean run's.
-  EXPECT_LT(batch_shift(r), 0.1);
+  const std::vector<S3> q = batch(r);  // one solve for both the shift and the error
+  EXPECT_LT(rms_angle(r, q, clean_batch(), "batch"), 0.1);
   EXPECT_LT(filter_shift(r), 0.08);
-  EXPECT_LT(batch_error(r), 1.2 * batch_error(sim().recording));
+  EXPECT_LT(rms_angle(r, q, sim().truth, "batch"), 1.2 * rms_angle(sim().recording, clean_batch(), sim().truth, "batch"));
 }
 
 ImuRecording silenced(bool accel, bool mag, double t0, double t1) {

@@ -2,9 +2,11 @@
 // same synthetic recordings as accuracy_test.cc: the Riemannian orientation error during motion of
 // estimate_orientation with its defaults, and of the filter at its default gain and at the best of a
 // sweep of gains chosen with the truth (the most favourable filter a user could tune). The numbers
-// printed here are the ones docs/IMU.md records ("Against a filter"). The full 3-min recording in
-// every build, also under ASan (about 20 s there): on the 40 s ASan variant of accuracy_test.cc the
-// claim would be a different one (one window, start included: batch 0.43° against the filter's 0.69°).
+// printed here are the ones docs/IMU.md records ("Against a filter"): the full 3-min recording of the
+// Release build. The sanitizer build (CTOPT_SANITIZED) runs the same comparison with the same bounds
+// on the 40 s variant of accuracy_test.cc (test::kStandardDuration, a 5 s disturbance), which costs a
+// fifth of the 3-min run's 25 s + 49 s there: the memory and undefined-behaviour checks need the code
+// paths, the figures of IMU.md are the Release build's.
 #include <cstdio>
 #include <limits>
 
@@ -26,7 +28,11 @@ test::ErrorStats filter_errors(const SimulatedRecording& sim, double beta) {
 }
 
 void compare(bool disturbed) {
+#if defined(CTOPT_SANITIZED)
+  const SimulatedRecording sim = simulate_recording(test::standard_recording(disturbed));
+#else
   const SimulatedRecording sim = simulate_recording(test::standard_recording(disturbed, 180.0, 20.0));
+#endif
   const test::ErrorStats batch =
       test::motion_errors(sim, estimate_orientation(sim.recording, ImuSettings::consumer_mems()), test::angle_deg);
   const test::ErrorStats filter_default = filter_errors(sim, MadgwickSettings{}.beta);

@@ -22,14 +22,23 @@ double heading_deg(const S3& est, const S3& truth) {
   return 2.0 * std::atan(std::abs(d.coeffs()(2) / d.coeffs()(3))) * 180.0 / std::numbers::pi;
 }
 
-/// A BROAD-like recording: 286 Hz, rest at the start and the end, motion in between.
+/// A BROAD-like recording: 286 Hz, rest at the start and the end, motion in between: 90 s (10 s of
+/// rest, 35 s stretches of motion) in the Release build; in the sanitizer build (CTOPT_SANITIZED) the
+/// same tests with the same bounds on half of it, 45 s (5 s of rest, 17.5 s stretches), which
+/// halves their 83 s there.
 SimulationSettings broad_like(std::uint64_t seed) {
   SimulationSettings s;
+#if defined(CTOPT_SANITIZED)
+  s.duration = 45.0;
+  s.rest_duration = 5.0;
+  s.motion_duration = 17.5;
+#else
   s.duration = 90.0;
-  s.rate = 286.0;
-  s.seed = seed;
   s.rest_duration = 10.0;
   s.motion_duration = 35.0;
+#endif
+  s.rate = 286.0;
+  s.seed = seed;
   return s;
 }
 

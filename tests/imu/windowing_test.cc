@@ -12,10 +12,17 @@
 namespace ctopt::imu {
 namespace {
 
-// The same recording in every build: on a shorter one (40 s, 16 s windows, as the sanitizer build
-// once ran) the redesigned estimator's windowed RMS is 2.3x the single window's, not within 1.3x.
+// 150 s in 60 s windows in the Release build. The sanitizer build (CTOPT_SANITIZED) runs the same
+// checks with the same bounds on 100 s in 40 s windows (three windows, as in Release; measured there:
+// windowed RMS 0.15° against the single window's 0.21°). Shorter is too short: the windowed RMS is
+// 1.8x the single window's on 75 s in 30 s windows and 2.3x on 40 s in 16 s windows, not within 1.3x.
+#if defined(CTOPT_SANITIZED)
+constexpr double kDuration = 100.0;
+constexpr double kWindow = 40.0;
+#else
 constexpr double kDuration = 150.0;
 constexpr double kWindow = 60.0;
+#endif
 
 /// Largest angle (deg) between the estimate's and the truth's rotation from sample k to k + 1: a
 /// jump of the estimate shows up here.
