@@ -1,3 +1,4 @@
+add_compile_options(${CTOPT_NUMERIC_COVERAGE_OPTIONS})  # fuzzer builds: no trace-cmp here (CMakeLists.txt)
 ctopt_add_module(NAME lie
   SOURCES
     src/rotation_matrix.cc

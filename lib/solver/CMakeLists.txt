@@ -1,6 +1,7 @@
 # ctopt::solver — block-sparse Gauss–Newton / Levenberg–Marquardt (depends on core, lie).
 # With CTOPT_WITH_CHOLMOD (default) the CHOLMOD backend is compiled in (CTOPT_HAVE_CHOLMOD);
 # without it only Eigen's SimplicialLDLT is available.
+add_compile_options(${CTOPT_NUMERIC_COVERAGE_OPTIONS})  # fuzzer builds: no trace-cmp here (CMakeLists.txt)
 set(CTOPT_SOLVER_SOURCES
   src/manifold.cc
   src/loss_function.cc

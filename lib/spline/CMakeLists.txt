@@ -1,3 +1,4 @@
+add_compile_options(${CTOPT_NUMERIC_COVERAGE_OPTIONS})  # fuzzer builds: no trace-cmp here (CMakeLists.txt)
 ctopt_add_module(NAME spline
   SOURCES
     src/knot_sequence.cc
@@ -16,3 +17,4 @@ ctopt_add_module(NAME spline
   DEPS ctopt::lie Boost::headers)
 # Fitting, quaternion association and the spline file format (helper "fit").
 target_sources(ctopt_spline PRIVATE src/association.cc src/spline_file.cc src/fit.cc)
+set_source_files_properties(src/spline_file.cc PROPERTIES COMPILE_OPTIONS "${CTOPT_PARSER_COVERAGE_OPTIONS}")  # fuzz_spline_file

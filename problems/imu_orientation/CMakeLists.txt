@@ -20,3 +20,4 @@ ctopt_add_module(NAME imu
     src/filter_baseline.cc
     src/time_base.cc
   DEPS ctopt::attitude ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
+set_source_files_properties(src/csv.cc PROPERTIES COMPILE_OPTIONS "${CTOPT_PARSER_COVERAGE_OPTIONS}")  # fuzz_imu_csv

@@ -39,3 +39,4 @@ ctopt_add_module(NAME spacecraft
     src/spline_problem_o11_13.cc
     src/spline_problem_o14_16.cc
   DEPS ctopt::spacecraft_sim ctopt::attitude ctopt::expr ctopt::solver ctopt::spline ctopt::lie ctopt::core)
+set_source_files_properties(src/readings_file.cc src/model_file.cc PROPERTIES COMPILE_OPTIONS "${CTOPT_PARSER_COVERAGE_OPTIONS}")  # fuzz_readings_file, fuzz_cli_attitude
