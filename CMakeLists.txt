@@ -61,14 +61,14 @@ if(CTOPT_WERROR)
 endif()
 if(CTOPT_BUILD_FUZZERS)  # coverage instrumentation for libFuzzer in every library (clang)
   add_compile_options(-fsanitize=fuzzer-no-link)
-  # Without comparison tracing (trace-cmp) in the numeric code: lib/lie, spline, solver, expr, the
-  # problem modules, the experiments and the tests add these options to their directories. The
-  # parsers and the command line (lib/core, app/, the fuzz targets, the file readers) keep it, where it guides libFuzzer
-  # to the values the input is compared with. In the numeric code every integer comparison, the
-  # sanitizers' own checks among them, was a call into libFuzzer: it made the estimators' tests 3.1×
-  # slower under ASan/UBSan (docs/BUILDING.md, "Comparison tracing only where the input is parsed").
+  # No comparison tracing (trace-cmp) in the numeric code: lib/lie, spline, solver, expr, problems/,
+  # experiments/ and tests/ add CTOPT_NUMERIC_COVERAGE_OPTIONS to their directories. There every
+  # integer comparison, the sanitizers' own checks among them, was a call into libFuzzer, which made
+  # the estimators' tests 3.1x slower under ASan/UBSan (docs/BUILDING.md, "Comparison tracing only
+  # where the input is parsed"). The parsers keep it, where it guides libFuzzer to the values the
+  # input is compared with: lib/core, app/ and the fuzz targets by default, and the file readers in
+  # those directories, which have fuzz targets of their own, through CTOPT_PARSER_COVERAGE_OPTIONS.
   set(CTOPT_NUMERIC_COVERAGE_OPTIONS -fno-sanitize-coverage=trace-cmp)
-  # ... but the file readers in those directories, which fuzz targets of their own parse, keep it.
   set(CTOPT_PARSER_COVERAGE_OPTIONS -fsanitize-coverage=trace-cmp)
 endif()
 if(CTOPT_SANITIZE)
