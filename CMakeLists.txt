@@ -70,6 +70,12 @@ if(CTOPT_BUILD_FUZZERS)  # coverage instrumentation for libFuzzer in every libra
   # those directories, which have fuzz targets of their own, through CTOPT_PARSER_COVERAGE_OPTIONS.
   set(CTOPT_NUMERIC_COVERAGE_OPTIONS -fno-sanitize-coverage=trace-cmp)
   set(CTOPT_PARSER_COVERAGE_OPTIONS -fsanitize-coverage=trace-cmp)
+  # No coverage instrumentation at all in the test programs of tests/ (CTOPT_TEST_COVERAGE_OPTIONS):
+  # no fuzz target links them (tests/fuzz/CMakeLists.txt builds the fuzzers from the libraries and
+  # the targets' own sources), so their counters guided nothing and cost compile and run time
+  # (docs/BUILDING.md, "No coverage counters in the test programs"). The sanitizers' checks are
+  # unchanged there.
+  set(CTOPT_TEST_COVERAGE_OPTIONS -fno-sanitize=fuzzer-no-link)
 endif()
 if(CTOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

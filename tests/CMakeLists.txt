@@ -1,4 +1,4 @@
-add_compile_options(${CTOPT_NUMERIC_COVERAGE_OPTIONS})  # fuzzer builds: no trace-cmp here (CMakeLists.txt)
+add_compile_options(${CTOPT_TEST_COVERAGE_OPTIONS})  # fuzzer builds: no coverage counters in the tests (CMakeLists.txt)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(core)
