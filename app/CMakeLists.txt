@@ -17,6 +17,8 @@ install(TARGETS ctopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `ctopt attitude plot` runs scripts/plot_results.py (matplotlib): installed to share/ctopt, and found
 # in the source tree when run from the build tree (app/attitude_plot_command.cc).
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ctopt)
-set_property(SOURCE attitude_plot_command.cc APPEND PROPERTY COMPILE_DEFINITIONS
-  CTOPT_PLOT_SCRIPT_SOURCE="${PROJECT_SOURCE_DIR}/scripts/plot_results.py"
-  CTOPT_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/ctopt/plot_results.py")
+# The two paths are compiled in a generated file of their own (app/build_paths.hpp says why).
+set(CTOPT_PLOT_SCRIPT_SOURCE "${PROJECT_SOURCE_DIR}/scripts/plot_results.py")
+set(CTOPT_PLOT_SCRIPT_INSTALLED "${CMAKE_INSTALL_FULL_DATADIR}/ctopt/plot_results.py")
+configure_file(build_paths.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_paths.cc @ONLY)
+target_sources(ctopt_app_commands PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_paths.cc)

@@ -3,10 +3,10 @@
 //
 // The script is looked up in this order: $CTOPT_PLOT_SCRIPT; <dir of the executable>/../share/ctopt/
 // plot_results.py (an installed or relocated tree); the configured install path
-// (CTOPT_PLOT_SCRIPT_INSTALLED); the source tree's scripts/plot_results.py (CTOPT_PLOT_SCRIPT_SOURCE,
-// for the build tree). Python: $CTOPT_PYTHON if set, otherwise /usr/bin/python3 (Debian's
-// python3-matplotlib is installed for it), then the first python3 on PATH (a pyenv, venv or conda
-// python with its own matplotlib). The script checks its input first and exits with 3 when
+// (plot_script_installed_path()); the source tree's scripts/plot_results.py
+// (plot_script_source_path(), for the build tree; both from build_paths.hpp). Python: $CTOPT_PYTHON
+// if set, otherwise /usr/bin/python3 (Debian's python3-matplotlib is installed for it), then the
+// first python3 on PATH (a pyenv, venv or conda python with its own matplotlib). The script checks its input first and exits with 3 when
 // matplotlib cannot be imported; the next python is then tried.
 #include "attitude_plot_command.hpp"
 
@@ -25,6 +25,7 @@
 #include <system_error>
 #include <vector>
 
+#include "build_paths.hpp"
 #include "cli_support.hpp"
 #include "ctopt/core/error.hpp"
 
@@ -143,12 +144,8 @@ std::string find_script() {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) candidates.push_back((exe.parent_path().parent_path() / "share" / "ctopt" / "plot_results.py").string());
-#ifdef CTOPT_PLOT_SCRIPT_INSTALLED
-    candidates.emplace_back(CTOPT_PLOT_SCRIPT_INSTALLED);
-#endif
-#ifdef CTOPT_PLOT_SCRIPT_SOURCE
-    candidates.emplace_back(CTOPT_PLOT_SCRIPT_SOURCE);
-#endif
+    candidates.emplace_back(plot_script_installed_path());
+    candidates.emplace_back(plot_script_source_path());
   }
   std::string tried;
   for (const std::string& c : candidates) {

@@ -1,5 +1,5 @@
 // Tests of `ctopt attitude` (app/attitude_command.cc): called directly with string streams, and
-// through the built `ctopt` program (path from CMake, CTOPT_CLI_PATH).
+// through the built `ctopt` program (path from CMake, cli_paths.hpp).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/cli_paths.hpp"
 #include "command.hpp"
 #include "common/cli_test_support.hpp"
 #include "common/json_test_support.hpp"
@@ -20,9 +21,6 @@
 #include "ctopt/experiments/spacecraft/experiment.hpp"
 #include "ctopt/experiments/spacecraft/presets.hpp"
 
-#ifndef CTOPT_CLI_PATH
-#error "CTOPT_CLI_PATH must name the built ctopt program"
-#endif
 
 namespace ctopt {
 namespace {
@@ -390,7 +388,7 @@ TEST(AttitudeCommand, UnwritableOutputsExitOneBeforeTheRun) {
 
 // Runs the built program.
 Result run_program(const std::string& args) {
-  return test_support::run_program(CTOPT_CLI_PATH, args, temp_path("stderr.txt"));
+  return test_support::run_program(test_support::cli_path(), args, temp_path("stderr.txt"));
 }
 
 Result merge(const std::vector<std::string>& args) {
@@ -661,7 +659,7 @@ TEST(AttitudeCommand, UnobservableEstimateExitsOneUnlessAllowed) {
 // the registry as a string (the names live in experiments/spacecraft/src/presets.cc).
 TEST(AttitudePresetsWithBaselines, TheAppNamesNoPresetOfTheRegistry) {
   std::size_t files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(CTOPT_APP_SOURCE_DIR)) {
+  for (const auto& entry : std::filesystem::directory_iterator(test_support::app_source_dir())) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".cc" && ext != ".hpp") continue;
     ++files;

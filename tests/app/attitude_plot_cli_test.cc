@@ -1,5 +1,5 @@
 // Tests of `ctopt attitude plot` (app/attitude_plot_command.cc, scripts/plot_results.py), through the
-// built `ctopt` program (path from CMake, CTOPT_CLI_PATH) and in-process. matplotlib (Debian
+// built `ctopt` program (path from CMake, cli_paths.hpp) and in-process. matplotlib (Debian
 // python3-matplotlib) must be installed: a missing one is a failure that says to run
 // scripts/install-deps.sh.
 #include <cstdio>
@@ -10,13 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/cli_paths.hpp"
 #include "command.hpp"
 #include "common/cli_test_support.hpp"
 #include "ctopt/core/json.hpp"
 
-#ifndef CTOPT_CLI_PATH
-#error "CTOPT_CLI_PATH must name the built ctopt program"
-#endif
 
 namespace ctopt {
 namespace {
@@ -26,7 +24,7 @@ using Result = test_support::CommandResult;
 std::string temp_path(const std::string& name) { return test_support::temp_path("ctopt_plot_", name); }
 
 Result cli(const std::string& args, const std::string& environment = "") {
-  return test_support::run_program(environment + CTOPT_CLI_PATH, args, temp_path("stderr.txt"));
+  return test_support::run_program(environment + test_support::cli_path(), args, temp_path("stderr.txt"));
 }
 
 Result attitude(const std::vector<std::string>& args) { return test_support::run_command(app::run_attitude, args); }

@@ -1,5 +1,5 @@
 // Tests of `ctopt eval` (app/eval_command.cc): called directly with string streams, and through
-// the built `ctopt` program (path from CMake, CTOPT_CLI_PATH).
+// the built `ctopt` program (path from CMake, cli_paths.hpp).
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -12,15 +12,13 @@
 
 #include <gtest/gtest.h>
 
+#include "app/cli_paths.hpp"
 #include "command.hpp"
 #include "common/cli_test_support.hpp"
 #include "ctopt/core/format.hpp"
 #include "ctopt/lie/rn.hpp"
 #include "ctopt/spline/spline_file.hpp"
 
-#ifndef CTOPT_CLI_PATH
-#error "CTOPT_CLI_PATH must name the built ctopt program"
-#endif
 
 namespace ctopt {
 namespace {
@@ -221,7 +219,7 @@ TEST(EvalCommand, HelpDescribesOptionsAndFormats) {
 
 // Runs the built program.
 Result run_program(const std::string& args) {
-  return test_support::run_program(CTOPT_CLI_PATH, args, temp_path("stderr.txt"));
+  return test_support::run_program(test_support::cli_path(), args, temp_path("stderr.txt"));
 }
 
 TEST(EvalProgram, TheBuiltProgramGivesTheSameOutputAndExitCodes) {
