@@ -29,3 +29,19 @@ add_test(NAME scripts.no_early_exit_in_pipelines_finds_the_race
 set_tests_properties(scripts.no_early_exit_in_pipelines_finds_the_race PROPERTIES
   PASS_REGULAR_EXPRESSION "early_exit_fixture.sh:5: '\\| grep -q' ends a pipeline early"
   FAIL_REGULAR_EXPRESSION "early_exit_fixture.sh:6:")
+
+# No compile definition may hold the checkout's or the build folder's path: such an object is
+# compiled again in every fresh clone, ccache cannot reuse it (tests/scripts/no_checkout_paths_in_definitions.py).
+find_program(CTOPT_TEST_PYTHON3 NAMES python3)
+if(CTOPT_TEST_PYTHON3 AND CMAKE_EXPORT_COMPILE_COMMANDS AND CMAKE_GENERATOR MATCHES "Ninja|Makefiles")
+  add_test(NAME scripts.no_checkout_paths_in_definitions
+           COMMAND ${CTOPT_TEST_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/scripts/no_checkout_paths_in_definitions.py
+                   ${PROJECT_BINARY_DIR}/compile_commands.json ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  # ... and the check must find one: its fixture has one such definition (a.cc) and two harmless ones.
+  add_test(NAME scripts.no_checkout_paths_in_definitions_finds_one
+           COMMAND ${CTOPT_TEST_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/scripts/no_checkout_paths_in_definitions.py
+                   ${PROJECT_SOURCE_DIR}/tests/scripts/checkout_path_fixture.json /CHECKOUT /CHECKOUT/build)
+  set_tests_properties(scripts.no_checkout_paths_in_definitions_finds_one PROPERTIES
+    PASS_REGULAR_EXPRESSION "/CHECKOUT/a.cc: -DNAME=/CHECKOUT/scripts/x.py holds an absolute path"
+    FAIL_REGULAR_EXPRESSION "b.cc")
+endif()
