@@ -43,6 +43,12 @@ set(CTOPT_TEST_COMPILE_OPTIONS "${_ctopt_test_options_default}" CACHE STRING
 # tests would take up to 1.9 times longer to compile at -O1 (docs/BUILDING.md).
 set(CTOPT_LONG_TEST_COMPILE_OPTIONS "" CACHE STRING
     "Compile options for the test executables of the directories that set CTOPT_TESTS_RUN_LONG, instead of CTOPT_TEST_COMPILE_OPTIONS (empty: the same)")
+# One CTest test per GoogleTest test (the default: `ctest -R Suite.Name`, a failure names its test),
+# or one per test executable, all its tests in one process. scripts/test.sh's sanitizer build uses
+# the second: every test still runs, but 91 processes start under ASan instead of about 1000, each
+# start and LeakSanitizer's check at exit costing 40-75 ms there, and the build runs no test
+# executable to list its tests (docs/BUILDING.md, "One process per test executable").
+option(CTOPT_TEST_PER_EXECUTABLE "Register each test executable as one CTest test instead of one per GoogleTest test" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

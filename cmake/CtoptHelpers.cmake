@@ -37,6 +37,8 @@ endfunction()
 #   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-O1 by default in optimized
 #   builds, -O0 in scripts/test.sh's sanitizer build: the tests are template-heavy and run briefly,
 #   the libraries they test keep the build type's flags; docs/BUILDING.md).
+#   Each GoogleTest test is one CTest test (gtest_discover_tests), or, with CTOPT_TEST_PER_EXECUTABLE,
+#   the whole executable is one.
 #   COST: about the seconds of the executable's longest test under the sanitizers; every test of the
 #   executable gets it as CTest's COST, so that `ctest -j` starts the long ones first in a build
 #   folder that has no timings yet (CTest then uses the measured times in Testing/Temporary/).
@@ -51,7 +53,14 @@ function(ctopt_add_test name)
   endif()
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  if(T_COST)
+  if(CTOPT_TEST_PER_EXECUTABLE)
+    # One CTest test runs all the executable's tests in one process (CMakeLists.txt says when).
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 1800)
+    if(T_COST)
+      set_tests_properties(${name} PROPERTIES COST ${T_COST})
+    endif()
+  elseif(T_COST)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${T_COST})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -8,9 +8,9 @@
 #                 build (scripts/consumer-check.sh)
 #   5. sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer's
 #                 coverage instrumentation (libraries at -O2, the estimators' tests at -O1, the other
-#                 test executables at -O0; no benchmarks
-#                 or examples, which the Release build runs): every test run again under the
-#                 sanitizers, and the same build's fuzz targets
+#                 test executables at -O0; no benchmarks or examples, which the Release build runs):
+#                 every test run again under the sanitizers, each test executable as one CTest test
+#                 (CTOPT_TEST_PER_EXECUTABLE), and the same build's fuzz targets
 #   6. fuzz       every libFuzzer target for 30 s on that build (CTOPT_FUZZ_SECONDS changes the time,
 #                 0 skips the phase); the seed corpora and the regression inputs are also replayed by
 #                 both test builds (ctest -R fuzz_replay)
@@ -70,7 +70,7 @@ sanitize_configure() {
     -DCMAKE_CXX_FLAGS_RELEASE="-O2 -gline-tables-only" -DCTOPT_TEST_COMPILE_OPTIONS=-O0 \
     -DCTOPT_LONG_TEST_COMPILE_OPTIONS=-O1 \
     -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF \
-    -DCTOPT_BUILD_EXAMPLES=OFF \
+    -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_TEST_PER_EXECUTABLE=ON \
     "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_build() { CCACHE_NOHASHDIR=1 cmake --build build/sanitize -j "$jobs"; }
