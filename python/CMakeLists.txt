@@ -59,7 +59,8 @@ message(STATUS "ctopt: Python package for ${Python_EXECUTABLE} (Python ${Python_
                "installed into <prefix>/${CTOPT_PYTHON_INSTALL_DIR}")
 
 # The instantiations of the spline groups are spread over several files (spline_groups_*.cc) so
-# that they compile in parallel; each takes well under a minute.
+# that they compile in parallel; Rⁿ splines are made of R3 and R1 splines (src/rn_spline_handle.hpp),
+# so the module compiles 2 Rⁿ groups, not 16.
 pybind11_add_module(ctopt_python MODULE NO_EXTRAS
   src/module.cc
   src/errors.cc
@@ -67,13 +68,8 @@ pybind11_add_module(ctopt_python MODULE NO_EXTRAS
   src/spline_handle.cc
   src/spline_groups_s3.cc
   src/spline_groups_so3_se3_r3.cc
-  src/spline_groups_r1_2.cc
-  src/spline_groups_r4_5.cc
-  src/spline_groups_r6_7.cc
-  src/spline_groups_r8_9.cc
-  src/spline_groups_r10_11.cc
-  src/spline_groups_r12_13.cc
-  src/spline_groups_r14_15_16.cc
+  src/spline_groups_r1.cc
+  src/rn_spline_handle.cc
   src/spline_binding.cc
   src/spacecraft_binding.cc
   src/imu_binding.cc

@@ -1,9 +1,10 @@
 // python/src/spline_handle.cc — the group dispatch of spline_handle.hpp; the groups' code is in
-// spline_groups_*.cc.
+// spline_groups_*.cc (S3, SO3, SE3 and the blocks R3, R1) and rn_spline_handle.cc (R1 … R16).
 #include "spline_handle.hpp"
 
 #include <functional>
 
+#include "rn_spline_handle.hpp"
 #include "spline_handle_impl.hpp"
 
 namespace ctopt::python {
@@ -19,15 +20,24 @@ struct GroupEntry {
       fit;
 };
 
-#define CTOPT_PYTHON_GROUP_ENTRY(UNUSED, G) \
-  GroupEntry{std::string(G::kName), make_typed_spline<G>, fit_typed_spline<G>},
-
 const std::vector<GroupEntry>& group_entries() {
-  static const std::vector<GroupEntry> entries{CTOPT_PYTHON_FOR_EACH_GROUP(CTOPT_PYTHON_GROUP_ENTRY, )};
+  static const std::vector<GroupEntry> entries = [] {
+    std::vector<GroupEntry> e{
+        GroupEntry{std::string(S3::kName), make_typed_spline<S3>, fit_typed_spline<S3>},
+        GroupEntry{std::string(SO3::kName), make_typed_spline<SO3>, fit_typed_spline<SO3>},
+        GroupEntry{std::string(SE3::kName), make_typed_spline<SE3>, fit_typed_spline<SE3>},
+    };
+    // R1 … R16: R3 and R1 splines on the same knots (rn_spline_handle.hpp).
+    for (int n = 1; n <= kMaxRnDimension; ++n)
+      e.push_back(GroupEntry{rn_group_name(n), [n](const SplineFile& file) { return make_rn_spline(n, file); },
+                             [n](const KnotSequence& knots, std::span<const double> times,
+                                 std::span<const double> samples, const FitOptions& options) {
+                               return fit_rn_spline(n, knots, times, samples, options);
+                             }});
+    return e;
+  }();
   return entries;
 }
-
-#undef CTOPT_PYTHON_GROUP_ENTRY
 
 std::string joined(const std::vector<std::string>& names) {
   std::string text;

@@ -1,8 +1,9 @@
 // python/src/spline_handle.hpp — a Lie-group spline of any group and order behind one interface,
 // for the Python class ctopt.Spline (spline_binding.cc).
 //
-// A SplineHandle owns an AnySpline<G> for one of the groups of the spline file format
-// (ctopt/spline/spline_file.hpp): S3, SO3, SE3 and R1 … R16, and speaks in the file's coordinates:
+// A SplineHandle is a spline of one of the groups of the spline file format
+// (ctopt/spline/spline_file.hpp): S3, SO3, SE3 (an AnySpline<G>) and R1 … R16 (AnySpline<R3> and
+// AnySpline<Rn<1>> on the same knots, rn_spline_handle.hpp), and speaks in the file's coordinates:
 // a value is its file coordinates (S3 [x, y, z, w]; SO3/SE3 the matrix column-major; Rn the point
 // x), a time derivative d^k g/dt^k the same coordinates of the ambient derivative. Nothing here
 // knows Python: the binding converts arrays and releases the GIL around evaluate() and fit_spline().
@@ -12,7 +13,9 @@
 // so the results are the same doubles (python/tests/test_spline_cli.py checks it bit for bit).
 //
 // The group-specific code (TypedSplineHandle<G>, spline_handle_impl.hpp) is compiled in several
-// translation units, spline_groups_*.cc, so that the 285 (group, order) splines build in parallel.
+// translation units, spline_groups_*.cc, so that the 75 (group, order) splines of S3, SO3, SE3, R3
+// and R1 build in parallel; an Rⁿ spline is made of R3 and R1 splines on the same knots
+// (rn_spline_handle.hpp).
 #pragma once
 
 #include <memory>

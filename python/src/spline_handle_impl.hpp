@@ -1,9 +1,10 @@
 // python/src/spline_handle_impl.hpp — TypedSplineHandle<G>, the SplineHandle of one group
 // (spline_handle.hpp), and the per-group entry points that spline_groups_*.cc instantiate.
 //
-// Include only from those translation units: each compiles the code of a few groups for all orders
-// 2 … 16 (for Rn with n ≠ 3 also the LieSpline members themselves, which the library compiles only
-// for S3, SO3, SE3 and R3; the including file includes ctopt/spline/lie_spline_impl.hpp for that).
+// Include only from those translation units (and rn_spline_handle.cc, for the declarations): each
+// compiles the code of a few groups for all orders 2 … 16 (for R1 also the LieSpline members
+// themselves, which the library compiles only for S3, SO3, SE3 and R3; spline_groups_r1.cc includes
+// ctopt/spline/lie_spline_impl.hpp for that).
 #pragma once
 
 #include <algorithm>
@@ -150,14 +151,11 @@ std::shared_ptr<SplineHandle> fit_typed_spline(const KnotSequence& knots, std::s
   EXTERN template std::shared_ptr<SplineHandle> fit_typed_spline<G>(                         \
       const KnotSequence&, std::span<const double>, std::span<const double>, const FitOptions&);
 
-/// Applies MACRO(EXTERN, G) to every group of the spline file format.
-#define CTOPT_PYTHON_FOR_EACH_GROUP(MACRO, EXTERN)                                                    \
-  MACRO(EXTERN, S3) MACRO(EXTERN, SO3) MACRO(EXTERN, SE3) MACRO(EXTERN, Rn<1>) MACRO(EXTERN, Rn<2>) \
-  MACRO(EXTERN, Rn<3>) MACRO(EXTERN, Rn<4>) MACRO(EXTERN, Rn<5>) MACRO(EXTERN, Rn<6>)               \
-  MACRO(EXTERN, Rn<7>) MACRO(EXTERN, Rn<8>) MACRO(EXTERN, Rn<9>) MACRO(EXTERN, Rn<10>)              \
-  MACRO(EXTERN, Rn<11>) MACRO(EXTERN, Rn<12>) MACRO(EXTERN, Rn<13>) MACRO(EXTERN, Rn<14>)           \
-  MACRO(EXTERN, Rn<15>) MACRO(EXTERN, Rn<16>)
+/// Applies MACRO(EXTERN, G) to every group with a TypedSplineHandle: S3, SO3, SE3 and the two blocks
+/// R3, R1 of which the Rⁿ splines are made (rn_spline_handle.hpp).
+#define CTOPT_PYTHON_FOR_EACH_TYPED_GROUP(MACRO, EXTERN) \
+  MACRO(EXTERN, S3) MACRO(EXTERN, SO3) MACRO(EXTERN, SE3) MACRO(EXTERN, Rn<1>) MACRO(EXTERN, Rn<3>)
 
-CTOPT_PYTHON_FOR_EACH_GROUP(CTOPT_PYTHON_SPLINE_GROUP, extern)
+CTOPT_PYTHON_FOR_EACH_TYPED_GROUP(CTOPT_PYTHON_SPLINE_GROUP, extern)
 
 }  // namespace ctopt::python

@@ -110,6 +110,66 @@ def test_r3_spline_is_the_classic_b_spline():
         np.testing.assert_allclose(s.evaluate(t), expected, atol=1e-12)
 
 
+def de_boor_basis(knots, i, p, t):
+    """B_{i,p}(t) by De Boor's recursion (independent of ctopt), with the valid range's end included."""
+    if p == 0:
+        return 1.0 if knots[i] <= t < knots[i + 1] else 0.0
+    a = 0.0 if knots[i + p] == knots[i] else (t - knots[i]) / (knots[i + p] - knots[i]) * de_boor_basis(knots, i, p - 1, t)
+    b = 0.0 if knots[i + p + 1] == knots[i + 1] else \
+        (knots[i + p + 1] - t) / (knots[i + p + 1] - knots[i + 1]) * de_boor_basis(knots, i + 1, p - 1, t)
+    return a + b
+
+
+@pytest.mark.parametrize("n", [1, 2, 4, 5, 7, 16])
+@pytest.mark.parametrize("order", [2, 3, 6, 16])
+def test_rn_splines_are_the_classic_b_spline_in_every_coordinate(n, order):
+    # Rⁿ splines are made of R3 and R1 splines on the same knots (python/src/rn_spline_handle.hpp):
+    # every coordinate, across the blocks' boundaries, is De Boor's B-spline of that coordinate,
+    # and each block of coordinates is bit for bit the R3 / R1 spline of those coordinates alone.
+    knots = nonuniform_knots(order, 4)
+    rng = np.random.default_rng(100 * n + order)
+    vertices = rng.normal(size=(len(knots) - order, n))
+    s = ctopt.Spline(f"R{n}", order, knots, vertices)
+    assert (s.group, s.vertex_size) == (f"R{n}", n)
+    np.testing.assert_array_equal(s.control_vertices, vertices)
+    what = ["value", "derivative_1", "derivative_2", "derivative_3"]
+    t = np.linspace(s.t_min, s.t_max - 1e-9, 7)
+    r = s.evaluate(t, what)
+    for i, ti in enumerate(t):
+        expected = sum(de_boor_basis(knots, j, order - 1, ti) * vertices[j] for j in range(len(vertices)))
+        np.testing.assert_allclose(r["value"][i], expected, atol=1e-12)
+    offset = 0
+    for width in [3] * (n // 3) + [1] * (n % 3):
+        block = ctopt.Spline(f"R{width}", order, knots, vertices[:, offset:offset + width]).evaluate(t, what)
+        for q in what:
+            assert np.array_equal(r[q][:, offset:offset + width], block[q]), (q, offset)
+        offset += width
+    # The derivatives are the value's: central differences inside the valid range.
+    h = 1e-6
+    inner = np.linspace(s.t_min + 0.01, s.t_max - 0.01, 5)
+    if order > 2:
+        fd = (s.evaluate(inner + h) - s.evaluate(inner - h)) / (2 * h)
+        np.testing.assert_allclose(s.evaluate(inner, "derivative_1"), fd, rtol=1e-5, atol=1e-5)
+
+
+def test_rn_fit_is_the_fit_of_every_coordinate():
+    # The fit of Section III.G is the same least-squares problem for every coordinate.
+    t = np.linspace(0.0, 4.0, 41)
+    n = 7
+    samples = np.stack([np.sin((k + 1) * 0.15 * t) + 0.1 * k * t for k in range(n)], axis=1)
+    knots = ctopt.uniform_knots(0.0, 4.0, 4, segments=8)
+    s = ctopt.Spline.fit(f"R{n}", 4, knots, t, samples, accel_penalty=1e-4)
+    assert s.group == f"R{n}" and s.control_vertices.shape == (11, n)
+    for k in range(n):
+        one = ctopt.Spline.fit("R1", 4, knots, t, samples[:, k], accel_penalty=1e-4)
+        np.testing.assert_allclose(s.control_vertices[:, k], one.control_vertices[:, 0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.evaluate(t), samples, atol=0.05)
+    # A cubic is reproduced exactly without the penalty.
+    cubic = np.stack([t**3 - k * t for k in range(n)], axis=1)
+    exact = ctopt.Spline.fit(f"R{n}", 4, knots, t, cubic, accel_penalty=0.0)
+    np.testing.assert_allclose(exact.evaluate(t), cubic, atol=1e-9)
+
+
 def test_s3_rates_are_consistent_with_the_value():
     s = ctopt.Spline("S3", 5, nonuniform_knots(5, 8), random_vertices("S3", 12, np.random.default_rng(1)))
     t = np.linspace(s.t_min + 0.1, s.t_max - 0.1, 5)
@@ -234,6 +294,12 @@ def test_evaluate_errors():
         r3.evaluate(0.5, ["value", "omega_body"])
     with pytest.raises(ValueError, match=r"^times: expected shape \(N,\), got \(2, 2\)$"):
         s.evaluate(np.ones((2, 2)))
+    r5 = ctopt.Spline("R5", 3, ctopt.uniform_knots(0.0, 1.0, 3, segments=2), np.zeros((4, 5)))
+    with pytest.raises(ValueError, match=r"^what: 'alpha_body' needs a unit-quaternion spline \(group S3\), but this "
+                                         r"spline has group R5$"):
+        r5.evaluate(0.5, ["value", "alpha_body"])
+    with pytest.raises(ValueError, match=r"^times\[2\] = 1\.5 is outside the valid range \[0, 1\] of the spline$"):
+        r5.evaluate([0.0, 1.0, 1.5])
 
 
 def test_file_errors(tmp_path):
@@ -266,6 +332,10 @@ def test_fit_errors():
     with pytest.raises(ValueError, match=r"^fit_spline: times\[0\] = 5 is outside the valid range \[0, 2\] of the "
                                          r"knot sequence$"):
         ctopt.Spline.fit("R2", 4, knots, t + 5.0, np.zeros((5, 2)))
+    r5 = np.zeros((5, 5))
+    r5[3, 4] = np.nan
+    with pytest.raises(ValueError, match=r"^fit_spline: sample 3 \[0, 0, 0, 0, nan\] has a non-finite coefficient$"):
+        ctopt.Spline.fit("R5", 4, knots, t, r5)
     with pytest.raises(ValueError, match=r"^group 'S9' is not known, expected one of S3, SO3, SE3, R1, R2, R3, R4, "
                                          r"R5, R6, R7, R8, R9, R10, R11, R12, R13, R14, R15, R16$"):
         ctopt.Spline.fit("S9", 4, knots, t, q)
