@@ -14,6 +14,11 @@ export CMAKE_GENERATOR=Ninja
 ctopt_cmake_args=()
 if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$PWD"
+  # Depend mode: on a miss ccache takes the headers from the compiler's own -MD file (CMake's Ninja
+  # generator asks for one on every compile) instead of running the preprocessor first, which cost
+  # about 0.3 s per object on a cold build (docs/BUILDING.md, "ccache without the preprocessor").
+  # Hits are direct-mode hits as before, and entries written without it are still found.
+  export CCACHE_DEPEND=1
   ctopt_cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 if command -v ld.lld >/dev/null; then
