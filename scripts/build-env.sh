@@ -3,7 +3,7 @@
 #   - every build with Ninja (Debian's ninja-build; CMAKE_GENERATOR is read by every cmake -S -B here
 #     and in the helper scripts);
 #   - ccache as the compiler launcher when it is installed, with paths relative to the checkout so
-#     that another clone hits the same cache entries;
+#     that another clone hits the same cache entries, in depend mode (no preprocessor run on a miss);
 #   - LLVM's linker lld (Debian's lld) for every executable and library when it is installed: it links
 #     the test executables about twice as fast as GNU ld (docs/BUILDING.md, "Linking with lld");
 #   - ctopt_cmake_args holds the cmake arguments of both, for every configure of the two commands;

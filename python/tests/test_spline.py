@@ -110,14 +110,19 @@ def test_r3_spline_is_the_classic_b_spline():
         np.testing.assert_allclose(s.evaluate(t), expected, atol=1e-12)
 
 
-def de_boor_basis(knots, i, p, t):
-    """B_{i,p}(t) by De Boor's recursion (independent of ctopt), with the valid range's end included."""
-    if p == 0:
-        return 1.0 if knots[i] <= t < knots[i + 1] else 0.0
-    a = 0.0 if knots[i + p] == knots[i] else (t - knots[i]) / (knots[i + p] - knots[i]) * de_boor_basis(knots, i, p - 1, t)
-    b = 0.0 if knots[i + p + 1] == knots[i + 1] else \
-        (knots[i + p + 1] - t) / (knots[i + p + 1] - knots[i + 1]) * de_boor_basis(knots, i + 1, p - 1, t)
-    return a + b
+def de_boor_basis(knots, p, t):
+    """All B_{i,p}(t), i = 0 … len(knots) − p − 2, by the Cox–De Boor recursion (independent of ctopt),
+    degree by degree (O(p · len(knots)) operations, not the 2^p of the plain recursion)."""
+    b = np.array([1.0 if knots[i] <= t < knots[i + 1] else 0.0 for i in range(len(knots) - 1)])
+    for d in range(1, p + 1):
+        nxt = np.zeros(len(knots) - d - 1)
+        for i in range(len(nxt)):
+            if knots[i + d] != knots[i]:
+                nxt[i] += (t - knots[i]) / (knots[i + d] - knots[i]) * b[i]
+            if knots[i + d + 1] != knots[i + 1]:
+                nxt[i] += (knots[i + d + 1] - t) / (knots[i + d + 1] - knots[i + 1]) * b[i + 1]
+        b = nxt
+    return b
 
 
 @pytest.mark.parametrize("n", [1, 2, 4, 5, 7, 16])
@@ -136,7 +141,7 @@ def test_rn_splines_are_the_classic_b_spline_in_every_coordinate(n, order):
     t = np.linspace(s.t_min, s.t_max - 1e-9, 7)
     r = s.evaluate(t, what)
     for i, ti in enumerate(t):
-        expected = sum(de_boor_basis(knots, j, order - 1, ti) * vertices[j] for j in range(len(vertices)))
+        expected = de_boor_basis(knots, order - 1, ti) @ vertices
         np.testing.assert_allclose(r["value"][i], expected, atol=1e-12)
     offset = 0
     for width in [3] * (n // 3) + [1] * (n % 3):
