@@ -32,6 +32,19 @@ function(ctopt_add_module)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+# _ctopt_test_executable_options(<target> <deps>...): what every test executable gets: the test
+# compile options (CTOPT_TESTS_RUN_LONG is set by the calling directory for the tests of whole
+# estimators; CMakeLists.txt), GoogleTest with its main, and tests/ on the include path.
+function(_ctopt_test_executable_options target)
+  if(CTOPT_TESTS_RUN_LONG AND CTOPT_LONG_TEST_COMPILE_OPTIONS)
+    target_compile_options(${target} PRIVATE ${CTOPT_LONG_TEST_COMPILE_OPTIONS})
+  elseif(CTOPT_TEST_COMPILE_OPTIONS)
+    target_compile_options(${target} PRIVATE ${CTOPT_TEST_COMPILE_OPTIONS})
+  endif()
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endfunction()
+
 # ctopt_add_test(<name> SOURCES ... [DEPS ...] [COST <seconds>])
 #   One GoogleTest executable registered with CTest (tests discovered per TEST()). The options in
 #   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-O1 by default in optimized
@@ -45,14 +58,7 @@ endfunction()
 function(ctopt_add_test name)
   cmake_parse_arguments(T "" "COST" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  # CTOPT_TESTS_RUN_LONG: set by the calling directory (the tests of whole estimators; CMakeLists.txt).
-  if(CTOPT_TESTS_RUN_LONG AND CTOPT_LONG_TEST_COMPILE_OPTIONS)
-    target_compile_options(${name} PRIVATE ${CTOPT_LONG_TEST_COMPILE_OPTIONS})
-  elseif(CTOPT_TEST_COMPILE_OPTIONS)
-    target_compile_options(${name} PRIVATE ${CTOPT_TEST_COMPILE_OPTIONS})
-  endif()
-  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  _ctopt_test_executable_options(${name} ${T_DEPS})
   if(CTOPT_TEST_PER_EXECUTABLE)
     # One CTest test runs all the executable's tests in one process (CMakeLists.txt says when).
     add_test(NAME ${name} COMMAND ${name})
@@ -64,5 +70,136 @@ function(ctopt_add_test name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${T_COST})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+# ctopt_add_test_batch(<executable> [DEPS ...]
+#                      TEST <name> <source>... [COST <seconds>]
+#                      TEST <name> <source>... [COST <seconds>] ...)
+#   The tests of several small test files in one GoogleTest executable, compiled four files to a
+#   translation unit: most of a small test object's compile time is the headers every test file
+#   shares (GoogleTest, Eigen, the problem modules), so files in batches of four compile in about
+#   60 % (g++) to 80 % (clang with the sanitizers) of the time they take apart (docs/BUILDING.md,
+#   "Small test files in batches").
+#   Each TEST is what ctopt_add_test(<name> SOURCES <source>... COST ...) was: its tests keep their
+#   names and their COST, and with CTOPT_TEST_PER_EXECUTABLE they are one CTest test named <name>
+#   that runs only them (--gtest_filter with the suites of its files, read from their TEST, TEST_F,
+#   TEST_P and TYPED_TEST lines). A last filter, <executable>.unlisted, runs every test that no
+#   TEST's filter names, so that a test the parser misses still runs (it runs none when all are
+#   listed).
+#   The batch sources are generated in the build folder and include the test files by their path
+#   relative to the checkout (not CMake's UNITY_BUILD, whose files name the absolute path and so
+#   never come from ccache in another clone). Names at namespace scope must be unique across the
+#   files of one executable.
+function(ctopt_add_test_batch executable)
+  set(deps "")
+  set(names "")
+  set(mode "")
+  set(current "")
+  foreach(arg IN LISTS ARGN)
+    if(arg STREQUAL "DEPS" OR arg STREQUAL "TEST" OR arg STREQUAL "COST")
+      set(mode ${arg})
+      if(arg STREQUAL "TEST")
+        set(current "")
+      endif()
+    elseif(mode STREQUAL "DEPS")
+      list(APPEND deps ${arg})
+    elseif(mode STREQUAL "TEST" AND current STREQUAL "")
+      set(current ${arg})
+      list(APPEND names ${arg})
+      set(_sources_${arg} "")
+      set(_cost_${arg} "")
+      set(mode SOURCES)
+    elseif(mode STREQUAL "SOURCES")
+      list(APPEND _sources_${current} ${arg})
+    elseif(mode STREQUAL "COST")
+      set(_cost_${current} ${arg})
+    else()
+      message(FATAL_ERROR "ctopt_add_test_batch(${executable}): unexpected argument '${arg}', expected "
+                          "DEPS <targets>, TEST <name> <sources> [COST <seconds>]")
+    endif()
+  endforeach()
+  if(names STREQUAL "")
+    message(FATAL_ERROR "ctopt_add_test_batch(${executable}): no TEST given, expected TEST <name> <sources>")
+  endif()
+
+  # The batch translation units, four test files each, in the order given.
+  file(RELATIVE_PATH rel_dir ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(batch_sources "")
+  set(content "")
+  set(in_batch 0)
+  set(batch 0)
+  set(all_sources "")
+  foreach(name IN LISTS names)
+    list(APPEND all_sources ${_sources_${name}})
+  endforeach()
+  list(LENGTH all_sources count)
+  set(index 0)
+  foreach(source IN LISTS all_sources)
+    string(APPEND content "#include \"${rel_dir}/${source}\"\n")
+    math(EXPR in_batch "${in_batch} + 1")
+    math(EXPR index "${index} + 1")
+    if(in_batch EQUAL 4 OR index EQUAL count)
+      set(out ${CMAKE_CURRENT_BINARY_DIR}/${executable}_batch_${batch}.cc)
+      file(CONFIGURE OUTPUT ${out}
+           CONTENT "// Generated by ctopt_add_test_batch (cmake/CtoptHelpers.cmake): test files of ${executable}.\n${content}")
+      list(APPEND batch_sources ${out})
+      set(content "")
+      set(in_batch 0)
+      math(EXPR batch "${batch} + 1")
+    endif()
+  endforeach()
+
+  add_executable(${executable} ${batch_sources})
+  _ctopt_test_executable_options(${executable} ${deps})
+  # The checkout root for the batches' #include lines, the test folder for the files' own includes.
+  target_include_directories(${executable} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # One filter per TEST: the suites of its files.
+  set(all_patterns "")
+  foreach(name IN LISTS names)
+    set(patterns "")
+    foreach(source IN LISTS _sources_${name})
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+      # TEST / TEST_F: Suite.Name; TEST_P: Instantiation/Suite.Name/Index; TYPED_TEST: Suite/Index.Name.
+      file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} lines REGEX "^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST)\\([A-Za-z0-9_]+,")
+      foreach(line IN LISTS lines)
+        string(REGEX REPLACE "^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST)\\(([A-Za-z0-9_]+),.*$" "\\1;\\2" parts "${line}")
+        list(GET parts 0 kind)
+        list(GET parts 1 suite)
+        if(kind STREQUAL "TEST_P")
+          list(APPEND patterns "*/${suite}.*")
+        elseif(kind STREQUAL "TYPED_TEST")
+          list(APPEND patterns "${suite}/*")
+        else()
+          list(APPEND patterns "${suite}.*")
+        endif()
+      endforeach()
+    endforeach()
+    list(REMOVE_DUPLICATES patterns)
+    if(patterns STREQUAL "")
+      message(FATAL_ERROR "ctopt_add_test_batch(${executable}): no TEST, TEST_F, TEST_P or TYPED_TEST line in the "
+                          "sources of ${name} (${_sources_${name}})")
+    endif()
+    list(APPEND all_patterns ${patterns})
+    string(JOIN ":" filter ${patterns})
+    set(cost_property "")
+    if(NOT _cost_${name} STREQUAL "")
+      set(cost_property COST ${_cost_${name}})
+    endif()
+    if(CTOPT_TEST_PER_EXECUTABLE)
+      add_test(NAME ${name} COMMAND ${executable} --gtest_filter=${filter})
+      set_tests_properties(${name} PROPERTIES TIMEOUT 1800 ${cost_property})
+    else()
+      gtest_discover_tests(${executable} TEST_FILTER ${filter} DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600 ${cost_property})
+    endif()
+  endforeach()
+  string(JOIN ":" unlisted ${all_patterns})
+  if(CTOPT_TEST_PER_EXECUTABLE)
+    add_test(NAME ${executable}.unlisted COMMAND ${executable} --gtest_filter=-${unlisted})
+    set_tests_properties(${executable}.unlisted PROPERTIES TIMEOUT 1800)
+  else()
+    gtest_discover_tests(${executable} TEST_FILTER -${unlisted} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endfunction()

@@ -1,19 +1,22 @@
-# Tests of the IMU orientation module (one ctopt_add_test per test file).
+# Tests of the IMU orientation module.
 set(CTOPT_TESTS_RUN_LONG ON)  # tests of whole estimators: CTOPT_LONG_TEST_COMPILE_OPTIONS (CMakeLists.txt)
-ctopt_add_test(imu_settings_test SOURCES settings_test.cc recording_test.cc estimator_test.cc initialization_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_simulation_test SOURCES simulation_test.cc DEPS ctopt::imu)
+# The small test files in one executable, four to a translation unit (ctopt_add_test_batch); the
+# template-heavy residual checks on their own.
+ctopt_add_test_batch(imu_tests DEPS ctopt::imu
+  TEST imu_settings_test settings_test.cc recording_test.cc estimator_test.cc initialization_test.cc
+  TEST imu_simulation_test simulation_test.cc
+  TEST imu_accuracy_test accuracy_test.cc COST 22
+  TEST imu_accel_bias_test accel_bias_test.cc COST 30
+  TEST imu_windowing_test windowing_test.cc COST 26
+  TEST imu_no_mag_test no_mag_test.cc COST 15
+  TEST imu_csv_test csv_test.cc
+  TEST imu_filter_baseline_test filter_baseline_test.cc
+  TEST imu_comparison_test comparison_test.cc COST 8
+  TEST imu_bad_data_test bad_data_test.cc COST 18
+  TEST imu_preintegration_test preintegration_test.cc COST 15
+  TEST imu_time_base_test time_base_test.cc COST 8
+  TEST imu_real_effects_test real_effects_test.cc COST 12)
 ctopt_add_test(imu_residuals_test SOURCES residuals_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_accuracy_test SOURCES accuracy_test.cc DEPS ctopt::imu COST 22)
-ctopt_add_test(imu_accel_bias_test SOURCES accel_bias_test.cc DEPS ctopt::imu COST 30)
-ctopt_add_test(imu_windowing_test SOURCES windowing_test.cc DEPS ctopt::imu COST 26)
-ctopt_add_test(imu_no_mag_test SOURCES no_mag_test.cc DEPS ctopt::imu COST 15)
-ctopt_add_test(imu_csv_test SOURCES csv_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_filter_baseline_test SOURCES filter_baseline_test.cc DEPS ctopt::imu)
-ctopt_add_test(imu_comparison_test SOURCES comparison_test.cc DEPS ctopt::imu COST 8)
-ctopt_add_test(imu_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::imu COST 18)
-ctopt_add_test(imu_preintegration_test SOURCES preintegration_test.cc DEPS ctopt::imu COST 15)
-ctopt_add_test(imu_time_base_test SOURCES time_base_test.cc DEPS ctopt::imu COST 8)
-ctopt_add_test(imu_real_effects_test SOURCES real_effects_test.cc DEPS ctopt::imu COST 12)
 # bench/imu_real.sh on real recordings with the accuracy bounds of docs/IMU.md ("Real recordings"),
 # when the environment variable CTOPT_IMU_REAL_DIR names a directory of them (.ci/run may set it where
 # the data exist; scripts/test.sh does for its Release tests); skipped, with a message, otherwise (exit

@@ -1,13 +1,15 @@
 # Tests of ctopt::solver: one file per unit; closely related units share an executable.
 set(CTOPT_TESTS_RUN_LONG ON)  # tests of whole estimators: CTOPT_LONG_TEST_COMPILE_OPTIONS (CMakeLists.txt)
-ctopt_add_test(solver_problem_test SOURCES problem_test.cc manifold_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_test SOURCES solver_test.cc DEPS ctopt::solver)
-ctopt_add_test(solver_rotation_averaging_test SOURCES rotation_averaging_test.cc DEPS ctopt::solver)
-ctopt_add_test(solver_robust_loss_test SOURCES robust_loss_test.cc loss_function_test.cc DEPS ctopt::solver)
-ctopt_add_test(solver_determinism_test SOURCES determinism_test.cc DEPS ctopt::solver)
+# The small test files in one executable, four to a translation unit (ctopt_add_test_batch).
+ctopt_add_test_batch(solver_tests DEPS ctopt::solver
+  TEST solver_problem_test problem_test.cc manifold_test.cc
+  TEST solver_rotation_averaging_test rotation_averaging_test.cc
+  TEST solver_robust_loss_test robust_loss_test.cc loss_function_test.cc
+  TEST solver_determinism_test determinism_test.cc
+  TEST solver_evaluation_callback_test evaluation_callback_test.cc)
 ctopt_add_test(solver_covariance_test SOURCES covariance_test.cc linear_solver_test.cc DEPS ctopt::solver)
 ctopt_add_test(solver_allocation_test SOURCES allocation_test.cc DEPS ctopt::solver)
-ctopt_add_test(solver_evaluation_callback_test SOURCES evaluation_callback_test.cc DEPS ctopt::solver)
 if(CTOPT_WITH_CHOLMOD)
   target_compile_definitions(solver_allocation_test PRIVATE CTOPT_TEST_CHOLMOD_MALLOC)
 endif()

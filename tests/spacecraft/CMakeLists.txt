@@ -1,16 +1,21 @@
-# Tests of the spacecraft problem module (one ctopt_add_test per test file).
+# Tests of the spacecraft problem module.
 set(CTOPT_TESTS_RUN_LONG ON)  # tests of whole estimators: CTOPT_LONG_TEST_COMPILE_OPTIONS (CMakeLists.txt)
-ctopt_add_test(spacecraft_environment_test SOURCES environment_test.cc DEPS ctopt::spacecraft_sim)
-ctopt_add_test(spacecraft_simulation_test SOURCES simulation_test.cc random_test.cc model_test.cc readings_test.cc DEPS ctopt::spacecraft_sim)
-ctopt_add_test(spacecraft_metric_test SOURCES metric_test.cc qmethod_test.cc DEPS ctopt::spacecraft)
+# The small test files in two executables, four to a translation unit (ctopt_add_test_batch): the
+# simulator's tests link the simulator alone (they need no estimator); the heavier files on their own.
+# model_test.cc and simulation_test.cc both define kPi, so they are not in one batch.
+ctopt_add_test_batch(spacecraft_sim_tests DEPS ctopt::spacecraft_sim
+  TEST spacecraft_simulation_test model_test.cc random_test.cc readings_test.cc environment_test.cc
+                                  simulation_test.cc)
+ctopt_add_test_batch(spacecraft_tests DEPS ctopt::spacecraft
+  TEST spacecraft_metric_test metric_test.cc qmethod_test.cc
+  TEST spacecraft_iterates_test iterates_test.cc
+  TEST spacecraft_bad_data_test bad_data_test.cc
+  TEST spacecraft_initial_state_search_test initial_state_search_test.cc COST 12
+  TEST spacecraft_uncertainty_test uncertainty_test.cc COST 31
+  TEST spacecraft_readings_file_test readings_file_test.cc model_file_test.cc
+  TEST spacecraft_telemetry_estimate_test telemetry_estimate_test.cc)
 ctopt_add_test(spacecraft_estimator_test SOURCES estimator_test.cc spline_problem_test.cc residuals_test.cc initialization_test.cc DEPS ctopt::spacecraft COST 18)
 ctopt_add_test(spacecraft_accuracy_test SOURCES accuracy_test.cc DEPS ctopt::spacecraft COST 20)
 ctopt_add_test(spacecraft_star_tracker_example_test SOURCES star_tracker_example_test.cc DEPS ctopt::spacecraft COST 37)
-ctopt_add_test(spacecraft_iterates_test SOURCES iterates_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_vandersteen_test SOURCES vandersteen_test.cc DEPS ctopt::spacecraft)
 ctopt_add_test(spacecraft_mekf_test SOURCES mekf_test.cc sampled_trajectory_test.cc DEPS ctopt::spacecraft COST 29)
-ctopt_add_test(spacecraft_bad_data_test SOURCES bad_data_test.cc DEPS ctopt::spacecraft)
-ctopt_add_test(spacecraft_initial_state_search_test SOURCES initial_state_search_test.cc DEPS ctopt::spacecraft COST 12)
-ctopt_add_test(spacecraft_uncertainty_test SOURCES uncertainty_test.cc DEPS ctopt::spacecraft COST 31)
-ctopt_add_test(spacecraft_readings_file_test SOURCES readings_file_test.cc model_file_test.cc DEPS ctopt::spacecraft)
-ctopt_add_test(spacecraft_telemetry_estimate_test SOURCES telemetry_estimate_test.cc DEPS ctopt::spacecraft)

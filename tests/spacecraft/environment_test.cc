@@ -15,8 +15,7 @@
 namespace ctopt::spacecraft {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Seconds after the default epoch (JD 2458850.0) of a Julian date.
 double seconds_after_default_epoch(double jd) { return (jd - kDefaultEpochJulianDate) * 86400.0; }
@@ -33,7 +32,7 @@ TEST(SpacecraftEnvironment, OrbitRadiusAndMeanMotion) {
   EXPECT_DOUBLE_EQ(env.mean_motion(), std::sqrt(398600.4418 / (a * a * a)));
   EXPECT_NEAR(env.mean_motion(), 1.1440016e-3, 1e-9);
   // Orbital period ≈ 91.5 min.
-  EXPECT_NEAR(2.0 * kPi / env.mean_motion(), 5492.287, 1e-3);
+  EXPECT_NEAR(2.0 * std::numbers::pi / env.mean_motion(), 5492.287, 1e-3);
 }
 
 TEST(SpacecraftEnvironment, JulianDateCountsDaysFromTheEpoch) {
@@ -45,7 +44,7 @@ TEST(SpacecraftEnvironment, JulianDateCountsDaysFromTheEpoch) {
 TEST(SpacecraftEnvironment, PositionIsACircleInTheInclinedPlane) {
   const Environment env;
   const double a = env.orbit_radius_km();
-  const double period = 2.0 * kPi / env.mean_motion();
+  const double period = 2.0 * std::numbers::pi / env.mean_motion();
   // Start at the ascending node (RAAN 0, argument of latitude 0).
   EXPECT_LT((env.position_inertial(0.0) - Eigen::Vector3d(a, 0.0, 0.0)).norm(), 1e-9);
   EXPECT_LT((env.position_inertial(period) - env.position_inertial(0.0)).norm(), 1e-6);
@@ -72,7 +71,7 @@ TEST(SpacecraftEnvironment, OtherAltitudeAndInclination) {
   env.altitude_km = 600.0;
   env.inclination_deg = 97.0;
   EXPECT_DOUBLE_EQ(env.orbit_radius_km(), 6978.137);
-  const Eigen::Vector3d r = env.position_inertial(0.25 * 2.0 * kPi / env.mean_motion());
+  const Eigen::Vector3d r = env.position_inertial(0.25 * 2.0 * std::numbers::pi / env.mean_motion());
   EXPECT_NEAR(r.norm(), 6978.137, 1e-9);
   EXPECT_NEAR(std::atan2(r.z(), r.y()), 97.0 * kDeg, 1e-12);
 }
@@ -151,7 +150,7 @@ TEST(SpacecraftEnvironment, GmstAtJ2000AndItsRate) {
   for (int k = 0; k < 100; ++k) {
     const double theta = env2020.gmst(977.0 * k);
     EXPECT_GE(theta, 0.0);
-    EXPECT_LT(theta, 2.0 * kPi);
+    EXPECT_LT(theta, 2.0 * std::numbers::pi);
   }
 }
 

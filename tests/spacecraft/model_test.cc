@@ -11,7 +11,6 @@
 namespace ctopt::spacecraft {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(SpacecraftModel, ThrusterTorqueIsEq61) {
   SpacecraftModel model;
@@ -22,8 +21,8 @@ TEST(SpacecraftModel, ThrusterTorqueIsEq61) {
   EXPECT_NEAR(tau0.y(), 0.0005 - 0.005, 1e-17);
   EXPECT_NEAR(tau0.z(), -0.00075 * std::sqrt(0.5), 1e-17);
   const double t = 37.0;
-  const Eigen::Vector3d expected(0.001 * std::sin(0.1 * t) + 0.005, 0.0005 * std::sin(0.05 * t + kPi / 2) - 0.005,
-                                 0.00075 * std::sin(0.075 * t - kPi / 4));
+  const Eigen::Vector3d expected(0.001 * std::sin(0.1 * t) + 0.005, 0.0005 * std::sin(0.05 * t + std::numbers::pi / 2) - 0.005,
+                                 0.00075 * std::sin(0.075 * t - std::numbers::pi / 4));
   EXPECT_LT((model.torque(t) - expected).norm(), 1e-17);
   model.thruster_factor = 0.4;
   EXPECT_LT((model.torque(t) - 0.4 * expected).norm(), 1e-17);

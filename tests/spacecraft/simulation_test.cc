@@ -27,8 +27,7 @@
 namespace ctopt::spacecraft {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -360,7 +359,7 @@ TEST(SpacecraftSimulation, TwoThreadsGiveTheSameDataAsOne) {
 // Prior mean
 
 TEST(SpacecraftSimulation, PriorMeanIsPriorErrorAwayFromTheInitialAttitude) {
-  for (const double e : {0.0, 1e-6, 1.0 * kDeg, 120.0 * kDeg, 179.9 * kDeg, kPi}) {
+  for (const double e : {0.0, 1e-6, 1.0 * kDeg, 120.0 * kDeg, 179.9 * kDeg, std::numbers::pi}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       SimulationConfig c;
       c.duration = 0.5;
@@ -515,7 +514,7 @@ TEST(SpacecraftSimulation, RejectsEveryInvalidField) {
 TEST(SpacecraftSimulation, AcceptsBoundaryValues) {
   SimulationConfig c;
   c.duration = 0.05;  // shorter than a truth period: one sample at t = 0
-  c.prior_error = kPi;
+  c.prior_error = std::numbers::pi;
   c.initial_rate = 0.0;
   c.model.torque_noise_density = 0.0;
   const SimulatedData data = simulate(c, 1);

@@ -84,7 +84,7 @@ struct SimRun {
   EstimatorSettings settings;
 };
 
-SimRun make_run(std::uint64_t seed, SensorSet sensors, double T, double window) {
+SimRun make_uncertainty_run(std::uint64_t seed, SensorSet sensors, double T, double window) {
   SimulationConfig config;
   config.duration = T;
   SimRun r{simulate(config, seed), {}};
@@ -111,7 +111,7 @@ TEST(PosteriorCovariance, SplineSigmaMatchesItsErrorOverSeeds) {
   double nees_sum = 0.0, sigma_sum = 0.0, made_sum = 0.0;
   const int seeds = 8;
   for (int seed = 0; seed < seeds; ++seed) {
-    const SimRun r = make_run(static_cast<std::uint64_t>(seed), {true, true, true}, T, window);
+    const SimRun r = make_uncertainty_run(static_cast<std::uint64_t>(seed), {true, true, true}, T, window);
     const EstimateResult e = make_estimator("spl4")->estimate(r.data.readings, r.settings);
     ASSERT_TRUE(e.converged) << e.message;
     ASSERT_EQ(e.attitude_covariance.size(), 16u) << e.covariance_message;
@@ -135,7 +135,7 @@ TEST(PosteriorCovariance, SplineSigmaMatchesItsErrorOverSeeds) {
 TEST(PosteriorCovariance, GyroAndSunAloneLeaveTheRotationAboutTheSunUndetermined) {
   const double T = 240.0, window = 60.0;
   for (const char* name : {"spl4", "splVan"}) {
-    const SimRun r = make_run(1, {true, true, false}, T, window);
+    const SimRun r = make_uncertainty_run(1, {true, true, false}, T, window);
     const EstimateResult e = make_estimator(name)->estimate(r.data.readings, r.settings);
     ASSERT_TRUE(e.converged) << e.message;
     ASSERT_FALSE(e.attitude_covariance.empty()) << e.covariance_message;
@@ -144,7 +144,7 @@ TEST(PosteriorCovariance, GyroAndSunAloneLeaveTheRotationAboutTheSunUndetermined
     const double angle = std::acos(std::min(1.0, std::abs(u.worst_axis.dot(mean_sun(r.data.readings, T, window)))));
     EXPECT_LT(angle * kRadToDeg, 1.0) << name;
     // With the TAM too every axis is determined to well below a degree.
-    const SimRun full = make_run(1, {true, true, true}, T, window);
+    const SimRun full = make_uncertainty_run(1, {true, true, true}, T, window);
     const EstimateResult f = make_estimator(name)->estimate(full.data.readings, full.settings);
     ASSERT_FALSE(f.attitude_covariance.empty()) << f.covariance_message;
     EXPECT_LT(summarize_attitude_uncertainty(f.attitude_covariance, *f.trajectory).worst_axis_sigma_deg, 0.1) << name;
@@ -153,7 +153,7 @@ TEST(PosteriorCovariance, GyroAndSunAloneLeaveTheRotationAboutTheSunUndetermined
 
 TEST(PosteriorCovariance, MekfReportsItsOwnCovarianceAtTheSampleTimes) {
   const double T = 240.0, window = 60.0;
-  SimRun r = make_run(2, {true, true, true}, T, window);
+  SimRun r = make_uncertainty_run(2, {true, true, true}, T, window);
   r.settings.uncertainty_samples = 5;
   const EstimateResult e = make_estimator("MEKF")->estimate(r.data.readings, r.settings);
   ASSERT_TRUE(e.converged) << e.message;
