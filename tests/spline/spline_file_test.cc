@@ -41,7 +41,7 @@ void expect_parse_error(const std::string& text, const std::string& what) {
   }
 }
 
-void expect_invalid(const SplineFile& f, const std::string& what) {
+void expect_invalid_file(const SplineFile& f, const std::string& what) {
   try {
     validate_spline_file(f, "mine");
     ADD_FAILURE() << "no InvalidArgument";
@@ -228,32 +228,32 @@ TEST(SplineFile, ValidateNamesFieldIndexAndProblem) {
   {
     SplineFile g = f;
     g.knots[3] = std::nan("");
-    expect_invalid(g, "mine: knots[3]: knot nan is not finite");
+    expect_invalid_file(g, "mine: knots[3]: knot nan is not finite");
   }
   {
     SplineFile g = f;
     g.control_vertices[2][1] = INFINITY;
-    expect_invalid(g, "mine: control_vertices[2][1]: coefficient inf is not finite");
+    expect_invalid_file(g, "mine: control_vertices[2][1]: coefficient inf is not finite");
   }
   {
     SplineFile g = f;
     g.control_vertices[4] = {0.0, 0.0, 0.0, 0.0};
-    expect_invalid(g, "mine: control_vertices[4]: quaternion [0, 0, 0, 0] has norm 0");
+    expect_invalid_file(g, "mine: control_vertices[4]: quaternion [0, 0, 0, 0] has norm 0");
   }
   {
     SplineFile g = f;
     g.control_vertices.pop_back();
-    expect_invalid(g, "mine: control_vertices: has 5 control vertices, expected K = I - O = 10 - 4 = 6");
+    expect_invalid_file(g, "mine: control_vertices: has 5 control vertices, expected K = I - O = 10 - 4 = 6");
   }
   {
     SplineFile g = f;
     g.group = "SO(3)";
-    expect_invalid(g, "mine: group: unknown group \"SO(3)\"");
+    expect_invalid_file(g, "mine: group: unknown group \"SO(3)\"");
   }
   {
     SplineFile g = f;
     g.order = 0;
-    expect_invalid(g, "mine: order: order 0 is not supported");
+    expect_invalid_file(g, "mine: order: order 0 is not supported");
   }
   // save_spline_file validates first and names the path.
   SplineFile g = f;
