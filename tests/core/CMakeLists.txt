@@ -1,2 +1,4 @@
-ctopt_add_test(core_test SOURCES format_test.cc DEPS ctopt::core)
-ctopt_add_test(core_json_test SOURCES json_test.cc DEPS ctopt::core)
+# Both test files in one translation unit (ctopt_add_test_batch).
+ctopt_add_test_batch(core_tests DEPS ctopt::core
+  TEST core_test format_test.cc
+  TEST core_json_test json_test.cc)

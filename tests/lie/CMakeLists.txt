@@ -1,9 +1,11 @@
 # Tests of ctopt::lie.
-ctopt_add_test(lie_s3_test SOURCES s3_test.cc DEPS ctopt::lie)
-ctopt_add_test(lie_so3_test SOURCES so3_test.cc DEPS ctopt::lie)
-ctopt_add_test(lie_se3_test SOURCES se3_test.cc DEPS ctopt::lie)
-ctopt_add_test(lie_rn_s1_test SOURCES rn_s1_test.cc DEPS ctopt::lie)
-ctopt_add_test(lie_errors_test SOURCES errors_test.cc DEPS ctopt::lie)
+# The groups' own tests in one executable, four files to a translation unit (ctopt_add_test_batch).
+ctopt_add_test_batch(lie_tests DEPS ctopt::lie
+  TEST lie_s3_test s3_test.cc
+  TEST lie_so3_test so3_test.cc
+  TEST lie_se3_test se3_test.cc
+  TEST lie_errors_test errors_test.cc
+  TEST lie_rn_s1_test rn_s1_test.cc)
 # The typed property tests of lie_group_property.hpp, one instantiation per translation unit.
 ctopt_add_test(lie_group_property_test
   SOURCES

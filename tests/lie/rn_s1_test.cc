@@ -16,7 +16,6 @@ namespace {
 
 using lie_test::gaussian;
 using lie_test::max_diff;
-constexpr double kPi = std::numbers::pi;
 
 TEST(Rn, GroupOperationIsVectorAddition) {
   std::mt19937 rng(61);
@@ -66,9 +65,9 @@ TEST(S1, ExpIsRotationByTheAngle) {
   }
   EXPECT_NEAR((S1::from_angle(2.0) * S1::from_angle(-0.5)).angle(), 1.5, 1e-15);
   // Angles wrap into (−π, π]; log(−1) = π is defined.
-  EXPECT_NEAR(S1::from_angle(2.0 * kPi + 0.25).angle(), 0.25, 1e-14);
-  EXPECT_EQ(S1::from_coeffs(S1::Ambient(0.0, -1.0)).log()(0), kPi);
-  EXPECT_EQ(S1::from_coeffs(S1::Ambient(-0.0, -1.0)).log()(0), kPi);
+  EXPECT_NEAR(S1::from_angle(2.0 * std::numbers::pi + 0.25).angle(), 0.25, 1e-14);
+  EXPECT_EQ(S1::from_coeffs(S1::Ambient(0.0, -1.0)).log()(0), std::numbers::pi);
+  EXPECT_EQ(S1::from_coeffs(S1::Ambient(-0.0, -1.0)).log()(0), std::numbers::pi);
 }
 
 TEST(S1, ComplexProductAndPrinting) {

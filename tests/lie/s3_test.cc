@@ -17,7 +17,6 @@ namespace {
 
 using lie_test::gaussian;
 using lie_test::max_diff;
-constexpr double kPi = std::numbers::pi;
 
 TEST(S3, RotationMatchesEq31Definition) {
   const S3 q = S3::exp(Eigen::Vector3d(0.3, -0.2, 0.5));
@@ -144,7 +143,7 @@ TEST(S3, ExpJacobianIsEq39WithTheLeftChartSign) {
 
 TEST(S3, LogIsAccurateNextToMinusOne) {
   for (const double gap : {1e-3, 1e-8, 1e-12}) {
-    const Eigen::Vector3d phi = (kPi - gap) * Eigen::Vector3d(2, -1, 2) / 3.0;
+    const Eigen::Vector3d phi = (std::numbers::pi - gap) * Eigen::Vector3d(2, -1, 2) / 3.0;
     const S3 q = S3::exp(phi);
     EXPECT_LE(max_diff(q.log(), phi), 1e-14) << gap;
   }

@@ -16,7 +16,6 @@ namespace {
 
 using lie_test::gaussian;
 using lie_test::max_diff;
-constexpr double kPi = std::numbers::pi;
 
 /// exp of a 4×4 matrix by its power series (independent of SE3::exp).
 Eigen::Matrix4d matrix_exp_series(const Eigen::Matrix4d& x) {
@@ -38,7 +37,7 @@ SE3::Tangent random_xi(std::mt19937& rng, double max_angle) {
 TEST(SE3, ExpIsTheMatrixExponentialOfHat) {
   std::mt19937 rng(51);
   for (int s = 0; s < 40; ++s) {
-    const SE3::Tangent xi = random_xi(rng, kPi);
+    const SE3::Tangent xi = random_xi(rng, std::numbers::pi);
     const Eigen::Matrix4d hat = Eigen::Map<const Eigen::Matrix4d>(SE3::hat(xi).data());
     EXPECT_LE(max_diff(SE3::exp(xi).matrix(), matrix_exp_series(hat)), 1e-13) << xi.transpose();
   }
@@ -50,7 +49,7 @@ TEST(SE3, TangentIsTranslationFirstThenRotation) {
   const SE3 t = SE3::exp(xi);
   EXPECT_LE(max_diff(t.translation(), Eigen::Vector3d(1, 2, 3)), 0.0);
   EXPECT_LE(max_diff(t.rotation_matrix(), Eigen::Matrix3d::Identity()), 0.0);
-  xi << 0, 0, 0, 0, 0, kPi / 2;
+  xi << 0, 0, 0, 0, 0, std::numbers::pi / 2;
   EXPECT_LE(max_diff(SE3::exp(xi).act(Eigen::Vector3d(1, 0, 0)), Eigen::Vector3d(0, 1, 0)), 1e-15);
 }
 
@@ -103,7 +102,7 @@ TEST(SE3, LogAtAndNextToHalfTurn) {
   const Eigen::Vector3d dir = Eigen::Vector3d(1, -2, 2) / 3.0;
   for (const double gap : {0.0, 1e-12, 1e-8, 1e-4}) {
     SE3::Tangent xi;
-    xi << 0.5, -1.0, 2.0, (kPi - gap) * dir;
+    xi << 0.5, -1.0, 2.0, (std::numbers::pi - gap) * dir;
     const SE3 g = SE3::exp(xi);
     const SE3::Tangent back = g.log();
     EXPECT_LE(max_diff(SE3::exp(back).coeffs(), g.coeffs()), 1e-14) << gap;

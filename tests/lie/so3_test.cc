@@ -18,13 +18,12 @@ namespace {
 
 using lie_test::gaussian;
 using lie_test::max_diff;
-constexpr double kPi = std::numbers::pi;
 
 TEST(SO3, ExpIsRodriguesAsInEigenAngleAxis) {
   std::mt19937 rng(41);
   for (int s = 0; s < 50; ++s) {
     const Eigen::Vector3d axis = gaussian<3>(rng).normalized();
-    const double angle = std::uniform_real_distribution<double>(0.0, kPi)(rng);
+    const double angle = std::uniform_real_distribution<double>(0.0, std::numbers::pi)(rng);
     const Eigen::Matrix3d expected = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     const SO3 r = SO3::exp(angle * axis);
     EXPECT_LE(max_diff(r.matrix(), expected), 1e-15);
@@ -38,7 +37,7 @@ TEST(SO3, ExpIsRodriguesAsInEigenAngleAxis) {
 }
 
 TEST(SO3, CoefficientsAreColumnMajor) {
-  const SO3 r = SO3::exp(Eigen::Vector3d(0, 0, kPi / 2));  // x → y
+  const SO3 r = SO3::exp(Eigen::Vector3d(0, 0, std::numbers::pi / 2));  // x → y
   const SO3::Ambient c = r.coeffs();
   EXPECT_NEAR(c(1), 1.0, 1e-15);   // R(1, 0)
   EXPECT_NEAR(c(3), -1.0, 1e-15);  // R(0, 1)
@@ -51,29 +50,29 @@ TEST(SO3, LogAtAndNextToHalfTurn) {
        {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
         Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d(0.3, -0.4, 0.866).normalized()}) {
     // Exactly π: log has norm π and either sign of the axis.
-    const SO3 half = SO3::exp(kPi * dir);
+    const SO3 half = SO3::exp(std::numbers::pi * dir);
     const Eigen::Vector3d l = half.log();
-    EXPECT_NEAR(l.norm(), kPi, 1e-14);
+    EXPECT_NEAR(l.norm(), std::numbers::pi, 1e-14);
     EXPECT_NEAR(std::abs(l.normalized().dot(dir)), 1.0, 1e-14);
     EXPECT_LE(max_diff(SO3::exp(l).matrix(), half.matrix()), 1e-15);
     EXPECT_TRUE(all_finite(half.log_jacobian()));
     // Next to π: the axis and angle are recovered to round-off.
     for (const double gap : {1e-4, 1e-8, 1e-12}) {
-      const Eigen::Vector3d phi = (kPi - gap) * dir;
+      const Eigen::Vector3d phi = (std::numbers::pi - gap) * dir;
       EXPECT_LE(max_diff(SO3::exp(phi).log(), phi), 1e-14) << gap;
     }
   }
 }
 
 TEST(SO3, LogJacobianIsFiniteAtHalfTurn) {
-  const SO3 half = SO3::exp(Eigen::Vector3d(0, 0, kPi));
+  const SO3 half = SO3::exp(Eigen::Vector3d(0, 0, std::numbers::pi));
   const Eigen::Matrix3d l = half.log_jacobian();
   EXPECT_TRUE(all_finite(l));
   // L(exp φ) S(φ) = 1 at |φ| = π, and the closed form 1 − ½φ^× + (1/π²)φ^×² (cot(π/2) = 0).
-  const Eigen::Vector3d phi(0, 0, kPi);
+  const Eigen::Vector3d phi(0, 0, std::numbers::pi);
   EXPECT_LE(max_diff(l * SO3::exp_jacobian(phi), Eigen::Matrix3d::Identity()), 1e-14);
   const Eigen::Matrix3d k = skew(phi);
-  EXPECT_LE(max_diff(l, Eigen::Matrix3d::Identity() - 0.5 * k + k * k / (kPi * kPi)), 1e-14);
+  EXPECT_LE(max_diff(l, Eigen::Matrix3d::Identity() - 0.5 * k + k * k / (std::numbers::pi * std::numbers::pi)), 1e-14);
 }
 
 TEST(SO3, ProjectGivesTheNearestRotation) {
