@@ -91,25 +91,6 @@ def test_every_group_interpolates_at_order_two_and_round_trips_through_a_file(gr
     assert np.array_equal(back.evaluate(t), s.evaluate(t))
 
 
-def test_r3_spline_is_the_classic_b_spline():
-    # De Boor's recursion, independent of ctopt, on non-uniform knots.
-    order, knots = 4, nonuniform_knots(4, 6)
-    vertices = np.random.default_rng(3).normal(size=(len(knots) - order, 3))
-    s = ctopt.Spline("R3", order, knots, vertices)
-
-    def basis(i, p, t):
-        if p == 0:
-            return 1.0 if knots[i] <= t < knots[i + 1] else 0.0
-        a = 0.0 if knots[i + p] == knots[i] else (t - knots[i]) / (knots[i + p] - knots[i]) * basis(i, p - 1, t)
-        b = 0.0 if knots[i + p + 1] == knots[i + 1] else \
-            (knots[i + p + 1] - t) / (knots[i + p + 1] - knots[i + 1]) * basis(i + 1, p - 1, t)
-        return a + b
-
-    for t in np.linspace(s.t_min, s.t_max - 1e-9, 9):
-        expected = sum(basis(i, order - 1, t) * vertices[i] for i in range(len(vertices)))
-        np.testing.assert_allclose(s.evaluate(t), expected, atol=1e-12)
-
-
 def de_boor_basis(knots, p, t):
     """All B_{i,p}(t), i = 0 … len(knots) − p − 2, by the Cox–De Boor recursion (independent of ctopt),
     degree by degree (O(p · len(knots)) operations, not the 2^p of the plain recursion)."""
@@ -123,6 +104,15 @@ def de_boor_basis(knots, p, t):
                 nxt[i] += (knots[i + d + 1] - t) / (knots[i + d + 1] - knots[i + 1]) * b[i + 1]
         b = nxt
     return b
+
+
+def test_r3_spline_is_the_classic_b_spline():
+    # De Boor's recursion, independent of ctopt, on non-uniform knots.
+    order, knots = 4, nonuniform_knots(4, 6)
+    vertices = np.random.default_rng(3).normal(size=(len(knots) - order, 3))
+    s = ctopt.Spline("R3", order, knots, vertices)
+    for t in np.linspace(s.t_min, s.t_max - 1e-9, 9):
+        np.testing.assert_allclose(s.evaluate(t), de_boor_basis(knots, order - 1, t) @ vertices, atol=1e-12)
 
 
 @pytest.mark.parametrize("n", [1, 2, 4, 5, 7, 16])
