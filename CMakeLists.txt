@@ -26,23 +26,28 @@ option(CTOPT_WITH_CHOLMOD "Use SuiteSparse CHOLMOD (GPL supernodal module) as de
 option(CTOPT_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 option(CTOPT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CTOPT_WERROR "Treat warnings as errors" OFF)
-# The test executables' own code is compiled at -O1 in the optimized build types: they build 20-27 %
-# faster than at -O3 (docs/BUILDING.md) and compute the same bits (no -ffast-math; x86-64 without
-# FMA contraction), while the libraries they test keep the build type's flags.
+# The test executables' own code is compiled at -Og in the optimized build types, and the tests of
+# whole estimators at -O1. The template tests (tests/lie, spline, expr, core and the residuals' Jacobian
+# checks) spend their time compiling: with g++ 12, -Og compiles them about 20 % faster than -O1, -O1
+# 20-27 % faster than -O3, and -O0 is slower than -Og (it emits every inline function). The tests of
+# whole estimators (the directories that set CTOPT_TESTS_RUN_LONG: tests/imu, spacecraft, experiments,
+# attitude, app, solver) spend their time running, and keep -O1 (docs/BUILDING.md). Either computes
+# the same bits as -O3 (no -ffast-math; x86-64 without FMA contraction), and the libraries they test
+# keep the build type's flags.
 if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$")
-  set(_ctopt_test_options_default "-O1")
+  set(_ctopt_test_options_default "-Og")
+  set(_ctopt_long_test_options_default "-O1")
 else()
   set(_ctopt_test_options_default "")
+  set(_ctopt_long_test_options_default "")
 endif()
 set(CTOPT_TEST_COMPILE_OPTIONS "${_ctopt_test_options_default}" CACHE STRING
-    "Extra compile options for the test executables only (default -O1 in optimized builds; the test script's sanitizer build uses -O0)")
-# The tests of whole estimators (the directories that set CTOPT_TESTS_RUN_LONG: tests/imu, spacecraft,
-# experiments, attitude, app, solver) spend their time running, the template tests of tests/lie,
-# spline, expr and core compiling. The sanitizer build of scripts/test.sh gives the first -O1 and the
-# second -O0: under ASan/UBSan the sanitizer tests took 429 s instead of 729 s, while the template
-# tests would take up to 1.9 times longer to compile at -O1 (docs/BUILDING.md).
-set(CTOPT_LONG_TEST_COMPILE_OPTIONS "" CACHE STRING
-    "Compile options for the test executables of the directories that set CTOPT_TESTS_RUN_LONG, instead of CTOPT_TEST_COMPILE_OPTIONS (empty: the same)")
+    "Extra compile options for the test executables only (default -Og in optimized builds; the test script's sanitizer build uses -O0)")
+# The sanitizer build of scripts/test.sh gives the tests of whole estimators -O1 and the template tests
+# -O0: under ASan/UBSan the sanitizer tests took 429 s instead of 729 s, while the template tests would
+# take up to 1.9 times longer to compile at -O1 (docs/BUILDING.md).
+set(CTOPT_LONG_TEST_COMPILE_OPTIONS "${_ctopt_long_test_options_default}" CACHE STRING
+    "Compile options for the test executables of the directories that set CTOPT_TESTS_RUN_LONG, instead of CTOPT_TEST_COMPILE_OPTIONS (default -O1 in optimized builds; empty: the same)")
 # One CTest test per GoogleTest test (the default: `ctest -R Suite.Name`, a failure names its test),
 # or one per test executable, all its tests in one process. scripts/test.sh's sanitizer build uses
 # the second: every test still runs, but 91 processes start under ASan instead of about 1000, each

@@ -84,7 +84,7 @@ endfunction()
 #   Each TEST is what ctopt_add_test(<name> SOURCES <source>... COST ...) was: its tests keep their
 #   names and their COST, and with CTOPT_TEST_PER_EXECUTABLE they are one CTest test named <name>
 #   that runs only them (--gtest_filter with the suites of its files, read from their TEST, TEST_F,
-#   TEST_P and TYPED_TEST lines). A last filter, <executable>.unlisted, runs every test that no
+#   TEST_P, TYPED_TEST and INSTANTIATE_TYPED_TEST_SUITE_P lines). A last filter, <executable>.unlisted, runs every test that no
 #   TEST's filter names, so that a test the parser misses still runs (it runs none when all are
 #   listed).
 #   The batch sources are generated in the build folder and include the test files by their path
@@ -155,16 +155,23 @@ function(ctopt_add_test_batch executable)
     set(patterns "")
     foreach(source IN LISTS _sources_${name})
       set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
-      # TEST / TEST_F: Suite.Name; TEST_P: Instantiation/Suite.Name/Index; TYPED_TEST: Suite/Index.Name.
-      file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} lines REGEX "^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST)\\([A-Za-z0-9_]+,")
+      # TEST / TEST_F: Suite.Name; TEST_P: Instantiation/Suite.Name/Index; TYPED_TEST: Suite/Index.Name;
+      # INSTANTIATE_TYPED_TEST_SUITE_P(Prefix, Suite, ...) of a TYPED_TEST_P suite: Prefix/Suite/Index.Name.
+      set(kinds "TEST|TEST_F|TEST_P|TYPED_TEST|INSTANTIATE_TYPED_TEST_SUITE_P")
+      file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${source} lines
+           REGEX "^[ \t]*(${kinds})\\([A-Za-z0-9_]+,")
       foreach(line IN LISTS lines)
-        string(REGEX REPLACE "^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST)\\(([A-Za-z0-9_]+),.*$" "\\1;\\2" parts "${line}")
+        string(REGEX REPLACE "^[ \t]*(${kinds})\\(([A-Za-z0-9_]+),[ \t]*([A-Za-z0-9_]*).*$" "\\1;\\2;\\3"
+               parts "${line}")
         list(GET parts 0 kind)
         list(GET parts 1 suite)
         if(kind STREQUAL "TEST_P")
           list(APPEND patterns "*/${suite}.*")
         elseif(kind STREQUAL "TYPED_TEST")
           list(APPEND patterns "${suite}/*")
+        elseif(kind STREQUAL "INSTANTIATE_TYPED_TEST_SUITE_P")
+          list(GET parts 2 typed_suite)
+          list(APPEND patterns "${suite}/${typed_suite}/*")
         else()
           list(APPEND patterns "${suite}.*")
         endif()
@@ -172,8 +179,8 @@ function(ctopt_add_test_batch executable)
     endforeach()
     list(REMOVE_DUPLICATES patterns)
     if(patterns STREQUAL "")
-      message(FATAL_ERROR "ctopt_add_test_batch(${executable}): no TEST, TEST_F, TEST_P or TYPED_TEST line in the "
-                          "sources of ${name} (${_sources_${name}})")
+      message(FATAL_ERROR "ctopt_add_test_batch(${executable}): no TEST, TEST_F, TEST_P, TYPED_TEST or "
+                          "INSTANTIATE_TYPED_TEST_SUITE_P line in the sources of ${name} (${_sources_${name}})")
     endif()
     list(APPEND all_patterns ${patterns})
     string(JOIN ":" filter ${patterns})

@@ -2,7 +2,8 @@
 # README command 2: install what is missing, then check and test everything, in phases:
 #   1. api-docs   every public entity of the headers documented (scripts/api-docs.sh, seconds)
 #   2. release    Release build of everything (g++, Ninja: libraries, problems, app, tests, benchmarks,
-#                 examples) and all its tests (ctest)
+#                 examples; the estimators' tests at -O1, the other test executables at -Og) and all
+#                 its tests (ctest)
 #   3. bench      the short variant of the benchmarks on that build (bench/run --quick, about a minute)
 #   4. consumer   tests/consumer against the installed Release build and an installed Eigen-only
 #                 build (scripts/consumer-check.sh)
@@ -61,7 +62,8 @@ report() {
 
 release_configure() {
   cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON \
-    -DCTOPT_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON "${ctopt_cmake_args[@]}" >/dev/null
+    -DCTOPT_TEST_COMPILE_OPTIONS=-Og -DCTOPT_LONG_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON \
+    "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_configure() {
   # Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache

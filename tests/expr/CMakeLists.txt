@@ -1,12 +1,16 @@
-# Tests of ctopt::expr (one ctopt_add_test per test file).
-ctopt_add_test(expr_nodes_test SOURCES nodes_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_residual_test SOURCES residual_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_spline_test SOURCES spline_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_integral_test SOURCES integral_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_shared_test SOURCES shared_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_segment_cache_test SOURCES segment_cache_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_segment_test SOURCES segment_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_parameters_test SOURCES parameters_test.cc DEPS ctopt::expr)
+# Tests of ctopt::expr.
+# The small test files in one executable, four to a translation unit (ctopt_add_test_batch); the
+# typed leaf tests, which instantiate every order of a group, and the allocation test, which replaces
+# operator new, on their own.
+ctopt_add_test_batch(expr_tests DEPS ctopt::expr
+  TEST expr_nodes_test nodes_test.cc
+  TEST expr_residual_test residual_test.cc
+  TEST expr_spline_test spline_test.cc
+  TEST expr_integral_test integral_test.cc
+  TEST expr_shared_test shared_test.cc
+  TEST expr_segment_cache_test segment_cache_test.cc
+  TEST expr_segment_test segment_test.cc
+  TEST expr_parameters_test parameters_test.cc)
 
 # Compile-fail tests: each snippet must be rejected by the compiler with the named static_assert
 # message (the control case ok.cc must compile with the same command line).

@@ -5,13 +5,6 @@ ctopt_add_test_batch(lie_tests DEPS ctopt::lie
   TEST lie_so3_test so3_test.cc
   TEST lie_se3_test se3_test.cc
   TEST lie_errors_test errors_test.cc
-  TEST lie_rn_s1_test rn_s1_test.cc)
-# The typed property tests of lie_group_property.hpp, one instantiation per translation unit.
-ctopt_add_test(lie_group_property_test
-  SOURCES
-    property_s3_test.cc
-    property_so3_test.cc
-    property_se3_test.cc
-    property_rn_test.cc
-    property_s1_test.cc
-  DEPS ctopt::lie)
+  TEST lie_rn_s1_test rn_s1_test.cc
+  TEST lie_group_property_test property_s3_test.cc property_so3_test.cc property_se3_test.cc property_rn_test.cc
+                               property_s1_test.cc)
