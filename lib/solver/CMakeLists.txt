@@ -28,6 +28,16 @@ if(CTOPT_WITH_CHOLMOD)
 endif()
 ctopt_add_module(NAME solver SOURCES ${CTOPT_SOLVER_SOURCES} DEPS ctopt::lie Threads::Threads)
 if(CTOPT_WITH_CHOLMOD)
-  target_link_libraries(ctopt_solver PUBLIC CHOLMOD::CHOLMOD)
-  target_compile_definitions(ctopt_solver PRIVATE CTOPT_HAVE_CHOLMOD)
+  # CHOLMOD is linked by everything that links ctopt_solver (the static library's link interface,
+  # $<LINK_ONLY:>: the library without its include folder), but its define and its headers are given
+  # only to the sources that use them. No public header includes cholmod.h, so a consumer's compile
+  # line does not name CHOLMOD's folder, and the other solver objects have the same command line in
+  # the CHOLMOD and in the Eigen-only build (ccache reuses them in the test command's consumer check;
+  # docs/BUILDING.md).
+  set_property(TARGET ctopt_solver APPEND PROPERTY INTERFACE_LINK_LIBRARIES $<LINK_ONLY:CHOLMOD::CHOLMOD>)
+  set_source_files_properties(src/linear_solver.cc src/cholmod_solver.cc TARGET_DIRECTORY ctopt_solver
+                              PROPERTIES COMPILE_DEFINITIONS CTOPT_HAVE_CHOLMOD)
+  get_target_property(_ctopt_cholmod_include CHOLMOD::CHOLMOD INTERFACE_INCLUDE_DIRECTORIES)
+  set_source_files_properties(src/cholmod_solver.cc TARGET_DIRECTORY ctopt_solver
+                              PROPERTIES COMPILE_OPTIONS "-isystem;${_ctopt_cholmod_include}")
 endif()

@@ -1,7 +1,8 @@
 // tests/fuzz/replay_main.cc — runs a fuzz target's LLVMFuzzerTestOneInput on files, without
 // libFuzzer: the regression half of the fuzzing (tests/fuzz/replay.cmake builds every target with
 // this main under the normal compiler, and CTest runs it on the target's seed corpus and on its
-// regressions/ folder, in the Release and the sanitizer builds).
+// regressions/ folder, in the Release build; the sanitizer build, which has the libFuzzer targets,
+// runs the same folders through the targets themselves with -runs=0).
 //
 // Usage: fuzz_replay_<target> PATH...   (each PATH a file or a directory of files, in sorted order)
 // Prints one line per file and exits 0; an input that breaks the target's property aborts (the

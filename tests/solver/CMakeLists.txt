@@ -19,9 +19,13 @@ ctopt_add_test_batch(solver_internal_tests DEPS ctopt::solver GTest::gmock
   TEST solver_termination_test termination_test.cc)
 target_include_directories(solver_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/solver/src)
 if(CTOPT_WITH_CHOLMOD)
+  # failure_modes_test.cc provokes CHOLMOD's errors through its headers, which ctopt::solver keeps to itself.
   target_compile_definitions(solver_internal_tests PRIVATE CTOPT_HAVE_CHOLMOD)
+  target_link_libraries(solver_internal_tests PRIVATE CHOLMOD::CHOLMOD)
 endif()
 ctopt_add_test(solver_allocation_test SOURCES allocation_test.cc DEPS ctopt::solver)
 if(CTOPT_WITH_CHOLMOD)
+  # The test hooks CHOLMOD's allocator (cholmod.h): CHOLMOD's headers, which ctopt::solver keeps to itself.
   target_compile_definitions(solver_allocation_test PRIVATE CTOPT_TEST_CHOLMOD_MALLOC)
+  target_link_libraries(solver_allocation_test PRIVATE CHOLMOD::CHOLMOD)
 endif()
