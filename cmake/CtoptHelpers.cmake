@@ -45,18 +45,25 @@ function(_ctopt_test_executable_options target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endfunction()
 
-# ctopt_add_test(<name> SOURCES ... [DEPS ...] [COST <seconds>])
+# ctopt_add_test(<name> SOURCES ... [DEPS ...] [COST <seconds>] [COMPILE_BOUND])
 #   One GoogleTest executable registered with CTest (tests discovered per TEST()). The options in
-#   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-O1 by default in optimized
+#   CTOPT_TEST_COMPILE_OPTIONS are added to test executables only (-Og by default in optimized
 #   builds, -O0 in scripts/test.sh's sanitizer build: the tests are template-heavy and run briefly,
-#   the libraries they test keep the build type's flags; docs/BUILDING.md).
+#   the libraries they test keep the build type's flags; docs/BUILDING.md), those in
+#   CTOPT_LONG_TEST_COMPILE_OPTIONS instead in the directories of whole estimators
+#   (CTOPT_TESTS_RUN_LONG).
+#   COMPILE_BOUND: the test spends its time compiling, not running (a Jacobian check in an
+#   estimator's directory): CTOPT_TEST_COMPILE_OPTIONS even where CTOPT_TESTS_RUN_LONG is set.
 #   Each GoogleTest test is one CTest test (gtest_discover_tests), or, with CTOPT_TEST_PER_EXECUTABLE,
 #   the whole executable is one.
 #   COST: about the seconds of the executable's longest test under the sanitizers; every test of the
 #   executable gets it as CTest's COST, so that `ctest -j` starts the long ones first in a build
 #   folder that has no timings yet (CTest then uses the measured times in Testing/Temporary/).
 function(ctopt_add_test name)
-  cmake_parse_arguments(T "" "COST" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "COMPILE_BOUND" "COST" "SOURCES;DEPS" ${ARGN})
+  if(T_COMPILE_BOUND)
+    set(CTOPT_TESTS_RUN_LONG OFF)  # this function's scope only
+  endif()
   add_executable(${name} ${T_SOURCES})
   _ctopt_test_executable_options(${name} ${T_DEPS})
   if(CTOPT_TEST_PER_EXECUTABLE)
@@ -84,9 +91,9 @@ endfunction()
 #   Each TEST is what ctopt_add_test(<name> SOURCES <source>... COST ...) was: its tests keep their
 #   names and their COST, and with CTOPT_TEST_PER_EXECUTABLE they are one CTest test named <name>
 #   that runs only them (--gtest_filter with the suites of its files, read from their TEST, TEST_F,
-#   TEST_P, TYPED_TEST and INSTANTIATE_TYPED_TEST_SUITE_P lines). A last filter, <executable>.unlisted, runs every test that no
-#   TEST's filter names, so that a test the parser misses still runs (it runs none when all are
-#   listed).
+#   TEST_P, TYPED_TEST and INSTANTIATE_TYPED_TEST_SUITE_P lines). A last filter,
+#   <executable>.unlisted, runs every test that no TEST's filter names, so that a test the parser
+#   misses still runs (it runs none when all are listed).
 #   The batch sources are generated in the build folder and include the test files by their path
 #   relative to the checkout (not CMake's UNITY_BUILD, whose files name the absolute path and so
 #   never come from ccache in another clone). Names at namespace scope must be unique across the

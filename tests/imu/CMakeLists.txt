@@ -16,9 +16,8 @@ ctopt_add_test_batch(imu_tests DEPS ctopt::imu
   TEST imu_preintegration_test preintegration_test.cc COST 15
   TEST imu_time_base_test time_base_test.cc COST 8
   TEST imu_real_effects_test real_effects_test.cc COST 12)
-# The residuals' Jacobian checks spend their time compiling, not running: the template tests' options.
-set(CTOPT_TESTS_RUN_LONG OFF)
-ctopt_add_test(imu_residuals_test SOURCES residuals_test.cc DEPS ctopt::imu)
+# The residuals' Jacobian checks spend their time compiling, not running.
+ctopt_add_test(imu_residuals_test SOURCES residuals_test.cc DEPS ctopt::imu COMPILE_BOUND)
 # bench/imu_real.sh on real recordings with the accuracy bounds of docs/IMU.md ("Real recordings"),
 # when the environment variable CTOPT_IMU_REAL_DIR names a directory of them (.ci/run may set it where
 # the data exist; scripts/test.sh does for its Release tests); skipped, with a message, otherwise (exit

@@ -19,6 +19,5 @@ ctopt_add_test_batch(spacecraft_tests DEPS ctopt::spacecraft
   TEST spacecraft_estimator_test estimator_test.cc spline_problem_test.cc initialization_test.cc COST 18
   TEST spacecraft_accuracy_test accuracy_test.cc COST 20
   TEST spacecraft_star_tracker_example_test star_tracker_example_test.cc COST 37)
-# The residuals' Jacobian checks spend their time compiling, not running: the template tests' options.
-set(CTOPT_TESTS_RUN_LONG OFF)
-ctopt_add_test(spacecraft_residuals_test SOURCES residuals_test.cc DEPS ctopt::spacecraft)
+# The residuals' Jacobian checks spend their time compiling, not running.
+ctopt_add_test(spacecraft_residuals_test SOURCES residuals_test.cc DEPS ctopt::spacecraft COMPILE_BOUND)
