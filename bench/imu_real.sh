@@ -120,16 +120,36 @@ mkdir -p "$out/batch" "$out/madgwick"
 
 failed=0
 : >"$out/times.txt"
+# The clock offset of every trial, (1/f_ref − h)/2 with h the median sample interval of the trial (its
+# first column, after the header), from one interpreter: a line "offset" or "error MESSAGE" per trial.
+declare -A offsets=()
+if [[ $reference_rate != 0 ]]; then
+  i=0
+  while IFS= read -r line; do
+    offsets[${trials[$i]}]=$line
+    i=$((i + 1))
+  done < <("$python" - "$reference_rate" "${trials[@]/#/$dir/}" <<'PYEOF'
+import sys
+import numpy as np
+rate = float(sys.argv[1])
+for stem in sys.argv[2:]:
+    try:
+        t = np.loadtxt(stem + ".csv", delimiter=",", skiprows=1, usecols=0, ndmin=1)
+        if t.size < 2:
+            raise ValueError("fewer than two samples")
+        print("%.9f" % ((1.0 / rate - float(np.median(np.diff(t)))) / 2.0))
+    except Exception as e:  # one line per trial, whatever went wrong
+        print("error " + " ".join(str(e).split()))
+PYEOF
+  )
+fi
 for name in "${trials[@]}"; do
   clock=()
   offset=0
   if [[ $reference_rate != 0 ]]; then
-    # (1/f_ref − h)/2, h the median sample interval of the trial (its first column, after the header).
-    if ! offset=$("$python" -c 'import sys, numpy as np
-t = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1, usecols=0, ndmin=1)
-if t.size < 2: sys.exit("fewer than two samples")
-print("%.9f" % ((1.0 / float(sys.argv[2]) - float(np.median(np.diff(t)))) / 2.0))' "$dir/$name.csv" "$reference_rate"); then
-      echo "bench/imu_real.sh: cannot read the sample times of '$dir/$name.csv'" >&2
+    offset=${offsets[$name]:-error no answer from $python}
+    if [[ $offset == error* ]]; then
+      echo "bench/imu_real.sh: cannot read the sample times of '$dir/$name.csv': ${offset#error }" >&2
       failed=1
       continue
     fi
@@ -193,8 +213,21 @@ def errors(est_path, truth_path):
     return tuple(float(np.rad2deg(np.sqrt(np.mean(e[m] ** 2)))) for e in (total, heading, incl))
 
 scorer = os.path.join(dir_, "score.py")
+# The benchmark's own script: its score(est, truth) in this interpreter where it has one and runs its
+# command line only under `if __name__ == "__main__"` (no python3 start per file); otherwise its command
+# line, "total X  heading Y  inclination Z deg".
+scorer_module = None
+if os.path.exists(scorer):
+    source = open(scorer).read()
+    if "def score(" in source and "__name__" in source:
+        import importlib.util
+        spec = importlib.util.spec_from_file_location("broad_score", scorer)
+        scorer_module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(scorer_module)
 def score(est, truth):
-    if os.path.exists(scorer):  # the benchmark's own script: "total X  heading Y  inclination Z deg"
+    if scorer_module is not None:
+        return tuple(float(x) for x in scorer_module.score(est, truth))
+    if os.path.exists(scorer):
         text = subprocess.run([sys.executable, scorer, est, truth], check=True, capture_output=True, text=True).stdout
         f = text.split()
         return float(f[1]), float(f[3]), float(f[5])

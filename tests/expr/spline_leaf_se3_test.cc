@@ -1,8 +1,0 @@
-// Group-spline leaves of SE3 splines at orders 2, 4, 7 (spline_leaf_property.hpp); one group per
-// test executable, so that the groups compile in parallel (docs/BUILDING.md).
-#include "spline_leaf_property.hpp"
-
-#define CTOPT_LEAF_CASES                                                                                      \
-  ::testing::Types<ctopt::test::SplineCase<ctopt::SE3, 2>, ctopt::test::SplineCase<ctopt::SE3, 4>,            \
-                   ctopt::test::SplineCase<ctopt::SE3, 7>>
-#include "spline_leaf_suite.hpp"

@@ -1,7 +1,0 @@
-// LieSpline property tests (Jacobians, time derivatives, biequivariance) for S3, orders 8 … 13.
-#include "ctopt/lie/s3.hpp"
-
-#include "lie_spline_property.hpp"
-
-#define CTOPT_SPLINE_CASES ::testing::Types<ctopt::test::SplineCase<ctopt::S3, 8>, ctopt::test::SplineCase<ctopt::S3, 9>, ctopt::test::SplineCase<ctopt::S3, 10>, ctopt::test::SplineCase<ctopt::S3, 11>, ctopt::test::SplineCase<ctopt::S3, 12>, ctopt::test::SplineCase<ctopt::S3, 13>>
-#include "lie_spline_property_suite.hpp"
