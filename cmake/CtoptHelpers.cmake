@@ -52,8 +52,11 @@ endfunction()
 #   the libraries they test keep the build type's flags; docs/BUILDING.md), those in
 #   CTOPT_LONG_TEST_COMPILE_OPTIONS instead in the directories of whole estimators
 #   (CTOPT_TESTS_RUN_LONG).
-#   COMPILE_BOUND: the test spends its time compiling, not running (a Jacobian check in an
-#   estimator's directory): CTOPT_TEST_COMPILE_OPTIONS even where CTOPT_TESTS_RUN_LONG is set.
+#   COMPILE_BOUND: the test spends its time compiling, not running (a Jacobian check, or tests of
+#   small problems, in an estimator's directory): CTOPT_TEST_COMPILE_OPTIONS even where
+#   CTOPT_TESTS_RUN_LONG is set. For the tests whose run under the sanitizers at -O0 costs less CPU
+#   than the -O1 compile it saves (docs/BUILDING.md, "Small problems' tests at the template tests'
+#   options").
 #   Each GoogleTest test is one CTest test (gtest_discover_tests), or, with CTOPT_TEST_PER_EXECUTABLE,
 #   the whole executable is one.
 #   COST: about the seconds of the executable's longest test under the sanitizers; every test of the
@@ -80,7 +83,7 @@ function(ctopt_add_test name)
   endif()
 endfunction()
 
-# ctopt_add_test_batch(<executable> [DEPS ...]
+# ctopt_add_test_batch(<executable> [DEPS ...] [COMPILE_BOUND]
 #                      TEST <name> <source>... [COST <seconds>]
 #                      TEST <name> <source>... [COST <seconds>] ...)
 #   The tests of several small test files in one GoogleTest executable, compiled four files to a
@@ -97,14 +100,18 @@ endfunction()
 #   The batch sources are generated in the build folder and include the test files by their path
 #   relative to the checkout (not CMake's UNITY_BUILD, whose files name the absolute path and so
 #   never come from ccache in another clone). Names at namespace scope must be unique across the
-#   files of one executable.
+#   files of one executable. COMPILE_BOUND as for ctopt_add_test, for the whole executable.
 function(ctopt_add_test_batch executable)
+  set(compile_bound OFF)
   set(deps "")
   set(names "")
   set(mode "")
   set(current "")
   foreach(arg IN LISTS ARGN)
-    if(arg STREQUAL "DEPS" OR arg STREQUAL "TEST" OR arg STREQUAL "COST")
+    if(arg STREQUAL "COMPILE_BOUND")
+      set(compile_bound ON)
+      set(mode "")
+    elseif(arg STREQUAL "DEPS" OR arg STREQUAL "TEST" OR arg STREQUAL "COST")
       set(mode ${arg})
       if(arg STREQUAL "TEST")
         set(current "")
@@ -123,7 +130,7 @@ function(ctopt_add_test_batch executable)
       set(_cost_${current} ${arg})
     else()
       message(FATAL_ERROR "ctopt_add_test_batch(${executable}): unexpected argument '${arg}', expected "
-                          "DEPS <targets>, TEST <name> <sources> [COST <seconds>]")
+                          "DEPS <targets>, COMPILE_BOUND, TEST <name> <sources> [COST <seconds>]")
     endif()
   endforeach()
   if(names STREQUAL "")
@@ -151,6 +158,9 @@ function(ctopt_add_test_batch executable)
     list(APPEND batch_sources ${out})
   endforeach()
 
+  if(compile_bound)
+    set(CTOPT_TESTS_RUN_LONG OFF)  # this function's scope only
+  endif()
   add_executable(${executable} ${batch_sources})
   _ctopt_test_executable_options(${executable} ${deps})
   # The checkout root for the batches' #include lines, the test folder for the files' own includes.

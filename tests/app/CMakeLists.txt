@@ -20,7 +20,11 @@ function(ctopt_add_cli_test name)
   target_sources(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/cli_paths.cc)
   add_dependencies(${name} ctopt_cli)
 endfunction()
-ctopt_add_cli_test(app_eval_cli_test SOURCES eval_cli_test.cc demo_cli_test.cc)
+# The eval, demo, plot and approximation commands' tests run in seconds at -O0 under the sanitizers
+# (most of their time is the ctopt program they start): the template tests' options (COMPILE_BOUND;
+# docs/BUILDING.md). The attitude and imu commands' tests run estimators in-process: -O1 there.
+ctopt_add_cli_test(app_eval_cli_test SOURCES eval_cli_test.cc demo_cli_test.cc COMPILE_BOUND)
 ctopt_add_cli_test(app_attitude_cli_test SOURCES attitude_cli_test.cc attitude_estimate_cli_test.cc COST 39)
-ctopt_add_cli_test(app_attitude_plot_cli_test SOURCES attitude_plot_cli_test.cc attitude_approximation_cli_test.cc)
+ctopt_add_cli_test(app_attitude_plot_cli_test SOURCES attitude_plot_cli_test.cc attitude_approximation_cli_test.cc
+                   COMPILE_BOUND)
 ctopt_add_cli_test(app_imu_cli_test SOURCES imu_cli_test.cc)

@@ -1,6 +1,7 @@
 # Tests of ctopt::expr.
 # The small test files in one executable, four to a translation unit (ctopt_add_test_batch); the
-# typed leaf tests, which instantiate every order of a group, and the allocation test, which replaces
+# typed leaf tests, which instantiate every order of a group (two groups to a file where a group's
+# cases are small: they share the headers; docs/BUILDING.md), and the allocation test, which replaces
 # operator new, on their own.
 ctopt_add_test_batch(expr_tests DEPS ctopt::expr
   TEST expr_nodes_test nodes_test.cc
@@ -41,8 +42,6 @@ expr_compile_fail(vector_times_vector "ctopt::expr: vector \\* vector is ambiguo
 expr_compile_fail(group_spline_derivative_order "ctopt::expr: group-spline derivative<K> supports K = 1 .* 3 \\(K = 0: value\\(t\\)\\)")
 expr_compile_fail(omega_needs_rotation "ctopt::expr: angular velocity/acceleration leaves need an S3 or SO3 spline")
 ctopt_add_test(expr_spline_leaf_s3_test SOURCES spline_leaf_s3_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_spline_leaf_so3_test SOURCES spline_leaf_so3_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_spline_leaf_se3_test SOURCES spline_leaf_se3_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_spline_leaf_r3_test SOURCES spline_leaf_r3_test.cc DEPS ctopt::expr)
-ctopt_add_test(expr_spline_leaf_s1_test SOURCES spline_leaf_s1_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_spline_leaf_so3_se3_test SOURCES spline_leaf_so3_se3_test.cc DEPS ctopt::expr)
+ctopt_add_test(expr_spline_leaf_r3_s1_test SOURCES spline_leaf_r3_s1_test.cc DEPS ctopt::expr)
 ctopt_add_test(expr_allocation_test SOURCES allocation_test.cc DEPS ctopt::expr)
