@@ -32,11 +32,12 @@ function(ctopt_add_module)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
-# _ctopt_test_executable_options(<target> <deps>...): what every test executable gets: the test
-# compile options (CTOPT_TESTS_RUN_LONG is set by the calling directory for the tests of whole
-# estimators; CMakeLists.txt), GoogleTest with its main, and tests/ on the include path.
-function(_ctopt_test_executable_options target)
-  if(CTOPT_TESTS_RUN_LONG AND CTOPT_LONG_TEST_COMPILE_OPTIONS)
+# _ctopt_test_executable_options(<target> <compile_bound> <deps>...): what every test executable
+# gets: the test compile options (CTOPT_LONG_TEST_COMPILE_OPTIONS where the calling directory sets
+# CTOPT_TESTS_RUN_LONG for the tests of whole estimators, unless <compile_bound> is true;
+# CMakeLists.txt), GoogleTest with its main, and tests/ on the include path.
+function(_ctopt_test_executable_options target compile_bound)
+  if(CTOPT_TESTS_RUN_LONG AND NOT compile_bound AND CTOPT_LONG_TEST_COMPILE_OPTIONS)
     target_compile_options(${target} PRIVATE ${CTOPT_LONG_TEST_COMPILE_OPTIONS})
   elseif(CTOPT_TEST_COMPILE_OPTIONS)
     target_compile_options(${target} PRIVATE ${CTOPT_TEST_COMPILE_OPTIONS})
@@ -64,11 +65,8 @@ endfunction()
 #   folder that has no timings yet (CTest then uses the measured times in Testing/Temporary/).
 function(ctopt_add_test name)
   cmake_parse_arguments(T "COMPILE_BOUND" "COST" "SOURCES;DEPS" ${ARGN})
-  if(T_COMPILE_BOUND)
-    set(CTOPT_TESTS_RUN_LONG OFF)  # this function's scope only
-  endif()
   add_executable(${name} ${T_SOURCES})
-  _ctopt_test_executable_options(${name} ${T_DEPS})
+  _ctopt_test_executable_options(${name} "${T_COMPILE_BOUND}" ${T_DEPS})
   if(CTOPT_TEST_PER_EXECUTABLE)
     # One CTest test runs all the executable's tests in one process (CMakeLists.txt says when).
     add_test(NAME ${name} COMMAND ${name})
@@ -158,11 +156,8 @@ function(ctopt_add_test_batch executable)
     list(APPEND batch_sources ${out})
   endforeach()
 
-  if(compile_bound)
-    set(CTOPT_TESTS_RUN_LONG OFF)  # this function's scope only
-  endif()
   add_executable(${executable} ${batch_sources})
-  _ctopt_test_executable_options(${executable} ${deps})
+  _ctopt_test_executable_options(${executable} ${compile_bound} ${deps})
   # The checkout root for the batches' #include lines, the test folder for the files' own includes.
   target_include_directories(${executable} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 

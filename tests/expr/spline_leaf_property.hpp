@@ -1,5 +1,5 @@
 // Property check of every group-spline leaf (value, d^K g/dt^K for K = 1 … 3, body rate w and its
-// derivatives ẇ, ẅ; angular rates for S3 and SO3), instantiated per group in spline_leaf_*_test.cc
+// derivatives ẇ, ẅ; angular rates for S3 and SO3), instantiated in spline_leaf_*_test.cc
 // (S3 at orders 2, 3, 4, 6, 9; SO3, SE3, R3, S1 at 2, 4, 7 — the leaves only map seeds, the
 // order-dependent kernel is tested at every order in tests/spline): values equal ctopt::LieSpline (Eq. 12,
 // 15–17), ambient-derivative Jacobians equal LieSpline's J_derivative (Eq. 25–26 and their k = 3
@@ -8,6 +8,11 @@
 // rates; an SO3 spline through C(q_k) has the angular rates of the S3 spline through q_k.
 // Fixed seeds.
 #pragma once
+
+/// The leaf suite's cases of one group G other than S3 (orders 2, 4, 7), for the CTOPT_LEAF_CASES
+/// list of a file (spline_leaf_suite.hpp).
+#define CTOPT_LEAF_ORDERS(G) \
+  ::ctopt::test::SplineCase<G, 2>, ::ctopt::test::SplineCase<G, 4>, ::ctopt::test::SplineCase<G, 7>
 
 #include <random>
 #include <vector>

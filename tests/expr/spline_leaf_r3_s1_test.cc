@@ -3,8 +3,5 @@
 // file").
 #include "spline_leaf_property.hpp"
 
-#define CTOPT_LEAF_CASES                                                                                      \
-  ::testing::Types<ctopt::test::SplineCase<ctopt::R3, 2>, ctopt::test::SplineCase<ctopt::R3, 4>,              \
-                   ctopt::test::SplineCase<ctopt::R3, 7>, ctopt::test::SplineCase<ctopt::S1, 2>,              \
-                   ctopt::test::SplineCase<ctopt::S1, 4>, ctopt::test::SplineCase<ctopt::S1, 7>>
+#define CTOPT_LEAF_CASES ::testing::Types<CTOPT_LEAF_ORDERS(ctopt::R3), CTOPT_LEAF_ORDERS(ctopt::S1)>
 #include "spline_leaf_suite.hpp"

@@ -3,8 +3,5 @@
 // file").
 #include "spline_leaf_property.hpp"
 
-#define CTOPT_LEAF_CASES                                                                                      \
-  ::testing::Types<ctopt::test::SplineCase<ctopt::SO3, 2>, ctopt::test::SplineCase<ctopt::SO3, 4>,              \
-                   ctopt::test::SplineCase<ctopt::SO3, 7>, ctopt::test::SplineCase<ctopt::SE3, 2>,              \
-                   ctopt::test::SplineCase<ctopt::SE3, 4>, ctopt::test::SplineCase<ctopt::SE3, 7>>
+#define CTOPT_LEAF_CASES ::testing::Types<CTOPT_LEAF_ORDERS(ctopt::SO3), CTOPT_LEAF_ORDERS(ctopt::SE3)>
 #include "spline_leaf_suite.hpp"

@@ -21,6 +21,13 @@
 #include "ctopt/spline/segment_kernel.hpp"
 #include "lie_spline_property.hpp"
 
+/// The kernel suite's cases of one group G (orders 2, 3, 4, 5, 7, 10, 16), for the
+/// CTOPT_KERNEL_CASES list of a file (segment_kernel_suite.hpp).
+#define CTOPT_KERNEL_ORDERS(G)                                                                     \
+  ::ctopt::test::SplineCase<G, 2>, ::ctopt::test::SplineCase<G, 3>, ::ctopt::test::SplineCase<G, 4>, \
+      ::ctopt::test::SplineCase<G, 5>, ::ctopt::test::SplineCase<G, 7>, ::ctopt::test::SplineCase<G, 10>, \
+      ::ctopt::test::SplineCase<G, 16>
+
 namespace ctopt::test {
 
 /// The O vertices of `spline` active at t, and the kernel computed from them.

@@ -5,12 +5,5 @@
 #include "ctopt/lie/s1.hpp"
 #include "segment_kernel_property.hpp"
 
-#define CTOPT_KERNEL_CASES                                                                                  \
-  ::testing::Types<ctopt::test::SplineCase<ctopt::R3, 2>, ctopt::test::SplineCase<ctopt::R3, 3>,          \
-                   ctopt::test::SplineCase<ctopt::R3, 4>, ctopt::test::SplineCase<ctopt::R3, 5>,          \
-                   ctopt::test::SplineCase<ctopt::R3, 7>, ctopt::test::SplineCase<ctopt::R3, 10>,         \
-                   ctopt::test::SplineCase<ctopt::R3, 16>, ctopt::test::SplineCase<ctopt::S1, 2>,         \
-                   ctopt::test::SplineCase<ctopt::S1, 3>, ctopt::test::SplineCase<ctopt::S1, 4>,          \
-                   ctopt::test::SplineCase<ctopt::S1, 5>, ctopt::test::SplineCase<ctopt::S1, 7>,          \
-                   ctopt::test::SplineCase<ctopt::S1, 10>, ctopt::test::SplineCase<ctopt::S1, 16>>
+#define CTOPT_KERNEL_CASES ::testing::Types<CTOPT_KERNEL_ORDERS(ctopt::R3), CTOPT_KERNEL_ORDERS(ctopt::S1)>
 #include "segment_kernel_suite.hpp"

@@ -5,12 +5,5 @@
 #include "ctopt/lie/se3.hpp"
 #include "segment_kernel_property.hpp"
 
-#define CTOPT_KERNEL_CASES                                                                                  \
-  ::testing::Types<ctopt::test::SplineCase<ctopt::SO3, 2>, ctopt::test::SplineCase<ctopt::SO3, 3>,          \
-                   ctopt::test::SplineCase<ctopt::SO3, 4>, ctopt::test::SplineCase<ctopt::SO3, 5>,          \
-                   ctopt::test::SplineCase<ctopt::SO3, 7>, ctopt::test::SplineCase<ctopt::SO3, 10>,         \
-                   ctopt::test::SplineCase<ctopt::SO3, 16>, ctopt::test::SplineCase<ctopt::SE3, 2>,         \
-                   ctopt::test::SplineCase<ctopt::SE3, 3>, ctopt::test::SplineCase<ctopt::SE3, 4>,          \
-                   ctopt::test::SplineCase<ctopt::SE3, 5>, ctopt::test::SplineCase<ctopt::SE3, 7>,          \
-                   ctopt::test::SplineCase<ctopt::SE3, 10>, ctopt::test::SplineCase<ctopt::SE3, 16>>
+#define CTOPT_KERNEL_CASES ::testing::Types<CTOPT_KERNEL_ORDERS(ctopt::SO3), CTOPT_KERNEL_ORDERS(ctopt::SE3)>
 #include "segment_kernel_suite.hpp"
