@@ -9,7 +9,9 @@
 #                 build (scripts/consumer-check.sh)
 #   5. sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer's
 #                 coverage instrumentation (libraries at -O2, the estimators' tests at -O1, the other
-#                 test executables at -O0; no benchmarks or examples, which the Release build runs):
+#                 test executables at -O0; no debug information: reports name each frame's function,
+#                 CTOPT_SANITIZE_LINE_TABLES=1 adds file and line, -gline-tables-only, for about 10 %
+#                 more compile time; no benchmarks or examples, which the Release build runs):
 #                 every test run again under the sanitizers, each test executable as one CTest test
 #                 (CTOPT_TEST_PER_EXECUTABLE), and the same build's fuzz targets
 #   6. fuzz       every libFuzzer target for 30 s on that build (CTOPT_FUZZ_SECONDS changes the time,
@@ -32,6 +34,12 @@ for arg in "$@"; do
     *) echo "test.sh: unknown argument '$arg', expected --quick or --help" >&2; exit 2 ;;
   esac
 done
+
+case ${CTOPT_SANITIZE_LINE_TABLES:-0} in
+  0) sanitize_flags="-O2" ;;
+  1) sanitize_flags="-O2 -gline-tables-only" ;;
+  *) echo "test.sh: CTOPT_SANITIZE_LINE_TABLES='$CTOPT_SANITIZE_LINE_TABLES', expected 0 or 1" >&2; exit 2 ;;
+esac
 
 bash scripts/install-deps.sh
 
@@ -66,10 +74,13 @@ release_configure() {
     "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_configure() {
-  # Line tables only (enough for the sanitizers' stack traces, cheaper to compile than -g); ccache
-  # then must not hash the build folder into the key, or no other checkout would reuse the objects.
+  # No debug information by default: the sanitizers' stack traces still name each frame's function
+  # (from the symbol table), and the line tables cost about 10 % of the
+  # build's compile time (docs/BUILDING.md, "The sanitizer build without line tables"). With them
+  # (CTOPT_SANITIZE_LINE_TABLES=1) ccache must not hash the build folder into the key, or no other
+  # checkout would reuse the objects.
   CC=clang CXX=clang++ CCACHE_NOHASHDIR=1 cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_FLAGS_RELEASE="-O2 -gline-tables-only" -DCTOPT_TEST_COMPILE_OPTIONS=-O0 \
+    -DCMAKE_CXX_FLAGS_RELEASE="$sanitize_flags" -DCTOPT_TEST_COMPILE_OPTIONS=-O0 \
     -DCTOPT_LONG_TEST_COMPILE_OPTIONS=-O1 \
     -DCTOPT_SANITIZE=ON -DCTOPT_BUILD_FUZZERS=ON -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=OFF \
     -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_TEST_PER_EXECUTABLE=ON \

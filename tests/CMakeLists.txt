@@ -30,6 +30,10 @@ set_tests_properties(scripts.no_early_exit_in_pipelines_finds_the_race PROPERTIE
   PASS_REGULAR_EXPRESSION "early_exit_fixture.sh:5: '\\| grep -q' ends a pipeline early"
   FAIL_REGULAR_EXPRESSION "early_exit_fixture.sh:6:")
 
+# scripts/test.sh's usage errors (an unknown argument, a bad CTOPT_SANITIZE_LINE_TABLES) and its --help.
+add_test(NAME scripts.test_sh_usage
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test_sh_usage_test.sh ${PROJECT_SOURCE_DIR}/scripts/test.sh)
+
 # No compile definition may hold the checkout's or the build folder's path: such an object is
 # compiled again in every fresh clone, ccache cannot reuse it (tests/scripts/no_checkout_paths_in_definitions.py).
 find_program(CTOPT_TEST_PYTHON3 NAMES python3)
