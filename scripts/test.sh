@@ -75,8 +75,8 @@ release_configure() {
 }
 sanitize_configure() {
   # No debug information by default: the sanitizers' stack traces still name each frame's function
-  # (from the symbol table), and the line tables cost about 10 % of the
-  # build's compile time (docs/BUILDING.md, "The sanitizer build without line tables"). With them
+  # (from the symbol table), and the line tables cost about 10 % of the build's compile time
+  # (docs/BUILDING.md, "The sanitizer build without line tables"). With them
   # (CTOPT_SANITIZE_LINE_TABLES=1) ccache must not hash the build folder into the key, or no other
   # checkout would reuse the objects.
   CC=clang CXX=clang++ CCACHE_NOHASHDIR=1 cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=Release \

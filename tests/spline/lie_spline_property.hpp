@@ -1,4 +1,4 @@
-// Property checks of LieSpline<G, O> shared by the typed tests (one TU per group/order range):
+// Property checks of LieSpline<G, O> shared by the typed tests (lie_spline_property_*_test.cc):
 // analytic Jacobians (tangent and ambient value, first and second derivative, S3 angular rates)
 // against central finite differences in the left chart g_k ← exp(h e_c) g_k, time derivatives
 // against finite differences in time, and biequivariance (Section III.E). Fixed seeds.
@@ -15,6 +15,14 @@
 #include "ctopt/lie/s3.hpp"
 #include "ctopt/spline/angular_velocity.hpp"
 #include "ctopt/spline/lie_spline.hpp"
+
+/// The property suite's cases of one group G, orders 2 … 13, for the CTOPT_SPLINE_CASES list of a
+/// file (lie_spline_property_suite.hpp).
+#define CTOPT_SPLINE_ORDERS_2_13(G)                                                                       \
+  ::ctopt::test::SplineCase<G, 2>, ::ctopt::test::SplineCase<G, 3>, ::ctopt::test::SplineCase<G, 4>,      \
+      ::ctopt::test::SplineCase<G, 5>, ::ctopt::test::SplineCase<G, 6>, ::ctopt::test::SplineCase<G, 7>,  \
+      ::ctopt::test::SplineCase<G, 8>, ::ctopt::test::SplineCase<G, 9>, ::ctopt::test::SplineCase<G, 10>, \
+      ::ctopt::test::SplineCase<G, 11>, ::ctopt::test::SplineCase<G, 12>, ::ctopt::test::SplineCase<G, 13>
 
 namespace ctopt::test {
 

@@ -3,5 +3,5 @@
 
 #include "lie_spline_property.hpp"
 
-#define CTOPT_SPLINE_CASES ::testing::Types<ctopt::test::SplineCase<ctopt::S3, 2>, ctopt::test::SplineCase<ctopt::S3, 3>, ctopt::test::SplineCase<ctopt::S3, 4>, ctopt::test::SplineCase<ctopt::S3, 5>, ctopt::test::SplineCase<ctopt::S3, 6>, ctopt::test::SplineCase<ctopt::S3, 7>, ctopt::test::SplineCase<ctopt::S3, 8>, ctopt::test::SplineCase<ctopt::S3, 9>, ctopt::test::SplineCase<ctopt::S3, 10>, ctopt::test::SplineCase<ctopt::S3, 11>, ctopt::test::SplineCase<ctopt::S3, 12>, ctopt::test::SplineCase<ctopt::S3, 13>>
+#define CTOPT_SPLINE_CASES ::testing::Types<CTOPT_SPLINE_ORDERS_2_13(ctopt::S3)>
 #include "lie_spline_property_suite.hpp"
