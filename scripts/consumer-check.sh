@@ -12,11 +12,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
 jobs=$(nproc 2>/dev/null || echo 2)
-launcher=()
-if command -v ccache >/dev/null; then
-  export CCACHE_BASEDIR="$PWD"  # the Eigen-only libraries then reuse the Release build's objects
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+# The README commands' build environment (Ninja, ccache with paths relative to the checkout, lld, and
+# g++'s flags): the Eigen-only libraries then reuse the Release build's objects.
+source scripts/build-env.sh
+ctopt_use_ninja build/eigen-only
 # A fixed folder inside the checkout, emptied first: the consumer's compilations then have the same
 # (relative) paths in every run and clone, so that ccache reuses them.
 work=$PWD/build/consumer-check
@@ -27,7 +26,7 @@ run_consumer() {  # $1 = install prefix, $2 = label, $3 = "cholmod" or "eigen"
   local prefix=$1 label=$2 backend=$3
   echo "-- consumer against the $label install ($prefix)"
   cmake -S tests/consumer -B "$work/consumer-$backend" -DCMAKE_BUILD_TYPE=Release \
-        -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" | grep -E "ctopt|Error" || true
+        -DCMAKE_PREFIX_PATH="$prefix" "${ctopt_cmake_args[@]}" | grep -E "ctopt|Error" || true
   cmake --build "$work/consumer-$backend" -j "$jobs" >/dev/null
   "$work/consumer-$backend/consumer"
   # ldd's whole output first, then the match: `ldd … | grep -q` under pipefail fails at random when
@@ -56,7 +55,8 @@ run_consumer "$work/prefix-cholmod" "CHOLMOD" cholmod
 
 echo "== Installed-package check: Eigen-only build (build/eigen-only) =="
 cmake -S . -B build/eigen-only -DCMAKE_BUILD_TYPE=Release -DCTOPT_WITH_CHOLMOD=OFF -DCTOPT_BUILD_PROBLEMS=OFF \
-      -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_WERROR=ON "${launcher[@]}" >/dev/null
+      -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_WERROR=ON \
+      -DCMAKE_CXX_FLAGS="${CXXFLAGS:+$CXXFLAGS }$ctopt_gcc_cxx_flags" "${ctopt_cmake_args[@]}" >/dev/null
 cmake --build build/eigen-only -j "$jobs" >/dev/null
 cmake --install build/eigen-only --prefix "$work/prefix-eigen" >/dev/null
 run_consumer "$work/prefix-eigen" "Eigen-only" eigen
