@@ -2,8 +2,8 @@
 # README command 2: install what is missing, then check and test everything, in phases:
 #   1. api-docs   every public entity of the headers documented (scripts/api-docs.sh, seconds)
 #   2. release    Release build of everything (g++, Ninja: libraries, problems, app, tests, benchmarks,
-#                 examples; the estimators' tests at -O1, the other test executables at -Og) and all
-#                 its tests (ctest)
+#                 examples; the estimators' tests at -O1, the other test executables at -Og; g++
+#                 collecting its garbage less often, scripts/build-env.sh) and all its tests (ctest)
 #   3. bench      the short variant of the benchmarks on that build (bench/run --quick, about a minute)
 #   4. consumer   tests/consumer against the installed Release build and an installed Eigen-only
 #                 build (scripts/consumer-check.sh)
