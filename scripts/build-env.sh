@@ -1,5 +1,6 @@
 # Sourced by scripts/quickstart.sh and scripts/test.sh: the build environment both README commands
-# share, so that the second reuses what the first compiled.
+# share, so that the second reuses what the first compiled; also by the scripts test.sh calls that
+# configure builds of their own (scripts/consumer-check.sh, scripts/fuzz.sh).
 #   - every build with Ninja (Debian's ninja-build; CMAKE_GENERATOR is read by every cmake -S -B here
 #     and in the helper scripts);
 #   - ccache as the compiler launcher when it is installed, with paths relative to the checkout so
