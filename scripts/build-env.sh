@@ -8,10 +8,12 @@
 #   - LLVM's linker lld (Debian's lld) for every executable and library when it is installed: it links
 #     the test executables about twice as fast as GNU ld (docs/BUILDING.md, "Linking with lld");
 #   - ctopt_cmake_args holds the cmake arguments of both, for every configure of the two commands;
-#   - ctopt_gcc_cxx_flags: for builds with g++ (the default c++, or $CXX), g++ collecting its
-#     garbage less often (--param ggc-min-expand / ggc-min-heapsize): about 4 % less compile time for
-#     about 20 % more memory per compile, 1.4 GB for the heaviest objects at -O3 (docs/BUILDING.md,
-#     "g++'s garbage collector"); empty for another compiler, whose option parser would reject them;
+#   - ctopt_gcc_cmake_args: for builds with g++ (the default c++, or $CXX), CMAKE_CXX_FLAGS with the
+#     user's CXXFLAGS and g++ collecting its garbage less often (--param ggc-min-expand /
+#     ggc-min-heapsize): about 4 % less compile time for about 20 % more memory per compile, 1.4 GB
+#     for the heaviest objects at -O3 (docs/BUILDING.md, "g++'s garbage collector"); empty for another
+#     compiler, whose option parser would reject them. Builds that are to share objects in ccache
+#     must all pass it, or none;
 #   - ctopt_use_ninja DIR...: a build folder configured earlier with another generator (Make, before
 #     these scripts used Ninja) cannot be reconfigured with Ninja, so its CMake cache is removed (the
 #     objects are still in ccache).
@@ -30,9 +32,9 @@ if command -v ld.lld >/dev/null; then
   ctopt_cmake_args+=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld -DCMAKE_SHARED_LINKER_FLAGS=-fuse-ld=lld
                      -DCMAKE_MODULE_LINKER_FLAGS=-fuse-ld=lld)
 fi
-ctopt_gcc_cxx_flags=
+ctopt_gcc_cmake_args=()
 if "${CXX:-c++}" --version 2>/dev/null | head -n 1 | grep -Eq '^(c|g)\+\+'; then
-  ctopt_gcc_cxx_flags="--param=ggc-min-expand=400 --param=ggc-min-heapsize=1048576"
+  ctopt_gcc_cmake_args=(-DCMAKE_CXX_FLAGS="${CXXFLAGS:+$CXXFLAGS }--param=ggc-min-expand=400 --param=ggc-min-heapsize=1048576")
 fi
 ctopt_use_ninja() {
   local dir

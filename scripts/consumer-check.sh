@@ -56,7 +56,7 @@ run_consumer "$work/prefix-cholmod" "CHOLMOD" cholmod
 echo "== Installed-package check: Eigen-only build (build/eigen-only) =="
 cmake -S . -B build/eigen-only -DCMAKE_BUILD_TYPE=Release -DCTOPT_WITH_CHOLMOD=OFF -DCTOPT_BUILD_PROBLEMS=OFF \
       -DCTOPT_BUILD_TESTS=OFF -DCTOPT_BUILD_BENCH=OFF -DCTOPT_BUILD_EXAMPLES=OFF -DCTOPT_WERROR=ON \
-      -DCMAKE_CXX_FLAGS="${CXXFLAGS:+$CXXFLAGS }$ctopt_gcc_cxx_flags" "${ctopt_cmake_args[@]}" >/dev/null
+      "${ctopt_gcc_cmake_args[@]}" "${ctopt_cmake_args[@]}" >/dev/null
 cmake --build build/eigen-only -j "$jobs" >/dev/null
 cmake --install build/eigen-only --prefix "$work/prefix-eigen" >/dev/null
 run_consumer "$work/prefix-eigen" "Eigen-only" eigen

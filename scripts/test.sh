@@ -71,7 +71,7 @@ report() {
 release_configure() {
   cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTOPT_BUILD_TESTS=ON -DCTOPT_BUILD_BENCH=ON \
     -DCTOPT_TEST_COMPILE_OPTIONS=-Og -DCTOPT_LONG_TEST_COMPILE_OPTIONS=-O1 -DCTOPT_WERROR=ON \
-    -DCMAKE_CXX_FLAGS="${CXXFLAGS:+$CXXFLAGS }$ctopt_gcc_cxx_flags" "${ctopt_cmake_args[@]}" >/dev/null
+    "${ctopt_gcc_cmake_args[@]}" "${ctopt_cmake_args[@]}" >/dev/null
 }
 sanitize_configure() {
   # No debug information by default: the sanitizers' stack traces still name each frame's function
